@@ -1,0 +1,123 @@
+"""The dashboard's state: one ``param.Parameterized`` class, every control a bounded, documented parameter.
+
+Views only read this object; widgets, the URL query string (``pn.state.location.sync``) and the tests
+write it. Its parameter docs become the widgets' tooltips. No physics happens here: :meth:`collision`
+only packs the values into a :class:`physics.Collision`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import param
+
+import physics
+from physics.api import Collision, Material
+
+from .presets import DEFAULT_PRESET, PRESETS
+
+__all__ = ["DashboardState", "LOG_PARAMETERS", "URL_PARAMETERS", "UNITS", "parse_entry", "format_si"]
+
+#: Parameters shown as log-scale sliders with typed entry, in display order.
+LOG_PARAMETERS = ("E", "D", "d", "rho", "gamma", "v")
+
+#: Parameters synced with the URL query string (SI values), query name -> parameter name.
+URL_PARAMETERS = {n: n for n in ("preset", "E", "D", "d", "rho", "nu", "gamma", "target", "criterion", "v",
+                                 "gravity", "teaching", "preset")}
+
+UNITS = {"E": "Pa", "D": "Pa s", "d": "m", "rho": "kg/m^3", "gamma": "J/m^2", "v": "m/s", "nu": ""}
+
+_MCC = PRESETS[DEFAULT_PRESET]
+
+
+def format_si(x: float, digits: int = 3) -> str:
+    """``6e+09 -> "6e9"``, ``1560 -> "1560"``, ``0.3 -> "0.3"``: short, exact to ``digits`` figures."""
+    if x is None or not math.isfinite(x):
+        return "\u2014"
+    if x == 0:
+        return "0"
+    if 1e-3 <= abs(x) < 1e5:
+        return f"{x:.{digits}g}"
+    mant, exp = f"{x:.{digits - 1}e}".split("e")
+    mant = mant.rstrip("0").rstrip(".")
+    return f"{mant}e{int(exp)}"
+
+
+def parse_entry(state: "DashboardState", name: str, text: str) -> tuple[float | None, str]:
+    """Parse a typed value for parameter ``name``; ``(value, "")`` or ``(None, message)``.
+
+    The message follows :mod:`physics._validate`: it names the parameter, the value and the range.
+    Nothing is clipped: a refused value leaves the state as it was.
+    """
+    p = state.param[name]
+    unit = UNITS.get(name, "")
+    u = f" {unit}" if unit else ""
+    lo, hi = p.bounds
+    rng = f"valid range: [{format_si(lo)}, {format_si(hi)}]{u}"
+    try:
+        x = float(str(text).strip().replace("\u2212", "-"))
+    except ValueError:
+        return None, f"{name} = {text!r} is not a number; {rng}"
+    if not math.isfinite(x) or not (lo <= x <= hi):
+        return None, f"{name} = {text.strip()}{u} is out of range; {rng}"
+    return x, ""
+
+
+class DashboardState(param.Parameterized):
+    """Everything the dashboard shows is a function of these parameters (SI units)."""
+
+    preset = param.Selector(default=DEFAULT_PRESET, objects=list(PRESETS), doc=(
+        "Material preset: sets every parameter and becomes the reference (ghost) curve."))
+    E = param.Number(default=_MCC.E, bounds=(1e6, 1e12), doc="Young's modulus E [Pa] (eq. 2).")
+    D = param.Number(default=_MCC.D, bounds=(1e-1, 1e7), doc=(
+        "Kuwabara-Kono damping constant D [Pa s] (eq. 5): dissipative force D sqrt(r_eff delta) d(delta)/dt."))
+    d = param.Number(default=_MCC.d, bounds=(1e-7, 1.0), doc="Sphere diameter d [m].")
+    rho = param.Number(default=_MCC.rho, bounds=(10.0, 3e4), doc="Density rho [kg/m^3].")
+    nu = param.Number(default=_MCC.nu, bounds=(0.0, 0.49), doc="Poisson's ratio nu [-] (0 <= nu < 0.5).")
+    gamma = param.Number(default=0.0, bounds=(0.0, 10.0), doc=(
+        "Surface energy gamma [J/m^2] of the cohesive (JKR) contact; 0 switches cohesion off."))
+    target = param.Selector(default=_MCC.target, objects=list(physics.TARGETS), doc=(
+        "Collision type of Table I: what the sphere hits."))
+    criterion = param.Selector(default="force", objects=list(physics.CRITERIA), doc=(
+        "End of the collision (Sec. III C): 'force' = total force zero (correct); "
+        "'overlap' = overlap zero (the paper's incorrect criterion)."))
+    gravity = param.Boolean(default=False, doc="Include gravity during the contact (physics.gravity).")
+    v = param.Number(default=_MCC.v, bounds=(1e-6, 1e3), doc=(
+        "Impact velocity v [m/s] of the traced collision (Fig. 1) and the readout."))
+    teaching = param.Boolean(default=False, doc="Teaching mode: large fonts, high contrast.")
+
+    def physical(self) -> dict:
+        """The parameters the backend needs, as a plain dict."""
+        return {k: getattr(self, k) for k in ("E", "nu", "rho", "D", "d", "target")}
+
+    def collision(self) -> Collision:
+        """The current collision as a :class:`physics.Collision` (validated by the backend)."""
+        return Collision(Material(E=self.E, nu=self.nu, rho=self.rho, D=self.D), d=self.d, target=self.target)
+
+    def reference(self) -> Collision:
+        """The preset's collision: the ghost curve the current one is compared with."""
+        p = PRESETS[self.preset]
+        return Collision(Material(E=p.E, nu=p.nu, rho=p.rho, D=p.D), d=p.d, target=p.target)
+
+    def apply_preset(self, name: str) -> None:
+        """Select preset ``name`` and set every physical parameter to it.
+
+        Kept explicit (not a watcher on ``preset``) so that a URL carrying both ``preset`` and
+        parameter values opens exactly those values, with the preset only as the reference.
+        """
+        self.preset = name
+        self.reset()
+
+    def reset(self) -> None:
+        """Set every physical parameter back to the selected preset (gamma 0, gravity off)."""
+        self.param.update(**PRESETS[self.preset].parameters(), gamma=0.0, gravity=False)
+
+    def query(self) -> str:
+        """The URL query string reproducing this state (``?E=...&D=...``)."""
+        parts = []
+        for q, name in URL_PARAMETERS.items():
+            val = getattr(self, name)
+            if isinstance(val, bool):
+                val = str(val).lower()
+            parts.append(f"{q}={val!r}" if isinstance(val, float) else f"{q}={val}")
+        return "?" + "&".join(parts)

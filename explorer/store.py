@@ -1,0 +1,235 @@
+"""Cached data store: the dashboard's only door to the physics backend.
+
+Every function here calls :mod:`physics` (``collide``, ``trace``, ``scaling.shift``,
+``closed_forms``) and packs the answer for the views; nothing is computed here that the backend
+does not compute. Results are cached with :func:`panel.cache` (LRU, bounded, shared by all
+sessions of the process) under keys quantised to 12 significant figures.
+
+The eps(v) curve grid
+---------------------
+Without gravity or cohesion every curve is a Table II shift of every other (``eps = f(beta)``,
+``beta ∝ v^(1/5)``). The grid is therefore fixed for one canonical collision (the MCC preset,
+:data:`CANONICAL_V`, covering ``beta`` from 1e-3 to 100) and carried to any other parameter set by the
+backend's exact shift factor ``s`` (:func:`physics.scaling.shift`): ``v_i = s v_canonical_i``. Every
+point keeps its ``beta_i``, so a change of ``E`` by 10 moves each point by exactly ``10^3`` and the
+browser's in-drag rescaling (:mod:`explorer.clientside`) lands on the server's exact answer.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import panel as pn
+
+import physics
+from physics import closed_forms, scaling
+from physics.api import Collision, Material
+
+from .presets import DEFAULT_PRESET, PRESETS
+
+__all__ = [
+    "CurveData", "PointData", "TraceData", "CANONICAL_V", "curves", "point", "trace", "curve_shift",
+    "table_method", "optional_physics", "quantise",
+]
+
+#: Canonical impact velocities [m/s] of the MCC preset (free sphere, d = 100 um): beta from 1e-3 to 100
+#: (``tests/test_explorer_state.py`` checks the range through the backend).
+CANONICAL_V = (2.2771729071294e-21, 2.2771729071294e4)
+#: Points per curve with the master-table backend and with direct integration (fallback).
+N_TABLE, N_DIRECT = 400, 120
+#: Slope-guide ranges in beta: small-v guide below, large-v guide above.
+SMALL_BETA, LARGE_BETA = 0.1, 10.0
+
+_method_cache: dict[str, str] = {}
+
+
+def quantise(x: float) -> float:
+    """Round to 12 significant figures: cache keys for values that differ only by float noise."""
+    return float(f"{float(x):.12g}")
+
+
+def _collision(E, nu, rho, D, d, target) -> Collision:
+    return Collision(Material(E=E, nu=nu, rho=rho, D=D), d=d, target=target)
+
+
+def canonical_collision() -> Collision:
+    p = PRESETS[DEFAULT_PRESET]
+    return _collision(p.E, p.nu, p.rho, p.D, p.d, p.target)
+
+
+def table_method() -> str:
+    """``"table"`` if the master-table backend answers, else ``"direct"`` (decided once per process)."""
+    if "m" not in _method_cache:
+        p = PRESETS[DEFAULT_PRESET]
+        try:
+            physics.collide(np.array([1.0]), target=p.target, E=p.E, nu=p.nu, rho=p.rho, d=p.d, D=p.D,
+                            method="table")
+            _method_cache["m"] = "table"
+        except Exception:  # noqa: BLE001 - master tables not there (yet): integrate instead
+            _method_cache["m"] = "direct"
+    return _method_cache["m"]
+
+
+def optional_physics(name: str) -> bool:
+    """Is ``physics.<name>`` (e.g. ``gravity``, ``cohesion``) installed? Never imports it."""
+    try:
+        return importlib.util.find_spec(f"physics.{name}") is not None
+    except (ImportError, ValueError):
+        return False
+
+
+@dataclass(frozen=True)
+class CurveData:
+    """eps(v), tau(v) and their guides on the shifted canonical grid (SI units).
+
+    Attributes
+    ----------
+    v, eps, tau, beta : ndarray
+        Impact velocity [m/s], restitution coefficient [-], collision time [s], group beta [-].
+    tau_el : ndarray
+        Elastic collision time (eq. 4 generalised to the target, ``physics.closed_forms``) [s].
+    eps_small : ndarray
+        ``1 - C1 beta`` for ``beta <= SMALL_BETA`` (``1 - eps ∝ v^(1/5)``), NaN elsewhere [-].
+    eps_large : ndarray
+        Guide ``eps_N (v/v_N)^(-1/3)`` (force) or ``^(-1)`` (overlap) through the last point, for
+        ``beta >= LARGE_BETA``, NaN elsewhere [-].
+    slope_large : str
+        The large-v slope as text.
+    method : str
+        Backend method used.
+    """
+
+    v: np.ndarray
+    eps: np.ndarray
+    tau: np.ndarray
+    beta: np.ndarray
+    tau_el: np.ndarray
+    eps_small: np.ndarray
+    eps_large: np.ndarray
+    slope_large: str
+    method: str
+
+
+@pn.cache(max_items=64, policy="LRU")
+def _curves(E, nu, rho, D, d, target, criterion) -> CurveData:
+    method = table_method()
+    n = N_TABLE if method == "table" else N_DIRECT
+    col = _collision(E, nu, rho, D, d, target)
+    s = scaling.shift(canonical_collision(), col).v_factor
+    v = np.geomspace(*CANONICAL_V, n) * s
+    r = physics.collide(v, target=target, E=E, nu=nu, rho=rho, d=d, D=D, criterion=criterion, method=method)
+    beta = np.asarray(r.group, dtype=float)
+    tau_el = np.asarray(closed_forms.collision_time_elastic(col.geometry, v), dtype=float)
+    small = np.where(beta <= SMALL_BETA, 1.0 - closed_forms.one_minus_eps_small_damping(beta), np.nan)
+    p = -1.0 / 3.0 if criterion == "force" else -1.0
+    large = np.where(beta >= LARGE_BETA, r.eps[-1] * (v / v[-1]) ** p, np.nan)
+    slope = "\u22121/3" if criterion == "force" else "\u22121"
+    return CurveData(v=v, eps=np.asarray(r.eps, float), tau=np.asarray(r.tau, float), beta=beta,
+                     tau_el=tau_el, eps_small=small, eps_large=large, slope_large=slope, method=method)
+
+
+def curves(*, E, nu, rho, D, d, target, criterion="force") -> CurveData:
+    """eps(v) and tau(v) of one parameter set (cached)."""
+    q = quantise
+    return _curves(q(E), q(nu), q(rho), q(D), q(d), target, criterion)
+
+
+@dataclass(frozen=True)
+class PointData:
+    """The readout at one impact velocity: beta [-], eps [-], tau [s], delta_max [m]."""
+
+    v: float
+    beta: float
+    eps: float
+    tau: float
+    delta_max: float
+
+
+@pn.cache(max_items=256, policy="LRU")
+def _point(E, nu, rho, D, d, target, criterion, v) -> PointData:
+    r = physics.collide(np.array([v]), target=target, E=E, nu=nu, rho=rho, d=d, D=D, criterion=criterion,
+                        method=table_method())
+    return PointData(v=v, beta=float(r.group[0]), eps=float(r.eps[0]), tau=float(r.tau[0]),
+                     delta_max=float(r.delta_max[0]))
+
+
+def point(*, E, nu, rho, D, d, target, criterion="force", v) -> PointData:
+    """beta, eps, tau and delta_max at impact velocity ``v`` [m/s] (cached)."""
+    q = quantise
+    return _point(q(E), q(nu), q(rho), q(D), q(d), target, criterion, q(v))
+
+
+@dataclass(frozen=True)
+class TraceData:
+    """One collision in time, normalised as in Fig. 1.
+
+    Attributes
+    ----------
+    t : ndarray
+        Reduced time ``t / T`` [-] (``T`` = backend ``Trace.time_unit``).
+    delta, ddelta, F_el, F_dis, F_total : ndarray
+        Each divided by the maximum of its absolute value [-].
+    t_end : float
+        End of contact in reduced time [-].
+    delta_end_rel : float
+        Residual overlap at separation over the maximum overlap [-].
+    delta_end, delta_max, time_unit, F_max : float
+        [m], [m], [s], [N].
+    eps : float
+    """
+
+    t: np.ndarray
+    delta: np.ndarray
+    ddelta: np.ndarray
+    F_el: np.ndarray
+    F_dis: np.ndarray
+    F_total: np.ndarray
+    t_end: float
+    delta_end_rel: float
+    delta_end: float
+    delta_max: float
+    time_unit: float
+    F_max: float
+    eps: float
+
+
+def _norm(a: np.ndarray) -> np.ndarray:
+    m = float(np.max(np.abs(a))) if a.size else 0.0
+    return a / m if m > 0 and math.isfinite(m) else np.zeros_like(a)
+
+
+@pn.cache(max_items=32, policy="LRU")
+def _trace(E, nu, rho, D, d, target, criterion, v, points) -> TraceData:
+    tr = physics.trace(v, target=target, E=E, nu=nu, rho=rho, d=d, D=D, criterion=criterion, points=points)
+    T = tr.time_unit
+    dmax = float(np.max(tr.delta))
+    return TraceData(
+        t=tr.t / T, delta=_norm(tr.delta), ddelta=_norm(tr.ddelta), F_el=_norm(tr.F_el),
+        F_dis=_norm(tr.F_dis), F_total=_norm(tr.F_total), t_end=tr.t_end / T,
+        delta_end_rel=tr.delta_end / dmax if dmax > 0 else 0.0, delta_end=tr.delta_end, delta_max=dmax,
+        time_unit=T, F_max=float(np.max(np.abs(tr.F_total))), eps=tr.eps,
+    )
+
+
+def trace(*, E, nu, rho, D, d, target, criterion="force", v, points=400) -> TraceData:
+    """Integrate one collision at ``v`` [m/s] (one backend call, ~10-50 ms; cached)."""
+    q = quantise
+    return _trace(q(E), q(nu), q(rho), q(D), q(d), target, criterion, q(v), int(points))
+
+
+def curve_shift(base: Collision, new: Collision) -> scaling.CurveShift:
+    """The backend's exact Table II shift from ``base`` to ``new``."""
+    return scaling.shift(base, new)
+
+
+def target_factors() -> dict[str, float]:
+    """Per-target factor ``sqrt(r_eff/d) m/m_eff`` multiplying ``E*`` and ``D*`` (Table I, eq. 9).
+
+    Read from the backend's :func:`physics.reduced_coefficients` (``D* = 6 D x factor``), for the
+    browser-side rescaling of :mod:`explorer.clientside`.
+    """
+    return {t: physics.reduced_coefficients(t, E=1.0, nu=0.0, rho=1.0, d=1.0, D=1.0)[1] / 6.0
+            for t in physics.TARGETS}

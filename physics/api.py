@@ -1,0 +1,319 @@
+"""The public SI API: restitution coefficient, collision time, maximum overlap and traces.
+
+All functions take impact velocities as NumPy arrays (any shape) and keyword parameters in SI units;
+they validate once here and hand the unit-free problem to the reduced core.
+
+Example
+-------
+>>> import physics
+>>> physics.restitution([1.0, 4.43], target="plane", E=6e9, nu=0.3, rho=1560, d=0.01052, D=12000)
+... # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import _validate as V
+from .geometry import TARGETS, ContactGeometry, target_geometry
+from .integrate import ADAPTIVE_METHODS, CRITERIA, solve_fixed_step, solve_reduced
+from .reduced import LAWS, beta as _beta, length_scale, prescribed_group, time_scale
+
+__all__ = [
+    "Material",
+    "Collision",
+    "CollisionResult",
+    "Trace",
+    "METHODS",
+    "DAMPINGS",
+    "collide",
+    "restitution",
+    "collision_time",
+    "max_deformation",
+    "trace",
+]
+
+#: ``table``: cached master curves (default); ``direct``: adaptive DOP853 integration; the SciPy
+#: names select that adaptive solver; ``verlet`` is the paper's fixed-step scheme (needs ``dt``).
+METHODS = ("table", "direct") + ADAPTIVE_METHODS + ("verlet",)
+DAMPINGS = tuple(LAWS)
+
+
+@dataclass(frozen=True)
+class Material:
+    """An isotropic viscoelastic material.
+
+    Attributes
+    ----------
+    E : float
+        Young's modulus [Pa].
+    nu : float
+        Poisson's ratio [-], ``0 <= nu < 0.5``.
+    rho : float
+        Density [kg/m^3].
+    D : float
+        Kuwabara-Kono damping constant [Pa s] (eq. 5), ``D >= 0``.
+    """
+
+    E: float
+    nu: float
+    rho: float
+    D: float = 0.0
+
+    def __post_init__(self):
+        object.__setattr__(self, "E", V.positive("E", self.E, "Pa"))
+        object.__setattr__(self, "nu", V.poisson("nu", self.nu))
+        object.__setattr__(self, "rho", V.positive("rho", self.rho, "kg/m^3"))
+        object.__setattr__(self, "D", V.nonnegative("D", self.D, "Pa s"))
+
+
+@dataclass(frozen=True)
+class Collision:
+    """A sphere of diameter ``d`` [m] of ``material`` hitting a Table I ``target``.
+
+    ``damping`` selects the dissipative law: ``hkk`` (eq. 5, uses ``material.D``) or ``prescribed``
+    (eq. 6, uses ``eps0``).
+    """
+
+    material: Material
+    d: float
+    target: str = "plane"
+    damping: str = "hkk"
+    eps0: float | None = None
+
+    def __post_init__(self):
+        object.__setattr__(self, "d", V.positive("d", self.d, "m"))
+        V.choice("target", self.target, TARGETS)
+        V.choice("damping", self.damping, LAWS)
+        if self.damping == "prescribed":
+            if self.eps0 is None:
+                raise ValueError("eps0 = None is not valid with damping='prescribed'; valid range: [0, 1]")
+            object.__setattr__(self, "eps0", V.in_range("eps0", self.eps0, 0.0, 1.0))
+
+    @functools.cached_property
+    def geometry(self) -> ContactGeometry:
+        m = self.material
+        return target_geometry(self.target, E=m.E, nu=m.nu, rho=m.rho, d=self.d)
+
+    def group(self, v):
+        """The dimensionless group at impact velocity ``v`` [m/s]: ``beta`` (HKK) or ``b`` (eq. 6)."""
+        if self.damping == "hkk":
+            return _beta(self.geometry, self.material.D, v)
+        return np.full(np.shape(v), prescribed_group(self.eps0))
+
+
+@dataclass(frozen=True)
+class CollisionResult:
+    """Collision properties at each impact velocity (arrays shaped like ``v``), SI units.
+
+    Attributes
+    ----------
+    v : ndarray
+        Impact velocity [m/s].
+    eps : ndarray
+        Restitution coefficient [-] (eq. 1).
+    one_minus_eps : ndarray
+        ``1 - eps`` to full relative precision [-].
+    tau : ndarray
+        Collision time [s], ending at the chosen criterion.
+    delta_max : ndarray
+        Maximum overlap [m].
+    group : ndarray
+        The dimensionless group (``beta`` for HKK) [-].
+    criterion, method, damping : str
+    """
+
+    v: np.ndarray
+    eps: np.ndarray
+    one_minus_eps: np.ndarray
+    tau: np.ndarray
+    delta_max: np.ndarray
+    group: np.ndarray
+    criterion: str
+    method: str
+    damping: str
+
+
+def _collision(target, E, nu, rho, d, D, damping, eps0) -> Collision:
+    return Collision(Material(E=E, nu=nu, rho=rho, D=D), d=d, target=target, damping=damping, eps0=eps0)
+
+
+@functools.lru_cache(maxsize=4096)
+def _solve_cached(group: float, law: str, criterion: str, method: str, dt: float | None):
+    if method == "verlet":
+        return solve_fixed_step(group, dt=dt, law=law, criterion=criterion)
+    return solve_reduced(group, law=law, criterion=criterion, method="DOP853" if method == "direct" else method)
+
+
+def _reduced_arrays(group: np.ndarray, law: str, criterion: str, method: str, dt):
+    """(eps, 1-eps, tau*, x_max*) arrays for the groups."""
+    if method == "table" and law == "hkk":
+        from . import master  # loaded lazily: the first call reads the asset once per process
+
+        return master.lookup(group, criterion)
+    if method == "table":  # eq. 6: the group does not depend on v; one cached solve answers all
+        method = "direct"
+    flat = group.ravel()
+    out = np.empty((4, flat.size))
+    for i, b in enumerate(flat):
+        r = _solve_cached(float(b), law, criterion, method, dt)
+        out[:, i] = (r.eps, r.one_minus_eps, r.tau, r.x_max)
+    return tuple(o.reshape(group.shape) for o in out)
+
+
+def _refuse_never_separating(col: Collision, criterion: str) -> None:
+    if col.damping == "prescribed" and col.eps0 == 0.0 and criterion == "overlap":
+        raise ValueError(
+            "eps0 = 0.0 with criterion = 'overlap': a critically damped spring never returns to zero "
+            "overlap; valid: eps0 in (0, 1] for 'overlap', or criterion = 'force'"
+        )
+
+
+def collide(
+    v,
+    *,
+    target: str = "plane",
+    E: float,
+    nu: float,
+    rho: float,
+    d: float,
+    D: float = 0.0,
+    criterion: str = "force",
+    method: str = "table",
+    damping: str = "hkk",
+    eps0: float | None = None,
+    dt: float | None = None,
+) -> CollisionResult:
+    """Restitution coefficient, collision time and maximum overlap of head-on collisions.
+
+    Parameters
+    ----------
+    v : array_like
+        Impact velocities [m/s], each finite and > 0.
+    target : str
+        Table I collision type: ``fixed-sphere`` (A), ``plane`` (B), ``free-sphere`` (C),
+        ``free-cylinder`` (D).
+    E : float
+        Young's modulus [Pa].
+    nu : float
+        Poisson's ratio [-], ``0 <= nu < 0.5``.
+    rho : float
+        Density [kg/m^3].
+    d : float
+        Sphere diameter [m].
+    D : float
+        Kuwabara-Kono damping constant [Pa s] (eq. 5); ignored with ``damping="prescribed"``.
+    criterion : {"force", "overlap"}
+        End of the collision (Sec. III C): total force zero (correct) or overlap zero.
+    method : str
+        One of :data:`METHODS`. ``table`` uses the cached master curves (HKK); ``direct`` integrates.
+    damping : {"hkk", "prescribed"}
+        Eq. 5 or eq. 6.
+    eps0 : float, optional
+        The restitution coefficient eq. 6 is built for (``damping="prescribed"``).
+    dt : float, optional
+        Reduced fixed time step for ``method="verlet"`` (unit ``T = k^(-2/5) v^(-1/5)``).
+    """
+    v = V.velocities("v", v)
+    V.choice("criterion", criterion, CRITERIA)
+    V.choice("method", method, METHODS)
+    if method == "verlet":
+        dt = V.positive("dt", dt if dt is not None else float("nan"))
+    col = _collision(target, E, nu, rho, d, D, damping, eps0)
+    _refuse_never_separating(col, criterion)
+    group = np.asarray(col.group(v), dtype=float)
+    eps, ome, tau_r, xm_r = _reduced_arrays(group, damping, criterion, method, dt)
+    geom = col.geometry
+    return CollisionResult(
+        v=v, eps=eps, one_minus_eps=ome, tau=tau_r * time_scale(geom, v),
+        delta_max=xm_r * length_scale(geom, v), group=group, criterion=criterion, method=method,
+        damping=damping,
+    )
+
+
+def restitution(v, **params) -> np.ndarray:
+    """Restitution coefficient ``eps(v)`` [-] (eq. 1). Parameters as :func:`collide`."""
+    return collide(v, **params).eps
+
+
+def collision_time(v, **params) -> np.ndarray:
+    """Collision time ``tau(v)`` [s]. Parameters as :func:`collide`."""
+    return collide(v, **params).tau
+
+
+def max_deformation(v, **params) -> np.ndarray:
+    """Maximum overlap ``delta_max(v)`` [m]. Parameters as :func:`collide`."""
+    return collide(v, **params).delta_max
+
+
+@dataclass(frozen=True)
+class Trace:
+    """One collision in time (Fig. 1), SI units.
+
+    Attributes
+    ----------
+    t : ndarray
+        Time since first touch [s].
+    delta, ddelta : ndarray
+        Overlap [m] and its rate [m/s].
+    F_el, F_dis, F_total : ndarray
+        Elastic, dissipative and total normal force [N], repulsive positive.
+    t_end : float
+        End of contact [s].
+    time_unit : float
+        The reduced time unit ``T`` [s] (``t / time_unit`` is Fig. 1's reduced time).
+    eps, delta_end : float
+        Restitution coefficient and residual overlap at separation [m].
+    criterion, damping : str
+    """
+
+    t: np.ndarray
+    delta: np.ndarray
+    ddelta: np.ndarray
+    F_el: np.ndarray
+    F_dis: np.ndarray
+    F_total: np.ndarray
+    t_end: float
+    time_unit: float
+    eps: float
+    delta_end: float
+    criterion: str
+    damping: str
+
+
+def trace(
+    v: float,
+    *,
+    target: str = "plane",
+    E: float,
+    nu: float,
+    rho: float,
+    d: float,
+    D: float = 0.0,
+    criterion: str = "force",
+    damping: str = "hkk",
+    eps0: float | None = None,
+    points: int = 400,
+) -> Trace:
+    """Integrate one collision at impact velocity ``v`` [m/s] and return its time series (Fig. 1)."""
+    vv = float(V.velocities("v", v).ravel()[0]) if np.ndim(v) else float(V.velocities("v", [v])[0])
+    V.choice("criterion", criterion, CRITERIA)
+    if not (isinstance(points, (int, np.integer)) and 2 <= points <= 100_000):
+        raise ValueError(f"points = {points!r} is out of range; valid range: integers in [2, 100000]")
+    col = _collision(target, E, nu, rho, d, D, damping, eps0)
+    _refuse_never_separating(col, criterion)
+    group = float(np.asarray(col.group(vv)))
+    r = solve_reduced(group, law=damping, criterion=criterion, trace_points=int(points))
+    geom = col.geometry
+    L = float(length_scale(geom, vv))
+    T = float(time_scale(geom, vv))
+    tr = r.trace
+    F = geom.m_eff * L / T**2  # reduced force per unit mass -> N
+    return Trace(
+        t=tr.t * T, delta=tr.x * L, ddelta=tr.p * vv, F_el=tr.f_el * F, F_dis=tr.f_dis * F,
+        F_total=(tr.f_el + tr.f_dis) * F, t_end=tr.t_end * T, time_unit=T, eps=r.eps,
+        delta_end=r.x_end * L, criterion=criterion, damping=damping,
+    )

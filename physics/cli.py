@@ -1,0 +1,142 @@
+"""``python -m physics``: restitution and collision time from the shell, and the table generator.
+
+Subcommands
+-----------
+restitution   eps and tau at given impact velocities (HKK, eq. 6, or cohesive with ``--gamma``)
+tables        verify or regenerate the cached master curves (``--rebuild``)
+drop, fit     ball drop with gravity and fitting D to data (see :mod:`physics.cli_experiment`)
+
+Errors in the arguments exit with code 2 and one line on stderr.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import json
+import re
+import sys
+
+import numpy as np
+
+from .geometry import TARGETS
+from .integrate import CRITERIA
+
+__all__ = ["main", "build_parser"]
+
+#: Modules that add subcommands: each has ``register(subparsers)``. Missing ones are skipped.
+_PLUGINS = ("physics.cli_experiment", "physics.cli_extra")
+
+
+class _Parser(argparse.ArgumentParser):
+    """An ``ArgumentParser`` whose errors are one line on stderr and exit code 2."""
+
+    def __init__(self, *a, **kw):
+        super().__init__(*a, **kw)
+        # Let "--E -6e9" reach validation (and its clear message) instead of looking like an option.
+        self._negative_number_matcher = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-inf$|^-nan$")
+
+    def error(self, message):  # noqa: D401 - argparse API
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _add_material(p, *, with_D=True):
+    p.add_argument("--E", type=float, required=True, help="Young's modulus [Pa]")
+    p.add_argument("--nu", type=float, required=True, help="Poisson's ratio [-], 0 <= nu < 0.5")
+    p.add_argument("--rho", type=float, required=True, help="density [kg/m^3]")
+    p.add_argument("--d", type=float, required=True, help="sphere diameter [m]")
+    if with_D:
+        p.add_argument("--D", type=float, default=0.0, help="damping constant D of eq. 5 [Pa s] (default 0)")
+
+
+def _restitution(args) -> int:
+    from . import api
+
+    common = dict(target=args.target, E=args.E, nu=args.nu, rho=args.rho, d=args.d, D=args.D,
+                  criterion=args.criterion)
+    if args.gamma is not None:
+        from . import cohesion
+
+        res = cohesion.cohesive_collide(
+            args.v, gamma=args.gamma, adhesion_convention=args.adhesion_convention,
+            break_at=args.break_at, **common,
+        )
+        out = {"v": list(map(float, res.v)), "eps": list(map(float, res.eps)),
+               "tau": [float(t) if np.isfinite(t) else None for t in res.tau],
+               "captured": [bool(c) for c in res.captured]}
+    else:
+        res = api.collide(args.v, method=args.method, damping=args.damping, eps0=args.eps0, **common)
+        out = {"v": list(map(float, res.v)), "eps": list(map(float, res.eps)), "tau": list(map(float, res.tau))}
+    if args.json:
+        print(json.dumps(out))
+        return 0
+    head = f"{'v [m/s]':>14} {'eps [-]':>18} {'tau [s]':>14}"
+    if "captured" in out:
+        head += "  captured"
+    print(f"# target={args.target} criterion={args.criterion} damping="
+          f"{'jkr' if args.gamma is not None else args.damping}")
+    print(head)
+    for i, v in enumerate(out["v"]):
+        tau = out["tau"][i]
+        line = f"{v:14.6g} {out['eps'][i]:18.12g} {tau if tau is not None else float('nan'):14.6g}"
+        if "captured" in out:
+            line += f"  {'yes' if out['captured'][i] else 'no'}"
+        print(line)
+    return 0
+
+
+def _tables(args) -> int:
+    from . import master
+
+    if args.rebuild:
+        path = master.build()
+        print(f"wrote {path} and {master.SIDECAR_for(path).name}")
+        return 0
+    tab = master.load(rebuild=False)
+    print(json.dumps(tab.meta, indent=2))
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="python -m physics", description=__doc__.split("\n")[0])
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    r = sub.add_parser("restitution", help="eps and tau at impact velocities")
+    r.add_argument("--target", choices=list(TARGETS), default="plane", help="Table I collision type")
+    _add_material(r)
+    r.add_argument("--v", type=float, nargs="+", required=True, help="impact velocities [m/s]")
+    r.add_argument("--criterion", choices=CRITERIA, default="force", help="end of contact (Sec. III C)")
+    r.add_argument("--method", default="table", help="table (default), direct, DOP853, RK45, LSODA, Radau")
+    r.add_argument("--damping", choices=("hkk", "prescribed"), default="hkk", help="eq. 5 (hkk) or eq. 6")
+    r.add_argument("--eps0", type=float, default=None, help="eps that eq. 6 is built for (--damping prescribed)")
+    r.add_argument("--gamma", type=float, default=None, help="surface energy [J/m^2]: JKR cohesion (Sec. V)")
+    r.add_argument("--adhesion-convention", choices=("surface-energy", "work-of-adhesion"),
+                   default="surface-energy", help="w = 2 gamma (surface-energy) or w = gamma")
+    r.add_argument("--break-at", choices=("delta-c", "max-tension"), default="delta-c",
+                   help="JKR separation rule")
+    r.add_argument("--json", action="store_true", help='print {"v": [...], "eps": [...], "tau": [...]} (SI)')
+    r.set_defaults(func=_restitution)
+
+    t = sub.add_parser("tables", help="show the master tables' provenance, or --rebuild them")
+    t.add_argument("--rebuild", action="store_true", help="integrate every knot again (minutes)")
+    t.set_defaults(func=_tables)
+
+    for name in _PLUGINS:
+        try:
+            mod = importlib.import_module(name)
+        except ModuleNotFoundError as err:
+            if err.name != name:
+                raise
+            continue
+        mod.register(sub)
+    return p
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except ValueError as err:
+        sys.stderr.write(f"{parser.prog} {args.command}: error: {err}\n")
+        return 2

@@ -1,0 +1,494 @@
+"""A sphere dropped onto a plane under gravity: rebounds, cutoff and settling (Sec. IV B, Fig. 5a).
+
+Gravity adds a constant term to the HKK equation of motion (eq. 7, overlap ``delta`` positive into
+the plane, a positive force repels)
+
+.. math:: \\ddot\\delta = -k\\,\\delta^{3/2} - c\\,\\sqrt{\\delta}\\,\\dot\\delta + g,
+          \\qquad \\delta(0) = 0,\\ \\dot\\delta(0) = v,
+
+with ``k = 4 E_eff sqrt(r_eff)/(3 m_eff)`` and ``c = D sqrt(r_eff)/m_eff``
+(:class:`physics.geometry.ContactGeometry`). In the velocity-dependent units of
+:mod:`physics.reduced` (``L = (v^2/k)^(2/5)``, ``T = L/v``) it reads
+
+.. math:: x'' = -x^{3/2} - \\beta\\sqrt{x}\\,x' + G, \\qquad
+          \\beta = c\\,k^{-3/5} v^{1/5}, \\qquad G = g\\,T^2/L = g\\,k^{-2/5} v^{-6/5}.
+
+Check of ``G``: ``[k^-2/5] = m^1/5 s^4/5``, ``[v^-6/5] = m^-6/5 s^6/5``, times ``[g] = m s^-2``:
+a pure number. ``G = x_0^{3/2}``, where ``x_0 = delta_0 / L`` is the reduced equilibrium overlap
+(the force balance ``m g = (4/3) E_eff sqrt(r_eff) delta_0^{3/2}``, i.e. ``delta_0 = (g/k)^{2/3}``).
+Gravity is the second dimensionless group: ``eps`` now depends on ``(beta, G)``, and because
+``beta ~ v^{1/5}`` while ``G ~ v^{-6/5}`` the two cannot be folded into one rescaling of ``v``:
+Table II no longer holds and the Fig. 5a curves change shape with ``d``.
+
+The end of contact is the force criterion of Sec. III C: the *contact* force (elastic plus
+dissipative, gravity excluded) returns to zero, ``x^{3/2} + beta sqrt(x) x' = 0`` with ``x' < 0``.
+The sphere then flies freely. It may separate while still overlapped (``x_end > 0``); it clears the
+surface (``delta = 0``) only if ``eps^2 > 2 G x_end`` (energy in flight: ``v_clear^2 = (eps v)^2 -
+2 g delta_end``), and it then lands again at ``v_next = v_clear``. Between separation and clearing
+the contact force stays zero (``x' + x/beta`` is convex in time during flight and starts at zero,
+so it stays negative if the sphere clears). If the force never returns to zero before the velocity
+turns downward again (``x' = 0`` from below), the sphere stays in contact for good: the motion is a
+damped oscillation about ``x_0`` (phase-space trajectories of a 2-D autonomous system cannot cross,
+so later oscillations stay inside the first loop, which never met the separation line).
+
+Direct integration is used, not a 2-D table in ``(beta, G)``: one contact costs ~4 ms at
+``rtol = 1e-10`` (measured in ``tests/test_gravity.py``), so a drop with tens of rebounds or a
+Fig. 5a curve of 100 velocities is well under a second; see the findings note for the measurement.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from . import _validate as V
+from .api import Collision, Material
+from .geometry import ContactGeometry
+from .reduced import beta as _beta, length_scale, time_scale
+
+__all__ = [
+    "STANDARD_GRAVITY",
+    "GravityContact",
+    "Rebound",
+    "DropResult",
+    "SettleTrace",
+    "GravityCurve",
+    "gravity_group",
+    "equilibrium_overlap",
+    "solve_contact_gravity",
+    "drop",
+    "cutoff_velocity",
+    "restitution_with_gravity",
+    "settle",
+]
+
+#: Standard gravity [m/s^2] (CGPM 1901, exact). The paper's ``sqrt(2 g H) = 4.43 m/s`` at
+#: ``H = 1 m`` holds for any ``g`` between 9.79 and 9.83.
+STANDARD_GRAVITY = 9.80665
+
+
+def gravity_group(geom: ContactGeometry, v, g: float = STANDARD_GRAVITY):
+    """The gravity group ``G = g k^(-2/5) v^(-6/5)`` [-] (``= (delta_0 / L)^(3/2)``).
+
+    Parameters
+    ----------
+    geom : ContactGeometry
+    v : array_like
+        Impact velocity [m/s].
+    g : float
+        Gravitational acceleration [m/s^2].
+    """
+    v = np.asarray(v, dtype=float)
+    return g * geom.k**-0.4 * v**-1.2
+
+
+def equilibrium_overlap(geom: ContactGeometry, g: float = STANDARD_GRAVITY) -> float:
+    """Static overlap ``delta_0`` [m] of a sphere resting on the target under gravity.
+
+    .. math:: m_\\mathrm{eff} g = \\tfrac43 E_\\mathrm{eff}\\sqrt{r_\\mathrm{eff}}\\,\\delta_0^{3/2}
+              \\;\\Rightarrow\\; \\delta_0 = (g/k)^{2/3}
+
+    (eq. 2 balanced against the weight; for the plane ``m_eff = m``).
+    """
+    return (g / geom.k) ** (2.0 / 3.0)
+
+
+@dataclass(frozen=True)
+class GravityContact:
+    """One contact of a sphere with a plane under gravity, reduced units (unit ``L``, ``T``, ``v``).
+
+    Attributes
+    ----------
+    beta, G : float
+        The two groups.
+    separates : bool
+        True if the contact force returned to zero (force criterion) before the sphere turned down
+        again.
+    clears : bool
+        True if, after separating, the sphere also clears the surface (``eps^2 > 2 G x_end``):
+        a genuine rebound.
+    eps : float
+        ``-x'`` at separation (``nan`` if it does not separate).
+    eps_clear : float
+        ``sqrt(eps^2 - 2 G x_end)``: the speed when the sphere clears the surface, the ratio of the
+        next impact velocity to this one, ``sqrt(h/H)`` of a ball drop (``nan`` if it does not clear).
+    tau : float
+        Reduced contact time (to separation, or to the second turning point if it sticks).
+    x_max, x_end : float
+        Maximum overlap; overlap at separation (``nan`` if none).
+    work : float
+        Dissipated work per unit mass, ``int beta sqrt(x) x'^2 dt`` (unit ``v^2``).
+    """
+
+    beta: float
+    G: float
+    separates: bool
+    clears: bool
+    eps: float
+    eps_clear: float
+    tau: float
+    x_max: float
+    x_end: float
+    work: float
+
+    @property
+    def energy_residual(self) -> float:
+        """Energy balance ``1/2 - W - (eps^2/2 + (2/5) x_end^(5/2) - G x_end)`` (0 up to the tolerance)."""
+        if not self.separates:
+            return float("nan")
+        e = 0.5 * self.eps**2 + 0.4 * self.x_end**2.5 - self.G * self.x_end
+        return 0.5 - self.work - e
+
+
+def _integrate(b: float, G: float, *, rtol: float, settle: bool = False, s_end: float | None = None,
+               dense: bool = False):
+    """Integrate ``x'' = -x^{3/2} - b sqrt(x) x' + G`` with ``t = s^2`` and the scaling of integrate.py.
+
+    Events (unless ``settle``): 0 the contact force returns to zero (terminal), 1 the turning point,
+    2 the energy ``x'^2/2 + (2/5) x^{5/2} - G x`` falls to zero (terminal: the sphere can no longer
+    clear the surface). With ``settle`` the contact force is clamped at zero and nothing stops it.
+    """
+    q = max(1.0, b) ** (2.0 / 3.0)
+    a = q**-2.5
+    bb = b * q**-1.5
+    Gq = G / q
+
+    def rhs(s, y):
+        x, p = y[0], y[1]
+        xp = x if x > 0.0 else 0.0
+        ts = 2.0 * s
+        r = math.sqrt(xp)
+        f = a * xp * r + bb * r * p
+        if settle and f < 0.0:
+            f = 0.0
+        return [ts * p, ts * (Gq - f), ts * bb * r * p * p]
+
+    def end(s, y):
+        # contact force divided by sqrt(x): positive at first touch (x = 0, p = 1)
+        x = y[0] if y[0] > 0.0 else 0.0
+        return a * x + bb * y[1]
+
+    end.terminal = True
+    end.direction = -1
+
+    def turn(s, y):
+        return y[1]
+
+    turn.direction = -1
+
+    def energy(s, y):
+        x = (y[0] if y[0] > 0.0 else 0.0) / q
+        return 0.5 * y[1] * y[1] + 0.4 * x * x * math.sqrt(x) - G * x
+
+    energy.terminal = True
+    energy.direction = -1
+
+    if s_end is None:
+        # Generous bound on the scaled duration; the energy event always ends a sticking contact
+        # (the energy tends to -(3/5) x_0^(5/2) < 0), reaching the bound is an error.
+        s_end = math.sqrt(400.0 + 40.0 * math.log1p(b) + 200.0 * q * (1.0 + b) * max(G, 1e-300) ** -0.5)
+    sol = solve_ivp(rhs, (0.0, s_end), [0.0, 1.0, 0.0], method="DOP853", rtol=rtol, atol=1e-40,
+                    events=None if settle else [end, turn, energy], dense_output=dense)
+    return sol, q
+
+
+def solve_contact_gravity(beta: float, G: float, *, rtol: float = 1e-10) -> GravityContact:
+    """One reduced contact under gravity with the force criterion (see the module docstring).
+
+    Parameters
+    ----------
+    beta : float
+        HKK group ``c k^(-3/5) v^(1/5)`` [-], ``> 0``.
+    G : float
+        Gravity group ``g k^(-2/5) v^(-6/5)`` [-], ``>= 0``.
+    rtol : float
+        Relative tolerance of the DOP853 integration.
+    """
+    b = V.positive("beta", beta)
+    G = V.nonnegative("G", G)
+    rtol = V.in_range("rtol", rtol, 1e-14, 1e-3)
+    sol, q = _integrate(b, G, rtol=rtol)
+    if sol.status != 1:
+        raise RuntimeError(f"contact under gravity did not end (beta={b!r}, G={G!r}): {sol.message}")
+    turn = sol.y_events[1]
+    x_max = float(turn[0][0] / q) if len(turn) else float("nan")
+    if len(sol.t_events[0]):
+        s = sol.t_events[0][0]
+        x, p, w = sol.y_events[0][0]
+        x_end, eps = max(x, 0.0) / q, -p
+        disc = eps * eps - 2.0 * G * x_end
+        clears = disc > 0.0
+        return GravityContact(
+            beta=b, G=G, separates=True, clears=bool(clears), eps=float(eps),
+            eps_clear=float(math.sqrt(disc)) if clears else float("nan"), tau=float(s * s / q),
+            x_max=x_max, x_end=float(x_end), work=float(w),
+        )
+    s = sol.t_events[2][0]
+    w = sol.y_events[2][0][2]
+    nan = float("nan")
+    return GravityContact(beta=b, G=G, separates=False, clears=False, eps=nan, eps_clear=nan,
+                          tau=float(s * s / q), x_max=x_max, x_end=nan, work=float(w))
+
+
+def _plane_collision(E, nu, rho, d, D) -> Collision:
+    return Collision(Material(E=E, nu=nu, rho=rho, D=D), d=d, target="plane")
+
+
+@dataclass(frozen=True)
+class Rebound:
+    """One rebound of a drop, SI units.
+
+    Attributes
+    ----------
+    v : float
+        Impact velocity [m/s].
+    eps : float
+        Restitution coefficient at separation (force criterion) [-].
+    eps_clear : float
+        Clearing-speed ratio ``v_next / v`` [-] (``sqrt(h/H)``).
+    delta_end : float
+        Overlap at separation [m].
+    tau : float
+        Contact time [s].
+    beta, G : float
+        The reduced groups of this impact.
+    """
+
+    v: float
+    eps: float
+    eps_clear: float
+    delta_end: float
+    tau: float
+    beta: float
+    G: float
+
+
+@dataclass(frozen=True)
+class DropResult:
+    """A ball drop onto a plane (Fig. 5a circles), SI units.
+
+    Attributes
+    ----------
+    H : float
+        Drop height [m] (first impact at ``sqrt(2 g H)``).
+    rebounds : tuple of Rebound
+        Every impact after which the sphere left the plane.
+    v_final : float
+        The impact velocity [m/s] after which the sphere stayed in contact.
+    v_cutoff : float
+        Cutoff impact velocity [m/s]: below it the sphere never leaves the plane.
+    delta_0 : float
+        Equilibrium overlap [m] about which the sphere finally oscillates.
+    energy_dissipated : float
+        Work of the dissipative force per unit mass over all rebounds [J/kg].
+    g : float
+        Gravitational acceleration used [m/s^2].
+    """
+
+    H: float
+    rebounds: tuple
+    v_final: float
+    v_cutoff: float
+    delta_0: float
+    energy_dissipated: float
+    g: float
+
+    def to_dict(self) -> dict:
+        """The CLI's JSON object: ``{"rebounds": [{"v", "eps"}, ...], "v_cutoff", "delta_0"}`` (SI)."""
+        return {
+            "rebounds": [{"v": r.v, "eps": r.eps} for r in self.rebounds],
+            "v_cutoff": self.v_cutoff,
+            "delta_0": self.delta_0,
+            "v_final": self.v_final,
+            "H": self.H,
+            "g": self.g,
+        }
+
+
+def _contact_at(col: Collision, v: float, g: float, rtol: float) -> GravityContact:
+    geom = col.geometry
+    return solve_contact_gravity(float(_beta(geom, col.material.D, v)), float(gravity_group(geom, v, g)),
+                                 rtol=rtol)
+
+
+def cutoff_velocity(*, E: float, nu: float, rho: float, d: float, D: float,
+                    g: float = STANDARD_GRAVITY, rtol: float = 1e-10, xtol: float = 1e-6) -> float:
+    """The impact velocity [m/s] below which a sphere dropped on a plane does not rebound.
+
+    Found by bisection in ``ln v`` on "clears the surface" (:class:`GravityContact`), to relative
+    precision ``xtol``. Parameters as :func:`drop`.
+    """
+    col = _plane_collision(E, nu, rho, d, D)
+    g = V.positive("g", g, "m/s^2")
+    xtol = V.in_range("xtol", xtol, 1e-12, 0.1)
+    if col.material.D == 0.0:
+        return 0.0
+    # bracket: low enough that it sticks, high enough that it rebounds
+    lo = hi = math.sqrt(g * equilibrium_overlap(col.geometry, g))
+    while _contact_at(col, lo, g, rtol).clears:
+        lo /= 4.0
+        if lo < 1e-30:
+            return 0.0
+    while not _contact_at(col, hi, g, rtol).clears:
+        hi *= 4.0
+        if hi > 1e8:
+            raise RuntimeError("no rebound found up to 1e8 m/s")
+    while hi / lo - 1.0 > xtol:
+        mid = math.sqrt(lo * hi)
+        if _contact_at(col, mid, g, rtol).clears:
+            hi = mid
+        else:
+            lo = mid
+    return math.sqrt(lo * hi)
+
+
+def drop(*, E: float, nu: float, rho: float, d: float, D: float, H: float | None = None,
+         g: float = STANDARD_GRAVITY, max_rebounds: int = 10_000, rtol: float = 1e-10) -> DropResult:
+    """Drop a sphere on a plane of the same material from height ``H`` and follow its rebounds.
+
+    Each impact is one :func:`solve_contact_gravity`; between impacts the flight is ballistic, so the
+    next impact velocity is ``v_{n+1} = sqrt(eps_n^2 v_n^2 - 2 g delta_end,n)``.
+
+    Parameters
+    ----------
+    E : float
+        Young's modulus [Pa].
+    nu : float
+        Poisson's ratio [-].
+    rho : float
+        Density [kg/m^3].
+    d : float
+        Sphere diameter [m].
+    D : float
+        Damping constant of eq. 5 [Pa s], ``> 0``.
+    H : float, optional
+        Drop height [m] of the lowest point of the sphere above the plane; default ``100 d``
+        (Sec. IV B).
+    g : float
+        Gravitational acceleration [m/s^2].
+    max_rebounds : int
+        Safety bound on the number of rebounds.
+    """
+    col = _plane_collision(E, nu, rho, d, D)
+    V.positive("D", D, "Pa s")
+    H = 100.0 * col.d if H is None else V.positive("H", H, "m")
+    g = V.positive("g", g, "m/s^2")
+    geom = col.geometry
+    v = math.sqrt(2.0 * g * H)
+    out = []
+    work = 0.0
+    for _ in range(int(max_rebounds)):
+        r = _contact_at(col, v, g, rtol)
+        work += r.work * v * v
+        if not r.clears:
+            break
+        L = float(length_scale(geom, v))
+        T = float(time_scale(geom, v))
+        out.append(Rebound(v=v, eps=r.eps, eps_clear=r.eps_clear, delta_end=r.x_end * L, tau=r.tau * T,
+                           beta=r.beta, G=r.G))
+        v = r.eps_clear * v
+    else:
+        raise RuntimeError(f"more than max_rebounds = {max_rebounds} rebounds")
+    return DropResult(H=H, rebounds=tuple(out), v_final=v,
+                      v_cutoff=cutoff_velocity(E=E, nu=nu, rho=rho, d=d, D=D, g=g, rtol=rtol),
+                      delta_0=equilibrium_overlap(geom, g), energy_dissipated=work, g=g)
+
+
+@dataclass(frozen=True)
+class GravityCurve:
+    """``eps(v)`` of a sphere on a plane with gravity (Fig. 5a lines), SI units.
+
+    Attributes
+    ----------
+    v : ndarray
+        Impact velocities [m/s].
+    eps : ndarray
+        Restitution coefficient (force criterion); ``nan`` where the sphere does not rebound.
+    eps_clear : ndarray
+        ``v_next / v`` (``sqrt(h/H)``); ``nan`` where it does not rebound.
+    rebounds : ndarray of bool
+        Where the sphere leaves the plane.
+    beta, G : ndarray
+        The two reduced groups.
+    """
+
+    v: np.ndarray
+    eps: np.ndarray
+    eps_clear: np.ndarray
+    rebounds: np.ndarray
+    beta: np.ndarray
+    G: np.ndarray
+
+
+def restitution_with_gravity(v, *, E: float, nu: float, rho: float, d: float, D: float,
+                             g: float = STANDARD_GRAVITY, rtol: float = 1e-10) -> GravityCurve:
+    """``eps(v)`` of single impacts on a plane with gravity (Fig. 5a curves). Parameters as :func:`drop`."""
+    v = V.velocities("v", v)
+    col = _plane_collision(E, nu, rho, d, D)
+    V.positive("D", D, "Pa s")
+    g = V.positive("g", g, "m/s^2")
+    flat = v.ravel()
+    res = [_contact_at(col, float(vi), g, rtol) for vi in flat]
+    sh = v.shape
+    arr = lambda f: np.array([f(r) for r in res], dtype=float).reshape(sh)  # noqa: E731
+    return GravityCurve(
+        v=v, eps=np.where(arr(lambda r: r.clears) > 0, arr(lambda r: r.eps), np.nan),
+        eps_clear=arr(lambda r: r.eps_clear), rebounds=np.array([r.clears for r in res]).reshape(sh),
+        beta=arr(lambda r: r.beta), G=arr(lambda r: r.G),
+    )
+
+
+@dataclass(frozen=True)
+class SettleTrace:
+    """The damped oscillation of a sphere that stays in contact, SI units.
+
+    Attributes
+    ----------
+    t : ndarray
+        Time since the impact [s].
+    delta : ndarray
+        Overlap [m].
+    F_contact : ndarray
+        Contact force per unit weight, ``(F_el + F_dis) / (m g)`` [-] (tends to 1).
+    delta_0 : float
+        Equilibrium overlap [m].
+    """
+
+    t: np.ndarray
+    delta: np.ndarray
+    F_contact: np.ndarray
+    delta_0: float
+
+
+def settle(v: float, *, E: float, nu: float, rho: float, d: float, D: float, g: float = STANDARD_GRAVITY,
+           periods: float = 20.0, points: int = 2000, rtol: float = 1e-10) -> SettleTrace:
+    """Follow an impact at ``v`` [m/s] below the cutoff as it settles towards ``delta_0``.
+
+    The duration is ``periods`` small-oscillation periods ``2 pi / sqrt((3/2) k sqrt(delta_0))``.
+    If the sphere separates (``v`` above the cutoff) a ``ValueError`` names ``v``.
+    """
+    vv = float(V.velocities("v", [v])[0])
+    col = _plane_collision(E, nu, rho, d, D)
+    g = V.positive("g", g, "m/s^2")
+    geom = col.geometry
+    b = float(_beta(geom, col.material.D, vv))
+    G = float(gravity_group(geom, vv, g))
+    r = solve_contact_gravity(b, G, rtol=rtol)
+    if r.separates and r.clears:
+        raise ValueError(f"v = {vv!r} m/s is out of range; valid range: below the cutoff "
+                         f"(the sphere rebounds at this velocity)")
+    d0 = equilibrium_overlap(geom, g)
+    L = float(length_scale(geom, vv))
+    T = float(time_scale(geom, vv))
+    omega = math.sqrt(1.5 * geom.k * math.sqrt(d0))
+    t_total = periods * 2.0 * math.pi / omega / T + r.tau
+    # the contact force is clamped at zero: it acts only if the sphere separates without clearing
+    sol, q = _integrate(b, G, rtol=rtol, settle=True, s_end=math.sqrt(t_total * q), dense=True)
+    s = np.linspace(0.0, math.sqrt(t_total * q), int(points))
+    X = np.maximum(sol.sol(s)[0], 0.0) / q
+    P = sol.sol(s)[1]
+    f = np.maximum(X**1.5 + b * np.sqrt(X) * P, 0.0)
+    return SettleTrace(t=s * s / q * T, delta=X * L, F_contact=f / G, delta_0=d0)

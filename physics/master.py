@@ -1,0 +1,295 @@
+"""Cached universal master curves: eps, 1 - eps, tau* and x_max* against the HKK group beta.
+
+Without gravity or cohesion every HKK collision is the one reduced problem of
+:mod:`physics.reduced`, so one table per end criterion answers every material, size and target by
+rescaling (``tau = T tau*(beta)``, ``delta_max = L x_max*(beta)``). Slider moves cost a lookup.
+
+Tabulated, on a uniform grid in ``u = ln beta`` (100 knots per decade), are the logarithms of
+``1 - eps``, ``eps``, ``tau*`` and ``x_max*``: each is smooth in ``u`` and its absolute error is the
+relative error of the quantity, so near-elastic collisions keep ``1 - eps`` to full relative
+precision and strongly damped ones keep ``eps``. Interpolation is by quintic splines.
+
+Beyond the table the asymptotic forms take over, each matched to the last knot (so the curves are
+continuous) and each with a measured error (``tests/test_master.py``):
+
+* ``beta < BETA_MIN = 1e-7``: ``1 - eps = C1 beta (1 + c beta)``, with ``C1`` the closed form of
+  :data:`physics.closed_forms.C1_SMALL_DAMPING`; ``tau*`` and ``x_max*`` linear in ``beta`` from
+  their elastic values.
+* force criterion, ``beta > 1e7``: ``eps = (3/2)^(2/3) beta^(-5/3) (1 + r (beta_hi/beta)^(5/3))``
+  (the pressed depth ``(3/(2 beta))^(2/3)`` relaxing at rate ``1/beta``), ``tau* = beta^(-2/3)
+  (A ln beta + B)`` with ``A = (10/3)(2/3)^(1/3)``.
+* overlap criterion, ``beta > 1e3``: ``eps = C beta^(-5)`` (inertia, elasticity and damping balance
+  at ``x ~ beta^-4``, ``t ~ beta``), ``tau* = beta ((10/3) ln beta + B)``.
+
+The table lives in ``assets/master_tables.npz`` with a provenance sidecar ``master_tables.json``
+(generator command, tolerances, versions, SHA-256). It is loaded once per process, verified on load
+and rebuilt, with a message and progress on stderr, if missing or stale. Regenerate with::
+
+    python -m physics tables --rebuild
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import json
+import math
+import os
+import platform
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .closed_forms import C1_SMALL_DAMPING, TAU_ELASTIC, X_MAX_ELASTIC
+
+__all__ = ["Table", "lookup", "load", "build", "ASSET", "SIDECAR", "BETA_MIN", "BETA_MAX", "FORMAT"]
+
+FORMAT = 1
+ASSET = Path(__file__).resolve().parent.parent / "assets" / "master_tables.npz"
+SIDECAR = ASSET.with_suffix(".json")
+BETA_MIN = 1e-7
+BETA_MAX = {"force": 1e7, "overlap": 1e3}
+KNOTS_PER_DECADE = 100
+RTOL = 1e-13
+SPLINE_ORDER = 5
+GENERATOR = "python -m physics tables --rebuild"
+
+#: Large-beta constants (force criterion): pressed depth and the logarithmic growth of tau*.
+K_FORCE = 1.5 ** (2.0 / 3.0)
+A_TAU_FORCE = (10.0 / 3.0) * (2.0 / 3.0) ** (1.0 / 3.0)
+
+_FIELDS = ("ln_ome", "ln_eps", "ln_tau", "ln_xmax")
+
+
+def _grid(criterion: str) -> np.ndarray:
+    lo, hi = math.log10(BETA_MIN), math.log10(BETA_MAX[criterion])
+    n = int(round((hi - lo) * KNOTS_PER_DECADE)) + 1
+    return np.linspace(lo, hi, n) * math.log(10.0)
+
+
+def _solve_knot(args):
+    from .integrate import solve_reduced
+
+    u, criterion = args
+    r = solve_reduced(math.exp(u), criterion=criterion, rtol=RTOL)
+    return math.log(r.one_minus_eps), math.log(r.eps), math.log(r.tau), math.log(r.x_max)
+
+
+def build(path: Path = ASSET, *, workers: int | None = None, progress=sys.stderr) -> Path:
+    """Integrate every knot of both tables and write the asset and its provenance sidecar.
+
+    Takes a few minutes on two cores (the overlap criterion is slow near ``beta = 1e3``, where the
+    attractive creep lasts ``~ beta ln beta``). Progress goes to ``progress`` (a text stream).
+    """
+    from concurrent.futures import ProcessPoolExecutor
+
+    import scipy
+
+    t0 = time.perf_counter()
+    jobs = [(u, c) for c in ("force", "overlap") for u in _grid(c)]
+    # Expensive knots first, so the pool stays balanced.
+    order = sorted(range(len(jobs)), key=lambda i: -(jobs[i][0] if jobs[i][1] == "overlap" else -99))
+    results = [None] * len(jobs)
+    workers = workers or max(1, os.cpu_count() or 1)
+    with ProcessPoolExecutor(max_workers=workers) as ex:
+        futs = {i: ex.submit(_solve_knot, jobs[i]) for i in order}
+        for done, i in enumerate(order, 1):
+            results[i] = futs[i].result()
+            if progress is not None and (done % 25 == 0 or done == len(jobs)):
+                el = time.perf_counter() - t0
+                bar = "#" * int(30 * done / len(jobs))
+                progress.write(f"\r  master tables [{bar:<30}] {done}/{len(jobs)} knots, {el:5.0f} s")
+                progress.flush()
+    if progress is not None:
+        progress.write("\n")
+    arrays = {}
+    k = 0
+    for c in ("force", "overlap"):
+        u = _grid(c)
+        vals = np.array(results[k : k + u.size])
+        k += u.size
+        arrays[f"{c}_u"] = u
+        for j, f in enumerate(_FIELDS):
+            arrays[f"{c}_{f}"] = vals[:, j]
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(".tmp.npz")
+    np.savez(tmp, **arrays)
+    os.replace(tmp, path)
+    meta = {
+        "format": FORMAT,
+        "what": "HKK master curves: ln(1-eps), ln eps, ln tau*, ln x_max* vs u = ln beta",
+        "paper": "Antypov, Elliott & Hancock, Phys. Rev. E 84, 021303 (2011), Sec. III",
+        "generator": GENERATOR,
+        "solver": f"scipy.integrate.solve_ivp DOP853, rtol={RTOL}, atol=1e-40, t = s^2 substitution",
+        "beta_min": BETA_MIN,
+        "beta_max": BETA_MAX,
+        "knots_per_decade": KNOTS_PER_DECADE,
+        "spline_order": SPLINE_ORDER,
+        "versions": {"python": platform.python_version(), "numpy": np.__version__, "scipy": scipy.__version__},
+        "seconds": round(time.perf_counter() - t0, 1),
+        "sha256": _sha256(path),
+    }
+    SIDECAR_for(path).write_text(json.dumps(meta, indent=2) + "\n")
+    return path
+
+
+def SIDECAR_for(path: Path) -> Path:  # noqa: N802 - mirrors the SIDECAR constant
+    return path.with_suffix(".json")
+
+
+def _sha256(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+@dataclass(frozen=True)
+class _Curve:
+    criterion: str
+    u_lo: float
+    u_hi: float
+    splines: dict
+    edge_lo: dict
+    edge_hi: dict
+
+
+@dataclass(frozen=True)
+class Table:
+    """The loaded master curves of both criteria, with their provenance."""
+
+    curves: dict
+    meta: dict
+
+    def lookup(self, beta, criterion: str = "force"):
+        """``(eps, one_minus_eps, tau*, x_max*)`` arrays at ``beta`` (any shape, ``beta >= 0``)."""
+        cv = self.curves[criterion]
+        b = np.asarray(beta, dtype=float)
+        if np.any(~np.isfinite(b) | (b < 0.0)):
+            raise ValueError(f"beta contains {b[~np.isfinite(b) | (b < 0)].flat[0]!r}; valid range: 0 <= beta < inf")
+        eps = np.empty_like(b)
+        ome = np.empty_like(b)
+        tau = np.empty_like(b)
+        xm = np.empty_like(b)
+        with np.errstate(divide="ignore"):
+            u = np.log(b)
+        lo = u < cv.u_lo
+        hi = u > cv.u_hi
+        mid = ~(lo | hi)
+        if np.any(mid):
+            um = u[mid]
+            ome[mid] = np.exp(cv.splines["ln_ome"](um))
+            eps[mid] = np.exp(cv.splines["ln_eps"](um))
+            tau[mid] = np.exp(cv.splines["ln_tau"](um))
+            xm[mid] = np.exp(cv.splines["ln_xmax"](um))
+        if np.any(lo):
+            bl = b[lo]
+            e = cv.edge_lo
+            ome[lo] = C1_SMALL_DAMPING * bl * (1.0 + e["c2"] * bl)
+            eps[lo] = 1.0 - ome[lo]
+            tau[lo] = TAU_ELASTIC + e["dtau"] * bl
+            xm[lo] = X_MAX_ELASTIC + e["dx"] * bl
+        if np.any(hi):
+            bh = b[hi]
+            e = cv.edge_hi
+            ratio = (e["beta"] / bh) ** (5.0 / 3.0)
+            if criterion == "force":
+                eps[hi] = K_FORCE * bh ** (-5.0 / 3.0) * (1.0 + e["r_eps"] * ratio)
+                tau[hi] = bh ** (-2.0 / 3.0) * (A_TAU_FORCE * np.log(bh) + e["B"])
+            else:
+                eps[hi] = e["C"] * bh**-5.0
+                tau[hi] = bh * ((10.0 / 3.0) * np.log(bh) + e["B"])
+            ome[hi] = 1.0 - eps[hi]
+            if criterion == "force":
+                xm[hi] = K_FORCE * bh ** (-2.0 / 3.0) * (1.0 + e["r_x"] * ratio)
+            else:  # x_max is reached before either end criterion acts: the force table holds it
+                xm[hi] = self.lookup(bh, "force")[3]
+        return eps, ome, tau, xm
+
+
+def _make_curve(criterion: str, data) -> _Curve:
+    from scipy.interpolate import make_interp_spline
+
+    u = data[f"{criterion}_u"]
+    spl = {f: make_interp_spline(u, data[f"{criterion}_{f}"], k=SPLINE_ORDER) for f in _FIELDS}
+    b_lo, b_hi = math.exp(u[0]), math.exp(u[-1])
+    first = {f: float(data[f"{criterion}_{f}"][0]) for f in _FIELDS}
+    last = {f: float(data[f"{criterion}_{f}"][-1]) for f in _FIELDS}
+    ome_lo = math.exp(first["ln_ome"])
+    edge_lo = {
+        "c2": (ome_lo / (C1_SMALL_DAMPING * b_lo) - 1.0) / b_lo,
+        "dtau": (math.exp(first["ln_tau"]) - TAU_ELASTIC) / b_lo,
+        "dx": (math.exp(first["ln_xmax"]) - X_MAX_ELASTIC) / b_lo,
+    }
+    eps_hi, tau_hi, x_hi = (math.exp(last[f]) for f in ("ln_eps", "ln_tau", "ln_xmax"))
+    edge_hi = {"beta": b_hi, "r_x": x_hi * b_hi ** (2.0 / 3.0) / K_FORCE - 1.0}
+    if criterion == "force":
+        edge_hi["r_eps"] = eps_hi * b_hi ** (5.0 / 3.0) / K_FORCE - 1.0
+        edge_hi["B"] = tau_hi * b_hi ** (2.0 / 3.0) - A_TAU_FORCE * math.log(b_hi)
+    else:
+        edge_hi["C"] = eps_hi * b_hi**5
+        edge_hi["B"] = tau_hi / b_hi - (10.0 / 3.0) * math.log(b_hi)
+    return _Curve(criterion, float(u[0]), float(u[-1]), spl, edge_lo, edge_hi)
+
+
+class StaleTableError(RuntimeError):
+    """The asset is missing, corrupt or from another format version."""
+
+
+def _read(path: Path) -> tuple[dict, dict]:
+    side = SIDECAR_for(path)
+    if not path.exists() or not side.exists():
+        raise StaleTableError(f"{path} or its sidecar is missing")
+    meta = json.loads(side.read_text())
+    if meta.get("format") != FORMAT:
+        raise StaleTableError(f"{path} has format {meta.get('format')}, expected {FORMAT}")
+    if meta.get("knots_per_decade") != KNOTS_PER_DECADE or meta.get("beta_max") != BETA_MAX:
+        raise StaleTableError(f"{path} was built with another grid")
+    if _sha256(path) != meta.get("sha256"):
+        raise StaleTableError(f"{path} does not match the SHA-256 in {side.name}")
+    with np.load(path) as z:
+        data = {k: z[k] for k in z.files}
+    for c in ("force", "overlap"):
+        for f in ("u",) + _FIELDS:
+            arr = data.get(f"{c}_{f}")
+            if arr is None or not np.all(np.isfinite(arr)):
+                raise StaleTableError(f"{path}: column {c}_{f} missing or not finite")
+    return data, meta
+
+
+def load(path: Path = ASSET, *, rebuild: bool = True) -> Table:
+    """Read and verify the master tables; rebuild them (with progress on stderr) if stale."""
+    try:
+        data, meta = _read(path)
+    except StaleTableError as err:
+        if not rebuild:
+            raise
+        sys.stderr.write(f"hkk-explorer: master tables need rebuilding ({err}); this takes a few minutes\n")
+        build(path)
+        data, meta = _read(path)
+    curves = {c: _make_curve(c, data) for c in ("force", "overlap")}
+    return Table(curves=curves, meta=meta)
+
+
+@functools.lru_cache(maxsize=1)
+def table() -> Table:
+    """The process-wide table, loaded on first use."""
+    return load()
+
+
+def lookup(beta, criterion: str = "force"):
+    """``(eps, one_minus_eps, tau*, x_max*)`` at ``beta`` from the process-wide table."""
+    from . import _validate as V
+
+    V.choice("criterion", criterion, ("force", "overlap"))
+    return table().lookup(beta, criterion)
+
+
+def sample(criterion: str = "force", per_decade: int = 20, beta_range=(1e-7, None)):
+    """A dense sample ``(beta, eps, tau*, x_max*)`` of the master curve, for embedding in a page."""
+    lo = beta_range[0]
+    hi = beta_range[1] or BETA_MAX[criterion]
+    n = int(round(math.log10(hi / lo) * per_decade)) + 1
+    b = np.logspace(math.log10(lo), math.log10(hi), n)
+    eps, _, tau, xm = lookup(b, criterion)
+    return b, eps, tau, xm
