@@ -54,8 +54,8 @@ def rescale_code(target_factors: dict[str, float]) -> str:
         ``v, tau, tau_el`` = what is drawn);
     ``base``
         one-row ColumnDataSource with the base parameters ``E, nu, rho, d, D, target``;
-    ``arrows``
-        ColumnDataSource of the shift arrows (``x1_0, y1_0, tau_scaled``: 1 if ``y1`` scales with ``u``);
+    ``arrows_eps``, ``arrows_tau``
+        ColumnDataSources of the shift arrows (``x1_0, y1_0, tau_scaled``: 1 if ``y1`` scales with ``u``);
     ``sE, sD, sd, srho``
         the log10 sliders; ``snu`` the linear nu slider.
 
@@ -74,10 +74,12 @@ for (let i = 0; i < d.v0.length; i++) {
   d.v[i] = d.v0[i] * s; d.tau[i] = d.tau0[i] * u; d.tau_el[i] = d.tau_el0[i] * u;
 }
 src.change.emit();
-const a = arrows.data;
-for (let i = 0; i < a.x1_0.length; i++) {
-  a.x1[i] = a.x1_0[i] * s;
-  a.y1[i] = a.tau_scaled[i] ? a.y1_0[i] * u : a.y1_0[i];
+for (const arrows of [arrows_eps, arrows_tau]) {
+  const a = arrows.data;
+  for (let i = 0; i < a.x1_0.length; i++) {
+    a.x1[i] = a.x1_0[i] * s;
+    a.y1[i] = a.tau_scaled[i] ? a.y1_0[i] * u : a.y1_0[i];
+  }
+  arrows.change.emit();
 }
-arrows.change.emit();
 """

@@ -71,7 +71,7 @@ _PAPER = "Antypov, Elliott & Hancock, PRE 84, 021303 (2011), Secs. II and IV A"
 #: Presets by key. ``mcc`` is the paper's material and the dashboard's default.
 PRESETS: dict[str, Preset] = {
     "mcc": Preset("MCC (paper)", E=6e9, nu=0.3, rho=1560.0, D=12000.0, d=1e-4, target="free-sphere",
-                  v=1.0, source=_PAPER, D_source=_PAPER + " (fitted D)"),
+                  v=1.0, source=_PAPER, D_source="same paper (fitted to MCC data)"),
     "glass": Preset("Soda-lime glass", E=69e9, nu=0.23, rho=2500.0, D=3000.0, d=1e-3, target="plane",
                     v=1.0, source=_CALLISTER, D_source="illustrative D (no measured value cited)"),
     "steel": Preset("Plain carbon steel (1020)", E=207e9, nu=0.30, rho=7850.0, D=3000.0, d=1e-3,

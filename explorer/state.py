@@ -31,16 +31,31 @@ _MCC = PRESETS[DEFAULT_PRESET]
 
 
 def format_si(x: float, digits: int = 3) -> str:
-    """``6e+09 -> "6e9"``, ``1560 -> "1560"``, ``0.3 -> "0.3"``: short, exact to ``digits`` figures."""
+    """``6e+09 -> "6e9"``, ``12000 -> "12000"``, ``0.3 -> "0.3"``: short, rounded to ``digits`` figures.
+
+    Non-finite values give an em dash: the dashboard never shows a NaN.
+    """
     if x is None or not math.isfinite(x):
         return "\u2014"
     if x == 0:
         return "0"
+    r = float(f"{x:.{digits}g}")
     if 1e-3 <= abs(x) < 1e5:
-        return f"{x:.{digits}g}"
-    mant, exp = f"{x:.{digits - 1}e}".split("e")
-    mant = mant.rstrip("0").rstrip(".")
+        return f"{r:.12g}"
+    mant, exp = f"{r:.{digits - 1}e}".split("e")
+    if "." in mant:
+        mant = mant.rstrip("0").rstrip(".")
     return f"{mant}e{int(exp)}"
+
+
+def format_html(x: float, digits: int = 4) -> str:
+    """Like :func:`format_si` but ``1.789e-7`` becomes ``1.789×10<sup>−7</sup>`` (for the readout)."""
+    s = format_si(x, digits)
+    if "e" not in s:
+        return s
+    mant, exp = s.split("e")
+    exp = exp.replace("-", "\u2212")
+    return f"{mant}\u00d710<sup>{exp}</sup>"
 
 
 def parse_entry(state: "DashboardState", name: str, text: str) -> tuple[float | None, str]:

@@ -41,7 +41,7 @@ CANONICAL_V = (2.2771729071294e-21, 2.2771729071294e4)
 #: Points per curve with the master-table backend and with direct integration (fallback).
 N_TABLE, N_DIRECT = 400, 120
 #: Slope-guide ranges in beta: small-v guide below, large-v guide above.
-SMALL_BETA, LARGE_BETA = 0.1, 10.0
+SMALL_BETA, LARGE_BETA = 0.3, 3.0
 
 _method_cache: dict[str, str] = {}
 

@@ -18,7 +18,7 @@ from .api import (
     trace,
 )
 from .geometry import TARGETS, Body, ContactGeometry, pair, reduced_coefficients, target_geometry
-from .integrate import CRITERIA
+from .reduced import CRITERIA
 
 __version__ = "0.1.0"
 

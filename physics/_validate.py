@@ -68,7 +68,7 @@ def velocities(name: str, value, unit: str = "m/s") -> np.ndarray:
         raise ValueError(f"{name} = {value!r} is not numeric; expected finite values > 0 {unit}") from None
     bad = ~np.isfinite(arr) | (arr <= 0.0)
     if np.any(bad):
-        first = arr[bad].flat[0]
+        first = float(arr[bad].flat[0])
         raise ValueError(
             f"{name} contains {first!r} {unit}; valid range: 0 < {name} < inf {unit} (every element)"
         )

@@ -19,8 +19,8 @@ import numpy as np
 
 from . import _validate as V
 from .geometry import TARGETS, ContactGeometry, target_geometry
-from .integrate import ADAPTIVE_METHODS, CRITERIA, solve_fixed_step, solve_reduced
-from .reduced import LAWS, beta as _beta, length_scale, prescribed_group, time_scale
+from .reduced import ADAPTIVE_METHODS, CRITERIA, LAWS, length_scale, prescribed_group, time_scale
+from .reduced import beta as _beta
 
 __all__ = [
     "Material",
@@ -143,6 +143,8 @@ def _collision(target, E, nu, rho, d, D, damping, eps0) -> Collision:
 
 @functools.lru_cache(maxsize=4096)
 def _solve_cached(group: float, law: str, criterion: str, method: str, dt: float | None):
+    from .integrate import solve_fixed_step, solve_reduced  # SciPy's integrators load on first use
+
     if method == "verlet":
         return solve_fixed_step(group, dt=dt, law=law, criterion=criterion)
     return solve_reduced(group, law=law, criterion=criterion, method="DOP853" if method == "direct" else method)
@@ -306,6 +308,8 @@ def trace(
     col = _collision(target, E, nu, rho, d, D, damping, eps0)
     _refuse_never_separating(col, criterion)
     group = float(np.asarray(col.group(vv)))
+    from .integrate import solve_reduced
+
     r = solve_reduced(group, law=damping, criterion=criterion, trace_points=int(points))
     geom = col.geometry
     L = float(length_scale(geom, vv))

@@ -20,7 +20,7 @@ import sys
 import numpy as np
 
 from .geometry import TARGETS
-from .integrate import CRITERIA
+from .reduced import CRITERIA
 
 __all__ = ["main", "build_parser"]
 

@@ -8,8 +8,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.special import beta as _beta_fn
-
 from .geometry import ContactGeometry
 from .reduced import length_scale, time_scale
 
@@ -40,7 +38,7 @@ EQ4_CONSTANT = TAU_ELASTIC
 
 #: ``lim (1 - eps)/beta`` as ``beta -> 0``: dissipated work along the elastic path,
 #: ``int sqrt(x) x'^2 dt = (4/5)(5/4)^(3/5) B(3/5, 3/2)``.
-C1_SMALL_DAMPING = 0.8 * 1.25**0.6 * float(_beta_fn(0.6, 1.5))
+C1_SMALL_DAMPING = 0.8 * 1.25**0.6 * math.gamma(0.6) * math.gamma(1.5) / math.gamma(2.1)
 
 
 def delta_max_elastic(geom: ContactGeometry, v):

@@ -33,7 +33,7 @@ from scipy.optimize import brentq
 from . import _validate as V
 from .api import restitution
 from .geometry import TARGETS, sphere_mass, target_geometry
-from .gravity import STANDARD_GRAVITY, drop, restitution_with_gravity
+from .gravity import STANDARD_GRAVITY, drop, gravity_group, restitution_with_gravity, solve_contact_gravity
 from .integrate import CRITERIA, solve_reduced
 from .reduced import beta as _beta
 
@@ -212,18 +212,13 @@ def size_prediction(eps: float, *, d: float, d_new: float, E: float = 6e9, nu: f
     v, v_new = math.sqrt(2.0 * g * h * d), math.sqrt(2.0 * g * h * d_new)
     D = b_in / float(_beta(geo, 1.0, v))
     if gravity:
-        def first(dd, DD):
-            r = drop(E=E, nu=nu, rho=rho, d=dd, D=DD, H=h * dd, g=g, max_rebounds=1_000_000)
-            return r.rebounds[0].eps if r.rebounds else 0.0
+        def first(geom, vv, DD):  # only the first impact matters: one contact
+            rc = solve_contact_gravity(float(_beta(geom, DD, vv)), float(gravity_group(geom, vv, g)))
+            return rc.eps if rc.clears else 0.0
 
-        lnD = brentq(lambda u: math.log(first(d, math.exp(u))) - math.log(eps),
-                     math.log(D) - 0.5, math.log(D) + 0.5, xtol=1e-12)
-        D = math.exp(lnD)
-        # only the first impact matters: one contact, not the whole drop
-        from .gravity import solve_contact_gravity, gravity_group
-
-        rc = solve_contact_gravity(float(_beta(geo_new, D, v_new)), float(gravity_group(geo_new, v_new, g)))
-        eps_out = rc.eps if rc.clears else 0.0
+        D = math.exp(brentq(lambda u: math.log(first(geo, v, math.exp(u))) - math.log(eps),
+                            math.log(D) - 0.5, math.log(D) + 0.5, xtol=1e-12))
+        eps_out = first(geo_new, v_new, D)
     else:
         eps_out = float(eps_of_beta(float(_beta(geo_new, D, v_new)), method=method))
     return SizePrediction(eps_in=float(eps), eps_out=float(eps_out), d=d, d_new=d_new, D=D,

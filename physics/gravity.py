@@ -26,14 +26,19 @@ The sphere then flies freely. It may separate while still overlapped (``x_end > 
 surface (``delta = 0``) only if ``eps^2 > 2 G x_end`` (energy in flight: ``v_clear^2 = (eps v)^2 -
 2 g delta_end``), and it then lands again at ``v_next = v_clear``. Between separation and clearing
 the contact force stays zero (``x' + x/beta`` is convex in time during flight and starts at zero,
-so it stays negative if the sphere clears). If the force never returns to zero before the velocity
-turns downward again (``x' = 0`` from below), the sphere stays in contact for good: the motion is a
-damped oscillation about ``x_0`` (phase-space trajectories of a 2-D autonomous system cannot cross,
-so later oscillations stay inside the first loop, which never met the separation line).
+so it stays negative if the sphere clears). If the force has not returned to zero by the time the energy
+falls to zero or below, the sphere can never clear the surface and stays in contact for good: in
+contact ``E = x'^2/2 + (2/5) x^{5/2} - G x`` only decreases (``dE/dt = -beta sqrt(x) x'^2``), and
+clearing needs ``eps^2 > 2 G x_end``, i.e. ``E > (2/5) x_end^{5/2} >= 0`` at separation. The motion is
+then a damped oscillation (or, for large ``beta``, a creep) towards ``x_0``, where
+``E = -(3/5) x_0^{5/2} < 0``, so this event always comes.
 
-Direct integration is used, not a 2-D table in ``(beta, G)``: one contact costs ~4 ms at
-``rtol = 1e-10`` (measured in ``tests/test_gravity.py``), so a drop with tens of rebounds or a
-Fig. 5a curve of 100 velocities is well under a second; see the findings note for the measurement.
+Direct integration is used, not a 2-D table in ``(beta, G)``: one contact costs ~3 ms at
+``rtol = 1e-10`` (2-core machine; bound checked in ``tests/test_gravity.py``). A whole drop
+(1-33 rebounds for MCC, d = 0.1-10 mm) takes 0.08-0.18 s, a 100-point Fig. 5a curve 0.27-0.5 s;
+a 30-point curve is ~0.1 s. A table would have to resolve the rebound/stick boundary
+``G_c(beta)``, where ``eps`` falls steeply to the cutoff; not done (measurements in
+``notes/experiment_findings.md``).
 """
 
 from __future__ import annotations
@@ -105,8 +110,8 @@ class GravityContact:
     beta, G : float
         The two groups.
     separates : bool
-        True if the contact force returned to zero (force criterion) before the sphere turned down
-        again.
+        True if the contact force returned to zero (force criterion) while the energy was still
+        positive.
     clears : bool
         True if, after separating, the sphere also clears the surface (``eps^2 > 2 G x_end``):
         a genuine rebound.
@@ -283,7 +288,9 @@ class DropResult:
     delta_0 : float
         Equilibrium overlap [m] about which the sphere finally oscillates.
     energy_dissipated : float
-        Work of the dissipative force per unit mass over all rebounds [J/kg].
+        Work of the dissipative force per unit mass over the rebounds (not the final contact)
+        [J/kg]. With the elastic energy ``(2/5) k delta_end^(5/2)`` left behind at each separation it
+        accounts for ``g H - v_final^2 / 2``.
     g : float
         Gravitational acceleration used [m/s^2].
     """
@@ -382,9 +389,9 @@ def drop(*, E: float, nu: float, rho: float, d: float, D: float, H: float | None
     work = 0.0
     for _ in range(int(max_rebounds)):
         r = _contact_at(col, v, g, rtol)
-        work += r.work * v * v
         if not r.clears:
             break
+        work += r.work * v * v
         L = float(length_scale(geom, v))
         T = float(time_scale(geom, v))
         out.append(Rebound(v=v, eps=r.eps, eps_clear=r.eps_clear, delta_end=r.x_end * L, tau=r.tau * T,
@@ -486,7 +493,8 @@ def settle(v: float, *, E: float, nu: float, rho: float, d: float, D: float, g: 
     omega = math.sqrt(1.5 * geom.k * math.sqrt(d0))
     t_total = periods * 2.0 * math.pi / omega / T + r.tau
     # the contact force is clamped at zero: it acts only if the sphere separates without clearing
-    sol, q = _integrate(b, G, rtol=rtol, settle=True, s_end=math.sqrt(t_total * q), dense=True)
+    q = max(1.0, b) ** (2.0 / 3.0)  # the scaling of _integrate: S = q t, s = sqrt(S)
+    sol, _ = _integrate(b, G, rtol=rtol, settle=True, s_end=math.sqrt(t_total * q), dense=True)
     s = np.linspace(0.0, math.sqrt(t_total * q), int(points))
     X = np.maximum(sol.sol(s)[0], 0.0) / q
     P = sol.sol(s)[1]

@@ -42,7 +42,7 @@ from scipy.integrate import solve_ivp
 
 from . import _validate as V
 from .closed_forms import TAU_ELASTIC
-from .reduced import LAWS
+from .reduced import ADAPTIVE_METHODS, CRITERIA, LAWS
 
 __all__ = [
     "CRITERIA",
@@ -54,8 +54,6 @@ __all__ = [
     "TAU_ELASTIC",
 ]
 
-CRITERIA = ("force", "overlap")
-ADAPTIVE_METHODS = ("DOP853", "RK45", "LSODA", "Radau")
 
 
 

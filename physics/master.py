@@ -47,7 +47,7 @@ from .closed_forms import C1_SMALL_DAMPING, TAU_ELASTIC, X_MAX_ELASTIC
 
 __all__ = ["Table", "lookup", "load", "build", "ASSET", "SIDECAR", "BETA_MIN", "BETA_MAX", "FORMAT"]
 
-FORMAT = 1
+FORMAT = 2
 ASSET = Path(__file__).resolve().parent.parent / "assets" / "master_tables.npz"
 SIDECAR = ASSET.with_suffix(".json")
 BETA_MIN = 1e-7
@@ -105,15 +105,41 @@ def build(path: Path = ASSET, *, workers: int | None = None, progress=sys.stderr
                 progress.flush()
     if progress is not None:
         progress.write("\n")
-    arrays = {}
+    values = {}
     k = 0
     for c in ("force", "overlap"):
+        n = _grid(c).size
+        values[c] = np.array(results[k : k + n])
+        k += n
+    write(values, path, seconds=time.perf_counter() - t0)
+    return path
+
+
+def write(values: dict, path: Path = ASSET, *, seconds: float | None = None) -> dict:
+    """Fit the quintic splines to the knot values and write the asset (piecewise-polynomial form).
+
+    ``values[criterion]`` is an ``(n, 4)`` array of ``ln(1-eps), ln eps, ln tau*, ln x_max*`` at the
+    knots of :func:`_grid`. The splines are stored as Taylor coefficients on each knot interval, so
+    a lookup is a Horner evaluation in NumPy and loading needs no SciPy.
+    """
+    import scipy
+    from scipy.interpolate import make_interp_spline
+
+    arrays = {}
+    for c in ("force", "overlap"):
         u = _grid(c)
-        vals = np.array(results[k : k + u.size])
-        k += u.size
+        vals = values[c]
         arrays[f"{c}_u"] = u
         for j, f in enumerate(_FIELDS):
             arrays[f"{c}_{f}"] = vals[:, j]
+            spl = make_interp_spline(u, vals[:, j], k=SPLINE_ORDER)
+            coef = np.empty((SPLINE_ORDER + 1, u.size - 1))
+            fact = 1.0
+            for kk in range(SPLINE_ORDER + 1):
+                if kk:
+                    fact *= kk
+                coef[kk] = spl.derivative(kk)(u[:-1]) / fact if kk else spl(u[:-1])
+            arrays[f"{c}_{f}_poly"] = coef
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_suffix(".tmp.npz")
     np.savez(tmp, **arrays)
@@ -129,11 +155,11 @@ def build(path: Path = ASSET, *, workers: int | None = None, progress=sys.stderr
         "knots_per_decade": KNOTS_PER_DECADE,
         "spline_order": SPLINE_ORDER,
         "versions": {"python": platform.python_version(), "numpy": np.__version__, "scipy": scipy.__version__},
-        "seconds": round(time.perf_counter() - t0, 1),
+        "seconds": None if seconds is None else round(seconds, 1),
         "sha256": _sha256(path),
     }
     SIDECAR_for(path).write_text(json.dumps(meta, indent=2) + "\n")
-    return path
+    return meta
 
 
 def SIDECAR_for(path: Path) -> Path:  # noqa: N802 - mirrors the SIDECAR constant
@@ -166,7 +192,7 @@ class Table:
         cv = self.curves[criterion]
         b = np.asarray(beta, dtype=float)
         if np.any(~np.isfinite(b) | (b < 0.0)):
-            raise ValueError(f"beta contains {b[~np.isfinite(b) | (b < 0)].flat[0]!r}; valid range: 0 <= beta < inf")
+            raise ValueError(f"beta contains {float(b[~np.isfinite(b) | (b < 0)].flat[0])!r}; valid range: 0 <= beta < inf")
         eps = np.empty_like(b)
         ome = np.empty_like(b)
         tau = np.empty_like(b)
@@ -207,11 +233,28 @@ class Table:
         return eps, ome, tau, xm
 
 
-def _make_curve(criterion: str, data) -> _Curve:
-    from scipy.interpolate import make_interp_spline
+class _Poly:
+    """A piecewise quintic on a uniform grid, stored as Taylor coefficients per interval."""
 
+    def __init__(self, u: np.ndarray, coef: np.ndarray):
+        self.u0 = float(u[0])
+        self.h = float(u[1] - u[0])
+        self.n = coef.shape[1]
+        self.coef = coef
+
+    def __call__(self, x: np.ndarray) -> np.ndarray:
+        i = np.clip(np.floor((x - self.u0) / self.h).astype(np.intp), 0, self.n - 1)
+        dx = x - (self.u0 + i * self.h)
+        c = self.coef
+        out = c[-1, i]
+        for k in range(c.shape[0] - 2, -1, -1):
+            out = out * dx + c[k, i]
+        return out
+
+
+def _make_curve(criterion: str, data) -> _Curve:
     u = data[f"{criterion}_u"]
-    spl = {f: make_interp_spline(u, data[f"{criterion}_{f}"], k=SPLINE_ORDER) for f in _FIELDS}
+    spl = {f: _Poly(u, data[f"{criterion}_{f}_poly"]) for f in _FIELDS}
     b_lo, b_hi = math.exp(u[0]), math.exp(u[-1])
     first = {f: float(data[f"{criterion}_{f}"][0]) for f in _FIELDS}
     last = {f: float(data[f"{criterion}_{f}"][-1]) for f in _FIELDS}
@@ -250,7 +293,7 @@ def _read(path: Path) -> tuple[dict, dict]:
     with np.load(path) as z:
         data = {k: z[k] for k in z.files}
     for c in ("force", "overlap"):
-        for f in ("u",) + _FIELDS:
+        for f in ("u",) + _FIELDS + tuple(f + "_poly" for f in _FIELDS):
             arr = data.get(f"{c}_{f}")
             if arr is None or not np.all(np.isfinite(arr)):
                 raise StaleTableError(f"{path}: column {c}_{f} missing or not finite")

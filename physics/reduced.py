@@ -38,7 +38,13 @@ import numpy as np
 from .forces import prescribed_damping_coefficient
 from .geometry import ContactGeometry
 
-__all__ = ["ReducedLaw", "LAWS", "beta", "length_scale", "time_scale", "prescribed_group"]
+__all__ = ["CRITERIA", "ADAPTIVE_METHODS", "ReducedLaw", "LAWS", "beta", "length_scale", "time_scale", "prescribed_group"]
+
+
+#: End-of-contact criteria (Sec. III C): total force zero (correct) or overlap zero (Figs. 2, 3).
+CRITERIA = ("force", "overlap")
+#: SciPy adaptive solvers usable for one collision (see :mod:`physics.integrate`).
+ADAPTIVE_METHODS = ("DOP853", "RK45", "LSODA", "Radau")
 
 
 @dataclass(frozen=True)

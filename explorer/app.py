@@ -1,0 +1,114 @@
+"""The served dashboard: ``create_app()`` builds one session's page.
+
+Run with ``explorer serve`` or ``panel serve explorer/app.py``. Layout is plain ``pn.Row``/``pn.Column``
+with inline CSS: no template, no CDN stylesheet, no web font.
+"""
+
+from __future__ import annotations
+
+import panel as pn
+
+from .state import URL_PARAMETERS, DashboardState
+from .views import CSS, Dashboard, _CARD, _html
+
+__all__ = ["create_app", "HELP"]
+
+HELP = """
+<div style="line-height:1.45">
+<p><b>The model.</b> A sphere hits a target (Table I). The contact pushes back with the Hertz force
+(eq. 2) and dissipates energy with the Kuwabara&ndash;Kono force D&radic;(r<sub>eff</sub>&delta;)&nbsp;d&delta;/dt
+(eq. 5): together the HKK model (eq. 7).</p>
+<p><b>&epsilon;(v)</b>, the restitution coefficient (eq. 1), is rebound speed over impact speed. Without
+gravity or cohesion it depends on one number only, &beta; = c k<sup>&minus;3/5</sup> v<sup>1/5</sup>
+(Sec. III D). So changing E, D, d, &rho; or the target only <i>slides</i> the curve along v: Table II.
+The arrow and the sentence above the plots give that shift exactly. The grey curve is the preset.</p>
+<p><b>Asymptotes.</b> Small v: 1&minus;&epsilon; &asymp; C<sub>1</sub>&beta; &prop; v<sup>1/5</sup>.
+Large v: &epsilon; &prop; v<sup>&minus;1/3</sup> when the collision ends at zero force (the correct
+criterion, Sec. III C), &prop; v<sup>&minus;1</sup> when it ends at zero overlap (the paper's incorrect one).</p>
+<p><b>&tau;(v)</b>, the collision time; the dashed line is the elastic time of eq. 4 (&prop; v<sup>&minus;1/5</sup>).</p>
+<p><b>Fig. 1</b> follows one collision at the traced v (pink dot; click a curve to move it): overlap
+&delta;, its rate and the forces, each divided by its maximum, against t/T with
+T = k<sup>&minus;2/5</sup>v<sup>&minus;1/5</sup>. With the force criterion the sphere leaves while still
+deformed: the residual overlap.</p>
+<p><b>Links.</b> The address bar holds every parameter (SI units): copy it to share this view.</p>
+</div>
+"""
+
+#: Page-wide fonts: CSS custom properties inherit into every component's shadow root.
+BASE_STYLE = {"background": "#eef1f4", "--bokeh-font-size": "13px", "font-size": "13px",
+              "--bokeh-base-font": "system-ui, -apple-system, 'Segoe UI', Roboto, Helvetica, Arial, sans-serif"}
+TEACHING_STYLE = {**BASE_STYLE, "background": "#ffffff", "--bokeh-font-size": "17px", "font-size": "17px",
+                  "color": "#000000"}
+
+
+def create_app(state: DashboardState | None = None) -> pn.viewable.Viewable:
+    """Build the dashboard for one session (state synced with the URL when served)."""
+    pn.extension(notifications=False)
+    state = state or DashboardState()
+    refused: dict = {}
+    holder: list = []
+
+    def on_error(bad):
+        refused.update(bad)
+        if holder:
+            _url_error(holder[0], refused)
+
+    if pn.state.location is not None:
+        pn.state.location.sync(state, dict(URL_PARAMETERS), on_error=on_error)
+    dash = Dashboard(state)
+    holder.append(dash)
+    if refused:
+        _url_error(dash, refused)
+    c = dash.controls
+    header = pn.Row(
+        _html("<p class='hkk-title'>Viscoelastic sphere collisions &mdash; the HKK model</p>"
+              "<p class='hkk-sub'>Antypov, Elliott &amp; Hancock, Phys. Rev. E 84, 021303 (2011) &middot; "
+              "SI units throughout</p>", sizing_mode="stretch_width"),
+        pn.Row(_html("<span style='line-height:38px'>teaching mode</span>", margin=(0, 4)), dash.teaching,
+               margin=(6, 12)),
+        styles={"background": "#ffffff", "border-bottom": "1px solid #d9dee3"}, sizing_mode="stretch_width",
+        margin=0,
+    )
+
+    def section(title):
+        return _html(f"<div style='font-weight:650;color:#14213d;margin-top:6px;border-bottom:1px solid #e4e7eb'>"
+                     f"{title}</div>", width=320, margin=(6, 8, 2, 8))
+
+    sidebar = pn.Column(
+        section("Preset"), pn.Row(dash.preset, dash.reset, margin=0), dash.source_note,
+        section("Material"), c["E"].panel, c["D"].panel, c["rho"].panel,
+        pn.Row(dash.nu, pn.widgets.TooltipIcon(value=state.param.nu.doc, margin=(16, 0, 0, 0)), margin=0),
+        section("Size and target (Table I)"), c["d"].panel, pn.Row(dash.target, dash.target_pic, margin=0),
+        section("End of collision (Sec. III C)"), dash.criterion,
+        section("Gravity and cohesion"), dash.gravity, c["gamma"].panel, dash.physics_notes,
+        section("Traced collision"), c["v"].panel,
+        width=350, styles={**_CARD, "padding": "4px 4px 10px 4px"}, margin=(8, 6),
+    )
+    plots = pn.Row(pn.pane.Bokeh(dash.eps_fig, margin=0), pn.pane.Bokeh(dash.tau_fig, margin=0),
+                   styles=_CARD, margin=(6, 6))
+    readout = pn.Column(_html("<div style='font-weight:650;color:#14213d'>Readout</div>", margin=(4, 8)),
+                        dash.readout, styles=_CARD, margin=(6, 6), width=370)
+    help_card = pn.Card(_html(HELP, width=1080), title="What am I seeing?", collapsed=True, styles=_CARD,
+                        margin=(6, 6), header_background="#ffffff", width=1120)
+    main = pn.Column(dash.alert, pn.Row(dash.rule, styles=_CARD, margin=(8, 6), width=1120), plots,
+                     pn.Row(dash.trace_card, readout, margin=0), help_card, margin=0)
+    root = pn.Column(header, pn.Row(sidebar, main, margin=0), styles=dict(BASE_STYLE),
+                     stylesheets=[CSS], sizing_mode="stretch_width", margin=0)
+
+    def teach(_=None):
+        root.styles = dict(TEACHING_STYLE if state.teaching else BASE_STYLE)
+
+    state.param.watch(teach, "teaching")
+    teach()
+    root.dashboard = dash  # for tests and the screenshot command
+    return root
+
+
+def _url_error(dash, bad):
+    dash.alert.object = (f"**Some link parameters were refused** (out of range or not valid): "
+                         f"{', '.join(f'{k}={v!r}' for k, v in bad.items())}")
+    dash.alert.visible = True
+
+
+if __name__.startswith("bokeh"):
+    create_app().servable(title="HKK collision explorer")

@@ -1,0 +1,497 @@
+"""Views: Bokeh figures updated in place, the controls, the readout and the help.
+
+Every view reads :class:`explorer.state.DashboardState` and the cached :mod:`explorer.store`; widgets
+write the state. Plots are built once per session; a change replaces the columns of their
+ColumnDataSources (never the panes). While a slider is dragged the browser rescales the curves itself
+(:mod:`explorer.clientside`); the server recomputes on ``value_throttled``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import panel as pn
+from bokeh.events import Tap
+from bokeh.models import (
+    Arrow, ColumnDataSource, CustomJSTickFormatter, HoverTool, Label, Legend, NormalHead, Range1d, Span,
+    TapTool,
+)
+from bokeh.plotting import figure
+
+import physics
+
+from . import clientside, store
+from .presets import PRESETS
+from .state import UNITS, DashboardState, format_html, format_si, parse_entry
+
+__all__ = ["Dashboard", "COLORS", "target_icon"]
+
+#: Palette (Okabe-Ito: safe for colour-blind readers); teaching mode uses the second entry.
+COLORS = {
+    "current": ("#0072B2", "#003f7f"), "reference": ("#9aa5b1", "#555555"),
+    "guide": ("#D55E00", "#b34700"), "marker": ("#CC79A7", "#a0005f"), "elastic": ("#009E73", "#006b4d"),
+    "delta": ("#0072B2", "#003f7f"), "ddelta": ("#E69F00", "#a86f00"), "F_total": ("#000000", "#000000"),
+    "F_el": ("#009E73", "#006b4d"), "F_dis": ("#D55E00", "#b34700"),
+}
+
+LABELS = {
+    "E": ("E", "Young's modulus"), "D": ("D", "damping constant"), "d": ("d", "diameter"),
+    "rho": ("\u03c1", "density"), "gamma": ("\u03b3", "surface energy"), "v": ("v", "impact velocity"),
+    "nu": ("\u03bd", "Poisson's ratio"),
+}
+
+#: Visible velocity window [m/s] of the eps(v), tau(v) plots (the curves extend beyond; pan or zoom).
+V_WINDOW = (1e-6, 1e3)
+
+CSS = """
+:host { font-family: system-ui, -apple-system, "Segoe UI", Roboto, Helvetica, Arial, sans-serif; }
+.hkk-title { font-size: 1.45em; font-weight: 650; margin: 0; color: #14213d; }
+.hkk-sub { color: #52606d; margin: 2px 0 0 0; font-size: 0.92em; }
+.hkk-rule { font-size: 1.02em; color: #14213d; }
+.hkk-rule b { color: #0072B2; }
+.hkk-err { color: #b00020; font-size: 0.85em; min-height: 0; }
+.hkk-note { color: #52606d; font-size: 0.88em; }
+table.hkk-readout { border-collapse: collapse; width: 100%; font-variant-numeric: tabular-nums; }
+table.hkk-readout td { padding: 5px 8px; border-bottom: 1px solid #e4e7eb; white-space: nowrap; }
+table.hkk-readout td.val { text-align: right; font-weight: 600; color: #14213d; }
+table.hkk-readout td.unit { color: #52606d; }
+"""
+
+_CARD = {"background": "#ffffff", "border-radius": "10px", "box-shadow": "0 1px 4px rgba(20,33,61,0.12)",
+         "padding": "6px 10px"}
+
+
+def _html(text: str, **kw) -> pn.pane.HTML:
+    return pn.pane.HTML(text, stylesheets=[CSS], **kw)
+
+
+def target_icon(key: str, size: int = 46, color: str = "#0072B2") -> str:
+    """A small inline SVG of a Table I collision type (no external resources)."""
+    sph = f'<circle cx="13" cy="20" r="9" fill="{color}"/>' \
+          '<path d="M1 20 h-0" stroke="#333"/>'
+    arrow = '<path d="M2 8 l8 0 m-3 -3 l3 3 l-3 3" fill="none" stroke="#333" stroke-width="1.4"/>'
+    grey = "#9aa5b1"
+    tgt = {
+        "fixed-sphere": f'<circle cx="31" cy="20" r="9" fill="{grey}"/>'
+                        '<path d="M31 29 v8 M25 37 h12 M26 37 l-2 3 M30 37 l-2 3 M34 37 l-2 3" '
+                        'stroke="#333" stroke-width="1.4"/>',
+        "plane": '<rect x="23" y="4" width="5" height="34" fill="#9aa5b1"/>'
+                 '<path d="M28 6 l5 -3 M28 14 l5 -3 M28 22 l5 -3 M28 30 l5 -3 M28 38 l5 -3" '
+                 'stroke="#333" stroke-width="1.2"/>',
+        "free-sphere": f'<circle cx="31" cy="20" r="9" fill="{grey}"/>'
+                       '<path d="M42 20 l-0 0" stroke="#333"/>',
+        "free-cylinder": '<rect x="22" y="11" width="20" height="18" rx="2" fill="#9aa5b1"/>',
+    }[key]
+    return (f'<svg width="{size}" height="{int(size * 0.9)}" viewBox="0 0 44 40" '
+            f'xmlns="http://www.w3.org/2000/svg" role="img" aria-label="{key}">{arrow}{sph}{tgt}</svg>')
+
+
+class LogControl:
+    """Log-scale slider + typed entry + unit + tooltip + message for one state parameter.
+
+    The slider holds ``log10(value)``; the server applies it on ``value_throttled`` (drag end),
+    rounded to 3 significant figures. The text box takes any value inside the parameter's bounds;
+    anything else is refused with a message under the widget and the state is left unchanged.
+    """
+
+    def __init__(self, state: DashboardState, name: str, *, lo: float | None = None, zero_is_off=False):
+        self.state, self.name, self.zero_is_off = state, name, zero_is_off
+        p = state.param[name]
+        lo_b, hi_b = p.bounds
+        lo = lo if lo is not None else lo_b
+        sym, word = LABELS[name]
+        unit = UNITS[name]
+        self._syncing = False
+        off = f"if (tick <= {math.log10(lo) + 1e-9}) {{ return 'off'; }}" if zero_is_off else ""
+        fmt = CustomJSTickFormatter(code=off + "return Number(Math.pow(10, tick).toPrecision(3)).toExponential()"
+                                    ".replace('e+', 'e').replace(/\\.0+e/, 'e');")
+        self._lo = math.log10(lo)
+        self.slider = pn.widgets.FloatSlider(
+            name=f"{sym} [{unit}]", start=self._lo, end=math.log10(hi_b), step=0.01,
+            value=self._to_slider(getattr(state, name)), format=fmt, width=210, margin=(2, 6),
+        )
+        self.text = pn.widgets.TextInput(value=format_si(getattr(state, name)), width=88, margin=(14, 2, 2, 2),
+                                         name="", css_classes=[f"entry-{name}"])
+        self.tip = pn.widgets.TooltipIcon(value=f"{word}. {p.doc}", margin=(16, 0, 0, 0))
+        self.error = _html("", css_classes=["hkk-err"], margin=(0, 8), width=320, visible=False,
+                           name=f"error-{name}")
+        self.slider.param.watch(self._on_slider, "value_throttled")
+        self.text.param.watch(self._on_text, "value")
+        state.param.watch(self._on_state, name)
+        self.panel = pn.Column(pn.Row(self.slider, self.text, self.tip, margin=0), self.error, margin=0)
+
+    def _to_slider(self, x: float) -> float:
+        """log10 of ``x``, clipped to the slider (0 -> the left end, "off")."""
+        return self._lo if x <= 0 else max(self._lo, math.log10(x))
+
+    def _on_slider(self, event):
+        if self._syncing or event.new is None:
+            return
+        x = float(f"{10 ** event.new:.3g}")
+        if self.zero_is_off and event.new <= self.slider.start + 1e-9:
+            x = 0.0
+        lo, hi = self.state.param[self.name].bounds
+        x = min(max(x, lo), hi)
+        self.error.visible = False
+        if not math.isclose(x, getattr(self.state, self.name), rel_tol=1e-9):
+            setattr(self.state, self.name, x)
+
+    def _on_text(self, event):
+        if self._syncing:
+            return
+        x, msg = parse_entry(self.state, self.name, event.new)
+        if x is None:
+            self.error.object = msg
+            self.error.visible = True
+            return
+        self.error.visible = False
+        if x != getattr(self.state, self.name):
+            setattr(self.state, self.name, x)
+        else:
+            self._on_state(None)
+
+    def _on_state(self, _event):
+        x = getattr(self.state, self.name)
+        self._syncing = True
+        try:
+            self.slider.value = min(max(self._to_slider(x), self.slider.start), self.slider.end)
+            self.text.value = format_si(x)
+            self.error.visible = False
+        finally:
+            self._syncing = False
+
+
+class Dashboard:
+    """One session's dashboard: widgets, figures and the callbacks between them and the state."""
+
+    def __init__(self, state: DashboardState | None = None):
+        self.state = state or DashboardState()
+        st = self.state
+        self._last_base = None
+        # --- data sources (updated in place) --------------------------------------------------
+        empty = {k: [] for k in ("v", "v0", "eps", "tau", "tau0", "tau_el", "tau_el0", "beta",
+                                 "eps_small", "eps_large")}
+        self.src = ColumnDataSource(data=dict(empty), name="curves")
+        self.ref_src = ColumnDataSource(data={"v": [], "eps": [], "tau": []}, name="reference")
+        self.base_src = ColumnDataSource(data={k: [] for k in ("E", "nu", "rho", "d", "D", "target")},
+                                         name="curve_base")
+        arrow_cols = {k: [] for k in ("x0", "y0", "x1", "y1", "x1_0", "y1_0", "tau_scaled")}
+        self.arrow_eps = ColumnDataSource(data=dict(arrow_cols), name="arrow_eps")
+        self.arrow_tau = ColumnDataSource(data=dict(arrow_cols), name="arrow_tau")
+        self.marker_src = ColumnDataSource(data={"v": [], "eps": [], "tau": []}, name="marker")
+        self.trace_src = ColumnDataSource(
+            data={k: [] for k in ("t", "delta", "ddelta", "F_el", "F_dis", "F_total")}, name="trace")
+        self.trace_end = ColumnDataSource(data={"t": [], "y": []}, name="trace_end")
+        # --- controls ------------------------------------------------------------------------
+        self.controls = {n: LogControl(st, n) for n in ("E", "D", "d", "rho")}
+        self.controls["gamma"] = LogControl(st, "gamma", lo=1e-3, zero_is_off=True)
+        self.controls["v"] = LogControl(st, "v")
+        self.nu = pn.widgets.FloatSlider(name="\u03bd [-]", start=0.0, end=0.49, step=0.01, value=st.nu,
+                                         width=210, margin=(2, 6))
+        self.nu.param.watch(lambda e: setattr(st, "nu", round(e.new, 4)) if e.new is not None else None,
+                            "value_throttled")
+        st.param.watch(lambda e: setattr(self.nu, "value", e.new), "nu")
+        tnames = {k: f"{t.letter} \u00b7 {t.label.split(' (')[0]}" for k, t in physics.TARGETS.items()}
+        self._tnames = tnames
+        self.target = pn.widgets.RadioButtonGroup(
+            options={v: k for k, v in tnames.items()}, value=st.target, orientation="vertical",
+            button_type="primary", button_style="outline", width=180, margin=(4, 6))
+        self.target.link(st, value="target", bidirectional=True)
+        self.target_pic = _html(self._target_svg(), width=110, margin=(4, 2))
+        self.criterion = pn.widgets.RadioButtonGroup(
+            options={"F = 0 (correct)": "force", "\u03b4 = 0 (paper)": "overlap"}, value=st.criterion,
+            button_type="primary", button_style="outline", width=300, margin=(4, 6))
+        self.criterion.link(st, value="criterion", bidirectional=True)
+        self.gravity = pn.widgets.Checkbox(name="gravity", value=st.gravity, margin=(6, 8))
+        self.gravity.link(st, value="gravity", bidirectional=True)
+        self.preset = pn.widgets.Select(options={p.label: k for k, p in PRESETS.items()}, value=st.preset,
+                                        width=200, margin=(4, 6), name="")
+        self.preset.param.watch(self._on_preset, "value")
+        st.param.watch(lambda e: setattr(self.preset, "value", e.new), "preset")
+        self.reset = pn.widgets.Button(name="Reset", button_type="default", width=80, margin=(4, 6))
+        self.reset.on_click(lambda _e: st.reset())
+        self.teaching = pn.widgets.Switch(value=st.teaching, margin=(10, 4, 0, 4), width=40)
+        self.teaching.link(st, value="teaching", bidirectional=True)
+        # --- texts ---------------------------------------------------------------------------
+        self.alert = pn.pane.Alert("", alert_type="danger", visible=False, margin=(0, 10),
+                                   sizing_mode="stretch_width")
+        self.rule = _html("", css_classes=["hkk-rule"], sizing_mode="stretch_width", margin=(0, 12))
+        self.readout = _html("", width=340, margin=(4, 8))
+        self.source_note = _html("", css_classes=["hkk-note"], width=330, margin=(0, 8))
+        self.physics_notes = _html("", css_classes=["hkk-note"], width=330, margin=(0, 8))
+        # --- figures -------------------------------------------------------------------------
+        self.eps_fig = self._eps_figure()
+        self.tau_fig = self._tau_figure()
+        self.trace_fig = self._trace_figure()
+        self._install_clientside()
+        self.trace_card = pn.Card(pn.pane.Bokeh(self.trace_fig, margin=0), title="Fig. 1 \u2014 one collision at v",
+                                  collapsed=False, styles=_CARD, margin=(6, 6), header_background="#ffffff")
+        self.trace_card.param.watch(lambda e: self.update_trace() if not e.new else None, "collapsed")
+        # --- wiring --------------------------------------------------------------------------
+        st.param.watch(lambda e: self.update_curves(), ["E", "nu", "rho", "D", "d", "target", "criterion",
+                                                        "preset"])
+        st.param.watch(lambda e: self.update_point(), ["v"])
+        st.param.watch(lambda e: self.update_notes(), ["gamma", "gravity"])
+        st.param.watch(lambda e: self.apply_teaching(), ["teaching"])
+        st.param.watch(lambda e: setattr(self.target_pic, "object", self._target_svg()), ["target"])
+        self.update_curves()
+        self.update_notes()
+        self.apply_teaching()
+
+    # ------------------------------------------------------------------ figures
+    def _base_fig(self, **kw):
+        f = figure(width=540, height=360, tools="pan,wheel_zoom,box_zoom,reset,save",
+                   toolbar_location="above", background_fill_color="#fbfcfd", border_fill_color="#ffffff",
+                   outline_line_color="#d9dee3", **kw)
+        f.grid.grid_line_color = "#e6e9ed"
+        f.toolbar.logo = None
+        return f
+
+    def _eps_figure(self):
+        f = self._base_fig(x_axis_type="log", y_axis_type="log", x_range=Range1d(*V_WINDOW),
+                           y_range=Range1d(3e-4, 1.6), title="Restitution coefficient \u03b5(v)  (eq. 1)",
+                           x_axis_label="impact velocity v [m/s]", y_axis_label="\u03b5 [-]")
+        ref = f.line("v", "eps", source=self.ref_src, line_color=COLORS["reference"][0], line_width=6,
+                     line_alpha=0.45, name="eps_reference")
+        small = f.line("v", "eps_small", source=self.src, line_color=COLORS["guide"][0], line_dash="dashed",
+                       line_width=2, name="eps_small_guide")
+        large = f.line("v", "eps_large", source=self.src, line_color=COLORS["guide"][0], line_dash="dotted",
+                       line_width=2.5, name="eps_large_guide")
+        cur = f.line("v", "eps", source=self.src, line_color=COLORS["current"][0], line_width=3,
+                     name="eps_curve")
+        mk = f.scatter("v", "eps", source=self.marker_src, size=13, fill_color=COLORS["marker"][0],
+                       line_color="white", line_width=2, name="eps_marker")
+        f.add_layout(Arrow(end=NormalHead(size=11, fill_color="#14213d", line_color="#14213d"),
+                           source=self.arrow_eps, x_start="x0", y_start="y0", x_end="x1", y_end="y1",
+                           line_width=2, line_color="#14213d", name="eps_arrow"))
+        f.add_tools(HoverTool(renderers=[cur], tooltips=[("v", "@v{0.000e} m/s"), ("\u03b5", "@eps{0.0000}"),
+                                                         ("\u03c4", "@tau{0.000e} s"), ("\u03b2", "@beta{0.000e}")],
+                              mode="vline"))
+        f.add_tools(TapTool(renderers=[cur]))
+        f.on_event(Tap, self._on_tap)
+        self._eps_legend = Legend(items=[("current", [cur]), ("reference (preset)", [ref]),
+                                         ("small v: 1\u2212\u03b5 \u2248 C\u2081\u03b2 \u221d v^1/5", [small]),
+                                         ("large v: \u03b5 \u221d v^\u22121/3", [large]),
+                                         ("traced v (click a curve to move)", [mk])],
+                                  location="bottom_left", background_fill_alpha=0.85, label_text_font_size="9.5pt",
+                                  spacing=0, padding=6)
+        f.add_layout(self._eps_legend)
+        return f
+
+    def _tau_figure(self):
+        f = self._base_fig(x_axis_type="log", y_axis_type="log", x_range=self.eps_fig.x_range,
+                           title="Collision time \u03c4(v)", x_axis_label="impact velocity v [m/s]",
+                           y_axis_label="\u03c4 [s]")
+        ref = f.line("v", "tau", source=self.ref_src, line_color=COLORS["reference"][0], line_width=6,
+                     line_alpha=0.45, name="tau_reference")
+        el = f.line("v", "tau_el", source=self.src, line_color=COLORS["elastic"][0], line_dash="dashed",
+                    line_width=2, name="tau_elastic")
+        cur = f.line("v", "tau", source=self.src, line_color=COLORS["current"][0], line_width=3,
+                     name="tau_curve")
+        mk = f.scatter("v", "tau", source=self.marker_src, size=13, fill_color=COLORS["marker"][0],
+                       line_color="white", line_width=2, name="tau_marker")
+        f.add_layout(Arrow(end=NormalHead(size=11, fill_color="#14213d", line_color="#14213d"),
+                           source=self.arrow_tau, x_start="x0", y_start="y0", x_end="x1", y_end="y1",
+                           line_width=2, line_color="#14213d", name="tau_arrow"))
+        f.add_tools(HoverTool(renderers=[cur], tooltips=[("v", "@v{0.000e} m/s"), ("\u03c4", "@tau{0.000e} s"),
+                                                         ("\u03b5", "@eps{0.0000}")], mode="vline"))
+        f.on_event(Tap, self._on_tap)
+        self._tau_legend = Legend(items=[("current", [cur]), ("reference (preset)", [ref]),
+                                         ("elastic, eq. 4: \u03c4 \u221d v^\u22121/5", [el]), ("traced v", [mk])],
+                                  location="bottom_left", background_fill_alpha=0.85, label_text_font_size="9.5pt",
+                                  spacing=0, padding=6)
+        f.add_layout(self._tau_legend)
+        return f
+
+    def _trace_figure(self):
+        f = self._base_fig(title="Overlap, rate and forces (each / its max)",
+                           x_axis_label="reduced time t / T", y_axis_label="normalised [-]",
+                           y_range=Range1d(-1.15, 1.15))
+        f.width, f.height = 660, 300
+        items = []
+        for key, label, dash in (("delta", "\u03b4", "solid"), ("ddelta", "d\u03b4/dt", "solid"),
+                                 ("F_total", "F total", "solid"), ("F_el", "F elastic", "dashed"),
+                                 ("F_dis", "F dissipative", "dashed")):
+            r = f.line("t", key, source=self.trace_src, line_color=COLORS[key][0], line_width=2.5,
+                       line_dash=dash, name=f"trace_{key}")
+            items.append((label, [r]))
+        self.end_span = Span(location=0, dimension="height", line_color="#14213d", line_dash="dotdash",
+                             line_width=1.5)
+        f.add_layout(self.end_span)
+        f.scatter("t", "y", source=self.trace_end, size=10, fill_color=COLORS["delta"][0], line_color="white",
+                  name="trace_residual")
+        self.end_label = Label(x=8, x_units="screen", y=-1.07, text="", text_font_size="9.5pt",
+                               text_color="#14213d", background_fill_color="white", background_fill_alpha=0.8,
+                               text_align="left")
+        f.add_layout(self.end_label)
+        self._trace_legend = Legend(items=items, location="top_left", background_fill_alpha=0.0,
+                                    label_text_font_size="9.5pt", spacing=2, padding=4, border_line_alpha=0)
+        f.add_layout(self._trace_legend, "right")
+        return f
+
+    def _install_clientside(self):
+        code = clientside.rescale_code(store.target_factors())
+        c = self.controls
+        args = {"src": self.src, "base": self.base_src, "arrows_eps": self.arrow_eps, "arrows_tau": self.arrow_tau,
+                "sE": c["E"].slider, "sD": c["D"].slider, "sd": c["d"].slider, "srho": c["rho"].slider,
+                "snu": self.nu}
+        for w in (c["E"].slider, c["D"].slider, c["d"].slider, c["rho"].slider, self.nu):
+            w.jscallback(value=code, args=args)
+
+    def _target_svg(self):
+        return "".join(
+            f'<div style="display:flex;align-items:center;height:31.5px;opacity:{1 if k == self.state.target else 0.35}">'
+            f'{target_icon(k, 40)}</div>' for k in physics.TARGETS)
+
+    # ------------------------------------------------------------------ callbacks
+    def _on_preset(self, event):
+        if event.new != self.state.preset:
+            self.state.apply_preset(event.new)
+
+    def _on_tap(self, event):
+        x = event.x
+        if x is None or not math.isfinite(x) or x <= 0:
+            return
+        lo, hi = self.state.param["v"].bounds
+        self.state.v = float(f"{min(max(x, lo), hi):.3g}")
+
+    def _error(self, where: str, exc: Exception):
+        self.alert.object = f"**{where} failed; showing the last good state.** {type(exc).__name__}: {exc}"
+        self.alert.visible = True
+
+    # ------------------------------------------------------------------ updates
+    def update_curves(self):
+        st = self.state
+        try:
+            cur_col, ref_col = st.collision(), st.reference()
+            cur = store.curves(**st.physical(), criterion=st.criterion)
+            refp = PRESETS[st.preset].parameters()
+            refp.pop("v")
+            ref = store.curves(**refp, criterion=st.criterion)
+            sh = store.curve_shift(ref_col, cur_col)
+        except Exception as exc:  # noqa: BLE001 - any backend failure: keep the last good view
+            self._error("Recomputing the curves", exc)
+            return
+        self.alert.visible = False
+        self.src.data = {
+            "v": cur.v, "v0": cur.v.copy(), "eps": cur.eps, "tau": cur.tau, "tau0": cur.tau.copy(),
+            "tau_el": cur.tau_el, "tau_el0": cur.tau_el.copy(), "beta": cur.beta, "eps_small": cur.eps_small,
+            "eps_large": cur.eps_large,
+        }
+        p = st.physical()
+        self.base_src.data = {k: [p[k]] for k in ("E", "nu", "rho", "d", "D", "target")}
+        self.ref_src.data = {"v": ref.v, "eps": ref.eps, "tau": ref.tau}
+        # the arrow joins equal-beta points: reference -> current, at the point nearest the window's middle
+        mid = math.sqrt(V_WINDOW[0] * V_WINDOW[1])
+        i = int(np.argmin(np.abs(np.log(cur.v / mid))))
+        self.arrow_eps.data = {"x0": [ref.v[i]], "y0": [ref.eps[i]], "x1": [cur.v[i]], "y1": [cur.eps[i]],
+                               "x1_0": [cur.v[i]], "y1_0": [cur.eps[i]], "tau_scaled": [0]}
+        self.arrow_tau.data = {"x0": [ref.v[i]], "y0": [ref.tau[i]], "x1": [cur.v[i]], "y1": [cur.tau[i]],
+                               "x1_0": [cur.v[i]], "y1_0": [cur.tau[i]], "tau_scaled": [1]}
+        self._eps_legend.items[3].label = {"value": f"large v: \u03b5 \u221d v^{cur.slope_large}"}
+        self.rule.object = (f"<b>Table II shift from the preset:</b> {sh.rule} "
+                            f"<span class='hkk-note'>(s = {format_si(sh.v_factor, 4)}, "
+                            f"u = {format_si(sh.tau_factor, 4)}; backend: {cur.method})</span>")
+        p0 = PRESETS[st.preset]
+        self.source_note.object = (f"<b>{p0.label}</b>: E, \u03bd, \u03c1 from {p0.source}. "
+                                   f"D: {p0.D_source}.")
+        self.update_point()
+
+    def update_point(self):
+        st = self.state
+        try:
+            pt = store.point(**st.physical(), criterion=st.criterion, v=st.v)
+        except Exception as exc:  # noqa: BLE001
+            self._error("The readout", exc)
+            return
+        self.marker_src.data = {"v": [pt.v], "eps": [pt.eps], "tau": [pt.tau]}
+        self._point = pt
+        self.update_trace()
+
+    def update_trace(self):
+        st = self.state
+        if self.trace_card.collapsed if hasattr(self, "trace_card") else False:
+            return  # only visible views compute
+        try:
+            tr = store.trace(**st.physical(), criterion=st.criterion, v=st.v)
+        except Exception as exc:  # noqa: BLE001
+            self._error("The collision trace", exc)
+            self._render_readout(None)
+            return
+        self.trace_src.data = {"t": tr.t, "delta": tr.delta, "ddelta": tr.ddelta, "F_el": tr.F_el,
+                               "F_dis": tr.F_dis, "F_total": tr.F_total}
+        self.trace_end.data = {"t": [tr.t_end], "y": [tr.delta_end_rel]}
+        self.end_span.location = tr.t_end
+        end_word = "F = 0" if st.criterion == "force" else "\u03b4 = 0"
+        self.end_label.text = (f"end of contact ({end_word}) at t/T = {tr.t_end:.3f}; "
+                               f"residual \u03b4/\u03b4max = {tr.delta_end_rel:.3f}")
+        self.end_label.y = -1.05
+        self.trace_fig.x_range.start = 0
+        self._render_readout(tr)
+
+    def _render_readout(self, tr):
+        pt = getattr(self, "_point", None)
+        rows = []
+        if pt is not None:
+            rows += [("\u03b2", pt.beta, "", "Sec. III D"), ("\u03b5", pt.eps, "", "eq. 1"),
+                     ("\u03c4", pt.tau, "s", f"end: {self.state.criterion}"), ("\u03b4max", pt.delta_max, "m", "")]
+        if tr is not None:
+            rows += [("T", tr.time_unit, "s", "time unit"),
+                     ("\u03b4 at separation", tr.delta_end, "m", "")]
+        body = "".join(
+            f"<tr><td>{n}</td><td class='val'>{format_html(x, 4)}</td><td class='unit'>{u}</td>"
+            f"<td class='unit'>{w}</td></tr>" for n, x, u, w in rows)
+        v = format_si(self.state.v)
+        self.readout.object = (f"<div style='font-weight:600;margin-bottom:4px'>At v = {v} m/s</div>"
+                               f"<table class='hkk-readout'>{body}</table>")
+
+    def update_notes(self):
+        st = self.state
+        notes = []
+        if st.gamma == 0:
+            notes.append("Cohesion is <b>not active</b> (\u03b3 = 0).")
+        elif not store.optional_physics("cohesion"):
+            notes.append(f"Cohesion is <b>not active</b>: \u03b3 = {format_si(st.gamma)} J/m\u00b2 is set, "
+                         "but the cohesion physics (<code>physics.cohesion</code>) is not installed yet; "
+                         "curves are without cohesion.")
+        else:
+            notes.append("<code>physics.cohesion</code> is installed; its view is not wired into the dashboard "
+                         "yet (hook: <code>Dashboard.update_notes</code>); curves are without cohesion.")
+        if st.gravity:
+            if store.optional_physics("gravity"):
+                notes.append("<code>physics.gravity</code> is installed; its view is not wired in yet; "
+                             "curves are without gravity.")
+            else:
+                notes.append("Gravity is <b>not active</b>: <code>physics.gravity</code> is not installed yet; "
+                             "curves are without gravity.")
+        self.physics_notes.object = "<br>".join(notes)
+
+    def apply_teaching(self):
+        big = self.state.teaching
+        k = 1 if big else 0
+        for f in (self.eps_fig, self.tau_fig, self.trace_fig):
+            f.title.text_font_size = "17pt" if big else "12pt"
+            for ax in (f.xaxis, f.yaxis):
+                ax.axis_label_text_font_size = "16pt" if big else "11pt"
+                ax.major_label_text_font_size = "14pt" if big else "9.5pt"
+                ax.axis_line_width = 2 if big else 1
+            f.background_fill_color = "#ffffff" if big else "#fbfcfd"
+            f.grid.grid_line_color = "#c4cad1" if big else "#e6e9ed"
+            for r in f.renderers:
+                glyph = getattr(r, "glyph", None)
+                if glyph is None or not hasattr(glyph, "line_width"):
+                    continue
+                name = r.name or ""
+                key = {"eps_curve": "current", "tau_curve": "current", "eps_reference": "reference",
+                       "tau_reference": "reference", "tau_elastic": "elastic", "eps_small_guide": "guide",
+                       "eps_large_guide": "guide"}.get(name, name.replace("trace_", ""))
+                if key in COLORS and hasattr(glyph, "line_color"):
+                    glyph.line_color = COLORS[key][k]
+        for lg in (self._eps_legend, self._tau_legend, self._trace_legend):
+            lg.label_text_font_size = "13pt" if big else "9.5pt"
+        self.end_label.text_font_size = "13pt" if big else "9.5pt"
+        for name, w in (("current", 5 if big else 3),):
+            for f, rn in ((self.eps_fig, "eps_curve"), (self.tau_fig, "tau_curve")):
+                f.select_one({"name": rn}).glyph.line_width = w
+

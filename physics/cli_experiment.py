@@ -1,0 +1,86 @@
+"""The ``drop`` and ``fit`` subcommands of ``python -m physics`` (Sec. IV).
+
+``drop``
+    a sphere dropped on a plane with gravity: every rebound (impact velocity, eps), the cutoff
+    velocity and the equilibrium overlap (:func:`physics.gravity.drop`).
+``fit``
+    fit the damping constant ``D`` to ball-drop data in a CSV file (:mod:`physics.fitting`).
+
+:func:`register` adds both to an ``argparse`` subparsers object; each handler returns an exit code.
+Bad arguments or data raise ``ValueError``, which ``physics.cli.main`` turns into exit code 2 and one
+line on stderr (for a data file: every invalid line number).
+"""
+
+from __future__ import annotations
+
+import json
+
+from .geometry import TARGETS
+
+__all__ = ["register"]
+
+
+def _material(p, *, with_D: bool):
+    p.add_argument("--E", type=float, required=True, help="Young's modulus [Pa]")
+    p.add_argument("--nu", type=float, required=True, help="Poisson's ratio [-], 0 <= nu < 0.5")
+    p.add_argument("--rho", type=float, required=True, help="density [kg/m^3]")
+    p.add_argument("--d", type=float, required=True,
+                   help="sphere diameter [m] (for a tablet: twice the curvature radius of its faces)")
+    if with_D:
+        p.add_argument("--D", type=float, required=True, help="damping constant D of eq. 5 [Pa s]")
+    p.add_argument("--g", type=float, default=None, help="gravitational acceleration [m/s^2] (default 9.80665)")
+
+
+def _drop(args) -> int:
+    from .gravity import STANDARD_GRAVITY, drop
+
+    g = STANDARD_GRAVITY if args.g is None else args.g
+    r = drop(E=args.E, nu=args.nu, rho=args.rho, d=args.d, D=args.D, H=args.H, g=g)
+    if args.json:
+        print(json.dumps(r.to_dict()))
+        return 0
+    print(f"# sphere d={args.d:g} m dropped from H={r.H:g} m onto a plane, g={g:g} m/s^2")
+    print(f"{'n':>4} {'v [m/s]':>14} {'eps [-]':>12} {'tau [s]':>12}")
+    for i, b in enumerate(r.rebounds, 1):
+        print(f"{i:>4} {b.v:>14.6g} {b.eps:>12.6g} {b.tau:>12.4g}")
+    print(f"# {len(r.rebounds)} rebound(s); next impact at {r.v_final:.4g} m/s stays in contact")
+    print(f"# cutoff impact velocity {r.v_cutoff:.6g} m/s; equilibrium overlap delta_0 {r.delta_0:.6g} m")
+    return 0
+
+
+def _fit(args) -> int:
+    from .fitting import fit_csv
+    from .gravity import STANDARD_GRAVITY
+
+    g = STANDARD_GRAVITY if args.g is None else args.g
+    r = fit_csv(args.data, g=g, E=args.E, nu=args.nu, rho=args.rho, d=args.d, target=args.target,
+                tablet_mass=args.tablet_mass, confidence=args.confidence)
+    if args.json:
+        print(json.dumps(r.to_dict()))
+        return 0
+    pct = round(100 * r.confidence, 6)
+    print(f"# {r.v.size} points, target={r.target}, d={r.d:g} m, rho_eff={r.rho_eff:.6g} kg/m^3"
+          f"{' (weighted by 1/sigma^2)' if r.weighted else ' (unweighted)'}")
+    print(f"D = {r.D:.6g} Pa s   {pct:g}% interval [{r.D_low:.6g}, {r.D_high:.6g}] Pa s")
+    print(f"A = D (1 - nu^2) / E = {r.A:.4g} s   chi2 = {r.chi2:.4g} for {r.dof} dof")
+    return 0
+
+
+def register(subparsers) -> None:
+    """Add ``drop`` and ``fit`` to ``subparsers`` (from ``ArgumentParser.add_subparsers``)."""
+    p = subparsers.add_parser("drop", help="ball drop with gravity: rebounds, cutoff, delta_0 (Fig. 5a)")
+    _material(p, with_D=True)
+    p.add_argument("--H", type=float, default=None, help="drop height [m] (default 100 d)")
+    p.add_argument("--json", action="store_true",
+                   help='print {"rebounds": [{"v", "eps"}, ...], "v_cutoff", "delta_0", ...} (SI)')
+    p.set_defaults(func=_drop)
+
+    f = subparsers.add_parser("fit", help="fit the damping constant D to ball-drop data (Sec. IV A)")
+    f.add_argument("data", help="CSV with columns v,eps[,sigma] or H,h[,sigma] (SI units)")
+    _material(f, with_D=False)
+    f.add_argument("--tablet-mass", type=float, default=None,
+                   help="tablet mass [kg]: treat the tablet as a lighter sphere of diameter d")
+    f.add_argument("--target", choices=list(TARGETS), default="plane", help="Table I target type")
+    f.add_argument("--confidence", type=float, default=0.95, help="confidence level of the interval")
+    f.add_argument("--json", action="store_true", help="print the fit as a JSON object (SI)")
+    f.set_defaults(func=_fit)

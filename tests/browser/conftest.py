@@ -1,0 +1,41 @@
+"""Browser-test fixtures: a real ``explorer serve`` subprocess and Debian's Chromium (never downloaded)."""
+
+from __future__ import annotations
+
+import pytest
+
+from explorer.serving import CHROMIUM, CHROMIUM_ARGS, served
+
+
+@pytest.fixture(scope="session")
+def browser_type_launch_args(browser_type_launch_args):
+    """pytest-playwright: launch the system Chromium with the offline-friendly flags."""
+    return {**browser_type_launch_args, "executable_path": CHROMIUM, "args": CHROMIUM_ARGS, "headless": True}
+
+
+@pytest.fixture(scope="session")
+def server_url():
+    """Base URL of a dashboard served on a free localhost port for the whole test session."""
+    with served() as url:
+        yield url
+
+
+@pytest.fixture
+def app_page(page, server_url):
+    """A page with console errors, page errors and non-local requests recorded (the latter aborted)."""
+    page.errors = []
+    page.foreign = []
+    page.on("console", lambda m: page.errors.append(m.text) if m.type == "error" else None)
+    page.on("pageerror", lambda e: page.errors.append(str(e)))
+
+    def route(r):
+        u = r.request.url
+        if u.startswith(server_url.rstrip("/").rsplit(":", 1)[0]) or u.startswith(("data:", "blob:")):
+            r.continue_()
+        else:
+            page.foreign.append(u)
+            r.abort()
+
+    page.route("**/*", route)
+    page.set_default_timeout(30_000)
+    return page

@@ -1,0 +1,129 @@
+"""The served dashboard in a real browser (Playwright + Debian Chromium).
+
+Reference numbers come from the backend (:func:`physics.scaling.shift`) or from Table II's rule for
+``E x alpha`` (``s = alpha^3``, ``u = 1/alpha``), never from the dashboard itself.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from playwright.sync_api import expect
+
+import physics
+from physics import scaling
+from physics.api import Collision, Material
+from explorer.serving import CURVE_JS, wait_for_curves
+
+pytestmark = pytest.mark.ui
+
+MCC = dict(E=6e9, nu=0.3, rho=1560.0, D=12000.0, d=1e-4, target="free-sphere")
+
+#: Find a slider model by the start of its title and return it (window.__slider).
+FIND_SLIDER = """(title) => { const doc = Bokeh.documents[0];
+  for (const m of doc.all_models) { if (m.type === 'Slider' && typeof m.title === 'string'
+      && m.title.startsWith(title)) { return m.id; } } return null; }"""
+
+SET_SLIDER = """([id, prop, x]) => { const m = Bokeh.documents[0].get_model_by_id(id);
+  const o = {}; o[prop] = x; m.setv(o); return m.value; }"""
+
+TRACE_JS = """() => { const r = Bokeh.documents[0].get_model_by_name('trace_delta');
+  return r ? Array.from(r.data_source.data.delta) : null; }"""
+
+
+def _open(page, url):
+    page.goto(url)
+    return wait_for_curves(page)
+
+
+def _entry(page, name):
+    return page.locator(f".entry-{name} input")
+
+
+def test_page_loads_without_console_errors_or_foreign_requests(app_page, server_url):
+    data = _open(app_page, server_url)
+    app_page.wait_for_timeout(500)
+    assert len(data["v"]) > 50 and all(math.isfinite(x) for x in data["eps"])
+    assert app_page.errors == []
+    assert app_page.foreign == []  # no CDN, no web font
+    # Readout: numbers with units, never a NaN
+    body = app_page.locator("table.hkk-readout").inner_text()  # CSS selectors pierce shadow roots
+    assert "nan" not in body.lower() and "m" in body
+
+
+def test_E_x10_moves_eps_curve_right_by_1000_in_browser_then_on_server(app_page, server_url):
+    """Table II, E -> 10 E: s = 10^3 (right by 1000), u = 1/10. Client-side first, then the server's exact answer."""
+    before = _open(app_page, server_url)
+    sid = app_page.evaluate(FIND_SLIDER, "E [")
+    assert sid is not None
+    x0 = app_page.evaluate("(id) => Bokeh.documents[0].get_model_by_id(id).value", sid)
+    app_page.evaluate(SET_SLIDER, [sid, "value", x0 + 1.0])  # drag: `value` only
+    during = app_page.evaluate(CURVE_JS)
+    v0, v1 = np.array(before["v"]), np.array(during["v"])
+    np.testing.assert_allclose(v1 / v0, 1e3, rtol=1e-9)
+    np.testing.assert_array_equal(during["eps"], before["eps"])
+    np.testing.assert_allclose(np.array(during["tau"]) / np.array(before["tau"]), 0.1, rtol=1e-9)
+    # drag end: the server recomputes exactly and the typed entry follows
+    app_page.evaluate(SET_SLIDER, [sid, "value_throttled", x0 + 1.0])
+    expect(_entry(app_page, "E")).to_have_value("6e10")
+    app_page.wait_for_function(  # the server's exact data carries its parameters
+        "() => Bokeh.documents[0].get_model_by_name('curve_base').data.E[0] === 6e10")
+    after = app_page.evaluate(CURVE_JS)
+    np.testing.assert_allclose(np.array(after["v"]) / v0, 1e3, rtol=1e-9)
+    np.testing.assert_allclose(after["eps"], before["eps"], rtol=1e-9, atol=1e-12)
+    app_page.get_by_text("E x10: eps(v) right by 1000; tau(v) down by 10, right by 1000").wait_for()
+    assert app_page.errors == []
+
+
+def test_url_query_opens_that_state(app_page, server_url):
+    """A link with E, target, v, criterion opens exactly that view; the curve is the backend's shift of MCC."""
+    base = _open(app_page, server_url)
+    data = _open(app_page, server_url + "?E=2e10&target=plane&v=0.5&criterion=overlap&d=0.002")
+    assert _entry(app_page, "E").input_value() == "2e10"
+    assert _entry(app_page, "v").input_value() == "0.5"
+    assert _entry(app_page, "d").input_value() == "0.002"
+    s = scaling.shift(
+        Collision(Material(E=6e9, nu=0.3, rho=1560.0, D=12000.0), d=1e-4, target="free-sphere"),
+        Collision(Material(E=2e10, nu=0.3, rho=1560.0, D=12000.0), d=0.002, target="plane"),
+    ).v_factor
+    np.testing.assert_allclose(np.array(data["v"]) / np.array(base["v"]), s, rtol=1e-9)
+    # overlap criterion: eps from the backend at the first grid point
+    ref = physics.restitution(data["v"][:3], **{**MCC, "E": 2e10, "d": 0.002, "target": "plane"},
+                              criterion="overlap", method="direct")
+    np.testing.assert_allclose(data["eps"][:3], ref, rtol=1e-8)
+    assert "Plane" in app_page.locator(".bk-btn.bk-active").all_inner_texts().__str__()
+
+
+def test_out_of_range_entry_is_refused_with_message(app_page, server_url):
+    before = _open(app_page, server_url)
+    box = _entry(app_page, "E")
+    box.fill("1e13")
+    box.press("Enter")
+    msg = app_page.get_by_text("E = 1e13 Pa is out of range")
+    msg.wait_for(state="visible")
+    assert "valid range: [1e6, 1e12] Pa" in msg.inner_text()
+    app_page.wait_for_timeout(300)
+    assert app_page.evaluate(CURVE_JS)["v"] == before["v"]  # state unchanged
+    box.fill("abc")
+    box.press("Enter")
+    app_page.get_by_text("E = 'abc' is not a number").wait_for(state="visible")
+    box.fill("6e10")  # a valid value clears the message
+    box.press("Enter")
+    app_page.get_by_text("is not a number").wait_for(state="hidden")
+
+
+def test_traces_update_when_v_changes(app_page, server_url):
+    _open(app_page, server_url)
+    app_page.wait_for_function(f"() => {{ const t = ({TRACE_JS})(); return t && t.length > 10; }}")
+    t0 = app_page.evaluate(TRACE_JS)
+    box = _entry(app_page, "v")
+    box.fill("1e-5")
+    box.press("Enter")
+    app_page.wait_for_function(f"(old) => {{ const t = ({TRACE_JS})(); return t && t.join() !== old.join(); }}",
+                               arg=t0)
+    t1 = app_page.evaluate(TRACE_JS)
+    assert max(t1) == pytest.approx(1.0) and all(math.isfinite(x) for x in t1)
+    app_page.get_by_text("At v = 1e-5 m/s").wait_for()
+    assert app_page.errors == []

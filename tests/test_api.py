@@ -1,0 +1,89 @@
+"""The SI API: shapes, the elastic limit for every target type, traces (Fig. 1) in SI."""
+
+import numpy as np
+import pytest
+
+import physics
+from physics.closed_forms import collision_time_elastic, delta_max_elastic
+from physics.geometry import target_geometry
+
+MCC = dict(E=6e9, nu=0.3, rho=1560.0)
+
+
+@pytest.mark.parametrize("target", list(physics.TARGETS))
+@pytest.mark.parametrize("method", ["table", "direct"])
+def test_elastic_limit_every_target(target, method):
+    v = np.array([1e-3, 1.0, 100.0])
+    r = physics.collide(v, target=target, d=1e-4, D=0.0, method=method, **MCC)
+    g = target_geometry(target, d=1e-4, **MCC)
+    np.testing.assert_allclose(r.eps, 1.0, atol=1e-12)
+    np.testing.assert_allclose(r.tau, collision_time_elastic(g, v), rtol=1e-10)
+    np.testing.assert_allclose(r.delta_max, delta_max_elastic(g, v), rtol=1e-10)
+
+
+def test_shapes_are_preserved():
+    v = np.ones((2, 3))
+    assert physics.restitution(v, target="plane", d=1e-3, D=10.0, **MCC).shape == (2, 3)
+    assert physics.restitution(2.0, target="plane", d=1e-3, D=10.0, **MCC).shape == ()
+
+
+def test_trace_in_si_units():
+    kw = dict(target="free-sphere", d=1e-4, D=12000.0, **MCC)
+    tr = physics.trace(1.0, points=801, **kw)
+    r = physics.collide([1.0], **kw)
+    assert tr.eps == pytest.approx(r.eps[0], rel=1e-9)
+    assert tr.t_end == pytest.approx(r.tau[0], rel=1e-9)
+    assert tr.delta.max() == pytest.approx(r.delta_max[0], rel=1e-5)
+    assert tr.ddelta[0] == pytest.approx(1.0)
+    assert tr.F_total[-1] == pytest.approx(0.0, abs=1e-9 * tr.F_total.max())
+    assert tr.delta_end > 0
+    np.testing.assert_allclose(tr.F_total, tr.F_el + tr.F_dis, atol=1e-14 * tr.F_el.max())
+    # Forces from the SI kernels of forces.py agree with the trace's reduced-unit ones.
+    g = target_geometry("free-sphere", d=1e-4, **MCC)
+    np.testing.assert_allclose(tr.F_el, physics.forces.hertz(tr.delta, g.E_eff, g.r_eff), rtol=1e-12)
+    np.testing.assert_allclose(
+        tr.F_dis, physics.forces.kuwabara_kono(tr.delta, tr.ddelta, 12000.0, g.r_eff), rtol=1e-9,
+        atol=1e-12 * tr.F_el.max(),
+    )
+
+
+def test_eq6_si_kernel_matches_its_reduced_form():
+    from physics.forces import prescribed_damping
+    from physics.reduced import prescribed_group
+
+    kw = dict(target="plane", d=1e-3, damping="prescribed", eps0=0.4, **MCC)
+    tr = physics.trace(2.0, points=201, **kw)
+    g = target_geometry("plane", d=1e-3, **MCC)
+    np.testing.assert_allclose(
+        tr.F_dis, prescribed_damping(tr.delta, tr.ddelta, 0.4, g.E_eff, g.r_eff, g.m_eff), rtol=1e-9,
+        atol=1e-12 * tr.F_el.max(),
+    )
+    assert prescribed_group(0.4) > 0
+
+
+@pytest.mark.parametrize(
+    "kw, match",
+    [
+        (dict(E=0.0), r"E = 0.0 Pa is out of range"),
+        (dict(rho=-1.0), r"rho = -1.0"),
+        (dict(d=float("nan")), r"d = nan"),
+        (dict(nu=0.7), r"nu = 0.7"),
+        (dict(D=float("inf")), r"D = inf"),
+        (dict(target="ball"), r"target = 'ball'"),
+        (dict(damping="prescribed"), r"eps0 = None"),
+        (dict(damping="prescribed", eps0=1.5), r"eps0 = 1.5"),
+        (dict(damping="prescribed", eps0=0.0, criterion="overlap"), r"eps0 = 0.0 with criterion"),
+        (dict(method="verlet"), r"dt = nan"),
+    ],
+)
+def test_bad_inputs_name_parameter_value_and_range(kw, match):
+    args = dict(target="plane", d=1e-3, D=10.0, **MCC) | kw
+    with pytest.raises(ValueError, match=match):
+        physics.collide([1.0], **args)
+
+
+def test_verlet_method_through_the_api():
+    kw = dict(target="plane", d=1e-3, D=1000.0, **MCC)
+    a = physics.restitution([1.0], method="verlet", dt=3.218 / 20000, **kw)
+    b = physics.restitution([1.0], **kw)
+    assert a[0] == pytest.approx(b[0], rel=1e-6)
