@@ -6,10 +6,16 @@ with inline CSS: no template, no CDN stylesheet, no web font.
 
 from __future__ import annotations
 
+import sys
+from pathlib import Path
+
 import panel as pn
 
-from .state import URL_PARAMETERS, DashboardState
-from .views import CSS, Dashboard, _CARD, _html
+if not __package__:  # `panel serve explorer/app.py` runs this file as a script, outside its package
+    sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from explorer.state import URL_PARAMETERS, DashboardState  # noqa: E402
+from explorer.views import CSS, Dashboard, _CARD, _html  # noqa: E402
 
 __all__ = ["create_app", "HELP"]
 

@@ -8,6 +8,7 @@ ColumnDataSources (never the panes). While a slider is dragged the browser resca
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -160,6 +161,20 @@ class LogControl:
             self.error.visible = False
         finally:
             self._syncing = False
+
+
+def _bokeh_edit(method):
+    """Run a method that edits Bokeh models directly inside ``pn.io.unlocked()``.
+
+    Panel runs some widget callbacks (e.g. a TextInput's) as no-lock next-tick callbacks; editing a
+    ColumnDataSource there without this fails with "_pending_writes should be non-None". Outside a
+    server session it is a no-op.
+    """
+    @functools.wraps(method)
+    def wrapper(self, *args, **kw):
+        with pn.io.unlocked():
+            return method(self, *args, **kw)
+    return wrapper
 
 
 class Dashboard:
@@ -361,6 +376,7 @@ class Dashboard:
         self.alert.visible = True
 
     # ------------------------------------------------------------------ updates
+    @_bokeh_edit
     def update_curves(self):
         st = self.state
         try:
@@ -398,6 +414,7 @@ class Dashboard:
                                    f"D: {p0.D_source}.")
         self.update_point()
 
+    @_bokeh_edit
     def update_point(self):
         st = self.state
         try:
@@ -409,6 +426,7 @@ class Dashboard:
         self._point = pt
         self.update_trace()
 
+    @_bokeh_edit
     def update_trace(self):
         st = self.state
         if self.trace_card.collapsed if hasattr(self, "trace_card") else False:
@@ -446,6 +464,7 @@ class Dashboard:
         self.readout.object = (f"<div style='font-weight:600;margin-bottom:4px'>At v = {v} m/s</div>"
                                f"<table class='hkk-readout'>{body}</table>")
 
+    @_bokeh_edit
     def update_notes(self):
         st = self.state
         notes = []
@@ -467,6 +486,7 @@ class Dashboard:
                              "curves are without gravity.")
         self.physics_notes.object = "<br>".join(notes)
 
+    @_bokeh_edit
     def apply_teaching(self):
         big = self.state.teaching
         k = 1 if big else 0

@@ -22,11 +22,13 @@ def test_elastic_collision_is_exact(criterion):
     assert np.max(np.abs(energy - 0.5)) < 1e-12
 
 
-@pytest.mark.parametrize("beta", [1e-6, 1e-2, 0.7, 10.0, 1e3, 1e6])
-@pytest.mark.parametrize("criterion", ["force", "overlap"])
+# The overlap criterion stops at beta = 10 here: beyond it the attractive creep lasts ~beta ln beta
+# (see tests/test_master.py for its asymptote).
+@pytest.mark.parametrize(
+    "beta, criterion",
+    [(b, "force") for b in (1e-6, 1e-2, 0.7, 10.0, 1e3, 1e6)] + [(b, "overlap") for b in (1e-6, 1e-2, 0.7, 10.0)],
+)
 def test_tightening_the_tolerance_changes_little(beta, criterion):
-    if criterion == "overlap" and beta > 100:
-        pytest.skip("the overlap criterion's creep is long here; see test_overlap_asymptote")
     a = solve_reduced(beta, criterion=criterion, rtol=1e-13)
     b = solve_reduced(beta, criterion=criterion, rtol=1e-12)
     assert abs(a.eps / b.eps - 1) < 1e-10

@@ -16,6 +16,7 @@ import physics
 from physics import scaling
 from physics.api import Collision, Material
 from explorer.serving import CURVE_JS, wait_for_curves
+from explorer.state import format_si
 
 pytestmark = pytest.mark.ui
 
@@ -127,3 +128,18 @@ def test_traces_update_when_v_changes(app_page, server_url):
     assert max(t1) == pytest.approx(1.0) and all(math.isfinite(x) for x in t1)
     app_page.get_by_text("At v = 1e-5 m/s").wait_for()
     assert app_page.errors == []
+
+
+def test_clicking_eps_plot_selects_that_velocity(app_page, server_url):
+    """A click on eps(v) at pixel x selects v = x_scale^-1(x), rounded to 3 figures, for the trace and readout."""
+    _open(app_page, server_url)
+    geo = app_page.evaluate("""() => {
+      const fig = [...Bokeh.documents[0].all_models].find(m => m.type === 'Figure' && m.title.text.startsWith('Restitution'));
+      const pv = Bokeh.index.find_one(fig); const f = pv.frame.bbox; const r = pv.canvas_view.el.getBoundingClientRect();
+      const px = f.x + 0.3 * f.width, py = f.y + 0.5 * f.height;
+      return {x: r.x + px, y: r.y + py, v: pv.frame.x_scale.invert(px)}; }""")
+    app_page.mouse.click(geo["x"], geo["y"])
+    app_page.wait_for_function(
+        "(v) => { const d = Bokeh.documents[0].get_model_by_name('marker').data.v;"
+        " return d.length && Math.abs(d[0] / v - 1) < 6e-3; }", arg=geo["v"])
+    expect(_entry(app_page, "v")).to_have_value(format_si(float(f"{geo['v']:.3g}")))
