@@ -7,7 +7,9 @@ Layers, each reading only the one before (STYLE.md pattern 10):
 * :mod:`explorer.views`  -- Bokeh figures updated in place, plus the widgets;
 * :mod:`explorer.clientside` -- the one piece of JavaScript (Table II rescaling while a slider moves);
 * :mod:`explorer.app`    -- ``create_app()``; ``panel serve explorer/app.py`` works;
-* :mod:`explorer.cli`    -- ``explorer serve``.
+* :mod:`explorer.cli`    -- ``explorer serve``;
+* :mod:`explorer.serving`, :mod:`explorer.screenshots` -- a served subprocess + Chromium for tests,
+  benchmarks and ``python3 -m explorer.screenshots``.
 
 Nothing is built at import time.
 """

@@ -20,10 +20,14 @@ def main() -> int:
     with served() as url, sync_playwright() as p:
         browser = launch_chromium(p)
         page = browser.new_page(viewport=VIEWPORT, device_scale_factor=1)
-        for query, name in (("?E=6e10", "dashboard.png"), ("?E=6e10&teaching=true", "dashboard-teaching.png")):
+        shots = (("?E=6e10&v=0.1", "dashboard.png", False),
+                 ("?E=6e10&v=0.1&teaching=true", "dashboard-teaching.png", True))
+        for query, name, open_help in shots:
             page.goto(url + query)
             wait_for_curves(page)
-            page.wait_for_timeout(1200)
+            if open_help:
+                page.get_by_text("What am I seeing?").click()
+            page.wait_for_timeout(1500)
             page.screenshot(path=str(out / name), full_page=True)
             print(out / name)
         browser.close()

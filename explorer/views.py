@@ -109,11 +109,11 @@ class LogControl:
                                     ".replace('e+', 'e').replace(/\\.0+e/, 'e');")
         self._lo = math.log10(lo)
         self.slider = pn.widgets.FloatSlider(
-            name=f"{sym} [{unit}]", start=self._lo, end=math.log10(hi_b), step=0.01,
+            label=f"{sym} [{unit}]", start=self._lo, end=math.log10(hi_b), step=0.01,
             value=self._to_slider(getattr(state, name)), format=fmt, width=210, margin=(2, 6),
         )
         self.text = pn.widgets.TextInput(value=format_si(getattr(state, name)), width=88, margin=(14, 2, 2, 2),
-                                         name="", css_classes=[f"entry-{name}"])
+                                         label="", css_classes=[f"entry-{name}"])
         self.tip = pn.widgets.TooltipIcon(value=f"{word}. {p.doc}", margin=(16, 0, 0, 0))
         self.error = _html("", css_classes=["hkk-err"], margin=(0, 8), width=320, visible=False,
                            name=f"error-{name}")
@@ -183,7 +183,7 @@ class Dashboard:
     def __init__(self, state: DashboardState | None = None):
         self.state = state or DashboardState()
         st = self.state
-        self._last_base = None
+        self._last_ref = None
         # --- data sources (updated in place) --------------------------------------------------
         empty = {k: [] for k in ("v", "v0", "eps", "tau", "tau0", "tau_el", "tau_el0", "beta",
                                  "eps_small", "eps_large")}
@@ -202,7 +202,7 @@ class Dashboard:
         self.controls = {n: LogControl(st, n) for n in ("E", "D", "d", "rho")}
         self.controls["gamma"] = LogControl(st, "gamma", lo=1e-3, zero_is_off=True)
         self.controls["v"] = LogControl(st, "v")
-        self.nu = pn.widgets.FloatSlider(name="\u03bd [-]", start=0.0, end=0.49, step=0.01, value=st.nu,
+        self.nu = pn.widgets.FloatSlider(label="\u03bd [-]", start=0.0, end=0.49, step=0.01, value=st.nu,
                                          width=210, margin=(2, 6))
         self.nu.param.watch(lambda e: setattr(st, "nu", round(e.new, 4)) if e.new is not None else None,
                             "value_throttled")
@@ -211,20 +211,20 @@ class Dashboard:
         self._tnames = tnames
         self.target = pn.widgets.RadioButtonGroup(
             options={v: k for k, v in tnames.items()}, value=st.target, orientation="vertical",
-            button_type="primary", button_style="outline", width=180, margin=(4, 6))
+            color="primary", variant="outline", width=180, margin=(4, 6))
         self.target.link(st, value="target", bidirectional=True)
         self.target_pic = _html(self._target_svg(), width=110, margin=(4, 2))
         self.criterion = pn.widgets.RadioButtonGroup(
             options={"F = 0 (correct)": "force", "\u03b4 = 0 (paper)": "overlap"}, value=st.criterion,
-            button_type="primary", button_style="outline", width=300, margin=(4, 6))
+            color="primary", variant="outline", width=300, margin=(4, 6))
         self.criterion.link(st, value="criterion", bidirectional=True)
-        self.gravity = pn.widgets.Checkbox(name="gravity", value=st.gravity, margin=(6, 8))
+        self.gravity = pn.widgets.Checkbox(label="gravity", value=st.gravity, margin=(6, 8))
         self.gravity.link(st, value="gravity", bidirectional=True)
         self.preset = pn.widgets.Select(options={p.label: k for k, p in PRESETS.items()}, value=st.preset,
-                                        width=200, margin=(4, 6), name="")
+                                        width=200, margin=(4, 6), label="")
         self.preset.param.watch(self._on_preset, "value")
         st.param.watch(lambda e: setattr(self.preset, "value", e.new), "preset")
-        self.reset = pn.widgets.Button(name="Reset", button_type="default", width=80, margin=(4, 6))
+        self.reset = pn.widgets.Button(label="Reset", color="default", width=80, margin=(4, 6))
         self.reset.on_click(lambda _e: st.reset())
         self.teaching = pn.widgets.Switch(value=st.teaching, margin=(10, 4, 0, 4), width=40)
         self.teaching.link(st, value="teaching", bidirectional=True)
@@ -244,12 +244,12 @@ class Dashboard:
                                   collapsed=False, styles=_CARD, margin=(6, 6), header_background="#ffffff")
         self.trace_card.param.watch(lambda e: self.update_trace() if not e.new else None, "collapsed")
         # --- wiring --------------------------------------------------------------------------
-        st.param.watch(lambda e: self.update_curves(), ["E", "nu", "rho", "D", "d", "target", "criterion",
+        st.param.watch(lambda *_e: self.update_curves(), ["E", "nu", "rho", "D", "d", "target", "criterion",
                                                         "preset"])
-        st.param.watch(lambda e: self.update_point(), ["v"])
-        st.param.watch(lambda e: self.update_notes(), ["gamma", "gravity"])
-        st.param.watch(lambda e: self.apply_teaching(), ["teaching"])
-        st.param.watch(lambda e: setattr(self.target_pic, "object", self._target_svg()), ["target"])
+        st.param.watch(lambda *_e: self.update_point(), ["v"])
+        st.param.watch(lambda *_e: self.update_notes(), ["gamma", "gravity"])
+        st.param.watch(lambda *_e: self.apply_teaching(), ["teaching"])
+        st.param.watch(lambda *_e: setattr(self.target_pic, "object", self._target_svg()), ["target"])
         self.update_curves()
         self.update_notes()
         self.apply_teaching()
@@ -313,7 +313,7 @@ class Dashboard:
                                                          ("\u03b5", "@eps{0.0000}")], mode="vline"))
         f.on_event(Tap, self._on_tap)
         self._tau_legend = Legend(items=[("current", [cur]), ("reference (preset)", [ref]),
-                                         ("elastic, eq. 4: \u03c4 \u221d v^\u22121/5", [el]), ("traced v", [mk])],
+                                         ("elastic (eq. 4, this target): \u03c4 \u221d v^\u22121/5", [el]), ("traced v", [mk])],
                                   location="bottom_left", background_fill_alpha=0.85, label_text_font_size="9.5pt",
                                   spacing=0, padding=6)
         f.add_layout(self._tau_legend)
@@ -336,7 +336,7 @@ class Dashboard:
         f.add_layout(self.end_span)
         f.scatter("t", "y", source=self.trace_end, size=10, fill_color=COLORS["delta"][0], line_color="white",
                   name="trace_residual")
-        self.end_label = Label(x=8, x_units="screen", y=-1.07, text="", text_font_size="9.5pt",
+        self.end_label = Label(x=8, x_units="screen", y=-1.1, text="", text_font_size="9.5pt",
                                text_color="#14213d", background_fill_color="white", background_fill_alpha=0.8,
                                text_align="left")
         f.add_layout(self.end_label)
@@ -397,7 +397,9 @@ class Dashboard:
         }
         p = st.physical()
         self.base_src.data = {k: [p[k]] for k in ("E", "nu", "rho", "d", "D", "target")}
-        self.ref_src.data = {"v": ref.v, "eps": ref.eps, "tau": ref.tau}
+        if self._last_ref is not ref:  # the reference changes only with preset or criterion
+            self.ref_src.data = {"v": ref.v, "eps": ref.eps, "tau": ref.tau}
+            self._last_ref = ref
         # the arrow joins equal-beta points: reference -> current, at the point nearest the window's middle
         mid = math.sqrt(V_WINDOW[0] * V_WINDOW[1])
         i = int(np.argmin(np.abs(np.log(cur.v / mid))))
@@ -442,9 +444,8 @@ class Dashboard:
         self.trace_end.data = {"t": [tr.t_end], "y": [tr.delta_end_rel]}
         self.end_span.location = tr.t_end
         end_word = "F = 0" if st.criterion == "force" else "\u03b4 = 0"
-        self.end_label.text = (f"end of contact ({end_word}) at t/T = {tr.t_end:.3f}; "
+        self.end_label.text = (f"end of contact ({end_word}) at t/T = {tr.t_end:.3f}\n"
                                f"residual \u03b4/\u03b4max = {tr.delta_end_rel:.3f}")
-        self.end_label.y = -1.05
         self.trace_fig.x_range.start = 0
         self._render_readout(tr)
 

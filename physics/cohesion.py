@@ -105,6 +105,10 @@ DAMPINGS = ("eq10", "eq16", "critical")
 BREAK_RULES = ("delta-c", "max-tension")
 
 #: (3/4)^(3/2) sqrt(9 pi / 2): the prefactor of chi = beta^3 kappa (module docstring).
+#: Largest HKK group accepted at the SI boundary: a solve costs ~0.1 s at beta = 100 and ~5 s at
+#: beta = 1000 (eps there is ~1e-15 anyway, on the self-similar tail eps = c(chi) beta^-5).
+BETA_MAX = 1e3
+
 CHI_PREFACTOR = 0.75**1.5 * math.sqrt(4.5 * math.pi)
 _SQRT5 = math.sqrt(5.0)  # eq. 6 group at eps0 = 0: (sqrt 5 / 2) * 2 (physics.reduced.prescribed_group)
 
@@ -274,12 +278,22 @@ def solve_cohesive_reduced(
 
     if 0.5 + u_snap <= level:  # not even the impact energy covers the JKR hysteresis
         return ReducedCohesive(beta, kappa, damping, break_at, 0.0, True,
-                               "impact energy below the JKR hysteresis (capture at first touch)",
+                               "captured at first touch: impact energy below the JKR hysteresis",
                                0.0, 0.0, 0.5, u_snap, 0.0, -u_snap, 0.0, 0.0, 0)
     bb = max(b, 1.0)
     t_max = 200.0 + 50.0 * bb * bb * (1.0 + math.log1p(bb))
     sol = solve_ivp(rhs, (0.0, t_max ** (1.0 / mexp)), y0, method="DOP853", rtol=rtol, atol=1e-40,
                     events=(brk, cap, turn), dense_output=trace_points > 0)
+    if sol.status == 0 and damping == "critical" and kappa == 0.0:
+        # the critically damped Hertzian spring creeps towards delta = 0 and never comes out:
+        # completely inelastic (Sec. V), eps = 0 without adhesion
+        y_end = sol.y[:, -1]
+        kin, st = 0.5 * y_end[1] ** 2, 0.4 * max(y_end[0], 0.0) ** 2.5
+        return ReducedCohesive(beta, kappa, damping, break_at, 0.0, False,
+                               "completely inelastic: the critically damped spring creeps to "
+                               f"delta = 0 (residual speed {abs(y_end[1]):.3g} v at t* = {t_max:g})",
+                               t_max, float(sol.y_events[2][0][0]), kin, st, y_end[2], 0.0, 0.0,
+                               0.5 - (kin + st + y_end[2]), int(sol.nfev))
     if sol.status != 1:
         raise RuntimeError(
             f"cohesive collision neither separated nor was captured by reduced time {t_max:g} "
@@ -439,6 +453,10 @@ def cohesive_collide(
     rtol = V.in_range("rtol", rtol, 1e-14, 1e-3)
     beta, kappa = groups(geom, D, w, v)
     beta, kappa = np.broadcast_to(beta, v.shape), np.broadcast_to(kappa, v.shape)
+    if beta.size and np.max(beta) > BETA_MAX:
+        i = int(np.argmax(beta))
+        raise ValueError(f"v = {v.flat[i]!r} m/s gives beta = {beta.flat[i]:.4g} > {BETA_MAX:g}; valid "
+                         f"range: beta <= {BETA_MAX:g} (eps ~ beta^-5 < 1e-15 beyond)")
     names = ("eps", "tau", "x_max", "kinetic", "stored", "viscous", "snap_in_loss", "break_loss",
              "residual")
     out = {n: np.empty(v.shape) for n in names}
@@ -515,7 +533,7 @@ def _eps_at(log_beta: float, chi_: float, damping: str, break_at: str, rtol: flo
 
 
 def max_restitution(chi_: float, *, damping: str = "eq10", break_at: str = "delta-c",
-                    log_beta_range=(-12.0, 8.0), rtol: float = 1e-10):
+                    log_beta_range=(-14.0, 3.5), rtol: float = 1e-10):
     """Universal ``(eps_max, beta_star)``: the maximum over velocity of eps at fixed ``chi`` (Fig. 6).
 
     A scan of ``ln beta`` over ``log_beta_range`` (natural logs, 41 points) brackets the maximum,
@@ -564,13 +582,13 @@ def capture_kappa(beta: float, *, damping: str = "eq10", break_at: str = "delta-
     return math.exp(0.5 * (lo + hi))
 
 
-def capture_chi(*, damping: str = "eq10", break_at: str = "delta-c", beta_asymptotic: float = 1e3):
+def capture_chi(*, damping: str = "eq10", break_at: str = "delta-c", beta_asymptotic: float = 30.0):
     """``chi_c``: above it particles are captured at every velocity.
 
     ``beta^3 kappa_c(beta)`` increases with ``beta`` (velocity) and tends to a constant: at large
     ``beta`` both the HKK rebound energy (``eps ~ beta^-5`` with the overlap end) and the JKR
     hysteresis (``~ kappa^(10/3) = chi^(10/3) beta^-10``) scale alike. ``chi_c`` is that limit,
-    evaluated at ``beta_asymptotic`` (``notes``: converged to ~1e-6 by ``beta = 1e3``).
+    evaluated at ``beta_asymptotic`` (converged to ~1e-8 relative already at ``beta = 10``; see the notes).
     """
     b = float(beta_asymptotic)
     return b**3 * capture_kappa(b, damping=damping, break_at=break_at)
@@ -629,7 +647,9 @@ class Fig6Table:
     break_at: str
 
     def __call__(self, chi_):
-        """Interpolated ``(eps_max, beta_star)`` (cubic in ``ln chi``; 0 and nan at ``chi >= chi_c``)."""
+        """Interpolated ``(eps_max, beta_star)``: cubic in ``ln chi`` over the table, linear in ``chi``
+        to ``eps_max = 0`` between the last tabulated point and ``chi_c``; 0 and nan at ``chi >= chi_c``.
+        """
         from scipy.interpolate import CubicSpline
 
         c = np.asarray(chi_, dtype=float)
@@ -638,22 +658,32 @@ class Fig6Table:
             raise ValueError(f"chi below the table range (min {math.exp(self.log_chi[0]):.3g}); "
                              "use max_restitution directly")
         ok = self.eps_max > 0
-        e = CubicSpline(self.log_chi[ok], self.eps_max[ok])(np.minimum(lc, self.log_chi[ok][-1]))
-        b = CubicSpline(self.log_chi[ok], self.log_beta_star[ok])(np.minimum(lc, self.log_chi[ok][-1]))
+        lx, ex, bx = self.log_chi[ok], self.eps_max[ok], self.log_beta_star[ok]
+        inside = lc <= lx[-1]
+        e = CubicSpline(lx, ex)(np.minimum(lc, lx[-1]))
+        b = CubicSpline(lx, bx)(np.minimum(lc, lx[-1]))
+        c_last = math.exp(lx[-1])
+        tail = ex[-1] * (self.chi_c - c) / (self.chi_c - c_last)
+        e = np.where(inside, e, tail)
         cap = c >= self.chi_c
         return np.where(cap, 0.0, np.maximum(e, 0.0)), np.where(cap, np.nan, np.exp(b))
 
 
 @functools.lru_cache(maxsize=8)
-def fig6_table(damping: str = "eq10", break_at: str = "delta-c", n: int = 33,
-               log10_chi_min: float = -9.0) -> Fig6Table:
-    """Build (once per process) the universal Fig. 6 table; ``n`` points up to ``chi_c``."""
+def fig6_table(damping: str = "eq10", break_at: str = "delta-c", n: int = 22,
+               n_edge: int = 12, log10_chi_min: float = -9.0) -> Fig6Table:
+    """Build (once per process) the universal Fig. 6 table.
+
+    ``n`` points uniform in ``ln chi`` from ``10^log10_chi_min`` to ``chi_c/2``, then ``n_edge``
+    points ``chi_c (1 - q)`` with ``q`` geometric from 1/2 down to 1e-4 (``eps_max`` falls steeply
+    to 0 at ``chi_c``).
+    """
     cc = capture_chi(damping=damping, break_at=break_at)
-    lc = np.linspace(log10_chi_min * math.log(10.0), math.log(cc), n)
-    em, lb = np.empty(n), np.empty(n)
+    lc = np.concatenate([np.linspace(log10_chi_min * math.log(10.0), math.log(0.5 * cc), n)[:-1],
+                         np.log(cc * (1.0 - np.geomspace(0.5, 1e-4, n_edge)))])
+    em, lb = np.empty(lc.size), np.empty(lc.size)
     for i, l in enumerate(lc):
-        e, b = max_restitution(math.exp(l) * (1 - 1e-12 if i == n - 1 else 1.0), damping=damping,
-                               break_at=break_at)
+        e, b = max_restitution(math.exp(l), damping=damping, break_at=break_at)
         em[i], lb[i] = e, (math.log(b) if b > 0 and math.isfinite(b) else math.nan)
     return Fig6Table(lc, em, lb, cc, damping, break_at)
 

@@ -326,6 +326,7 @@ def solve_fixed_step(
 
     fe, cd = acc_parts(x)
     a_n = -(fe + cd * p)
+    # The overlap's end function is 0 at first touch; any positive start value keeps that root out.
     g_old = endf(x, p) if crit == "force" else 1.0
     for n in range(1, max_steps + 1):
         p_half = p + 0.5 * dt * a_n
@@ -336,8 +337,8 @@ def solve_fixed_step(
         g_new = endf(x_new, p_new)
         if x_new > x_max:
             x_max, t_max = x_new, t + dt
-        if g_new <= 0.0 < g_old or (crit == "overlap" and x_new <= 0.0):
-            th = g_old / (g_old - g_new) if crit == "force" else x / (x - x_new)
+        if g_new <= 0.0 < g_old:
+            th = g_old / (g_old - g_new)
             t_end = t + th * dt
             p_end = p + th * (p_new - p)
             x_end = 0.0 if crit == "overlap" else max(x + th * (x_new - x), 0.0)

@@ -125,6 +125,13 @@ def test_dashboard_builds_and_follows_state_without_browser():
     dash.state.v = 0.01
     assert dash.marker_src.data["v"] == [0.01]
     assert "nan" not in dash.readout.object.lower()
+    dash.preset.value = "glass"  # batched update of every parameter
+    g = PRESETS["glass"]
+    assert (dash.state.E, dash.state.target) == (g.E, g.target) and "no change" in dash.rule.object
+    np.testing.assert_allclose(dash.ref_src.data["v"], dash.src.data["v"])
+    dash.state.param.update(E=2 * g.E, d=2 * g.d)  # Table II: s = 2^3 * 2^5, u = 1/2
+    s = np.array(dash.src.data["v"]) / np.array(dash.ref_src.data["v"])
+    np.testing.assert_allclose(s, 2.0**8, rtol=1e-12)
 
 
 def test_backend_error_keeps_last_good_view_and_shows_message(monkeypatch):

@@ -143,3 +143,10 @@ def test_clicking_eps_plot_selects_that_velocity(app_page, server_url):
         "(v) => { const d = Bokeh.documents[0].get_model_by_name('marker').data.v;"
         " return d.length && Math.abs(d[0] / v - 1) < 6e-3; }", arg=geo["v"])
     expect(_entry(app_page, "v")).to_have_value(format_si(float(f"{geo['v']:.3g}")))
+
+
+def test_link_with_out_of_range_value_shows_message_and_keeps_working(app_page, server_url):
+    data = _open(app_page, server_url + "?E=1e20")
+    app_page.get_by_text("Some link parameters were refused").wait_for(state="visible")
+    assert _entry(app_page, "E").input_value() == "6e9" and all(math.isfinite(x) for x in data["eps"])
+    assert app_page.errors == []
