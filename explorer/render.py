@@ -10,18 +10,9 @@ from __future__ import annotations
 import tempfile
 from pathlib import Path
 
-__all__ = ["CHROMIUM", "CHROMIUM_ARGS", "save_png", "launch"]
+from .serving import launch_chromium
 
-CHROMIUM = "/usr/bin/chromium"
-CHROMIUM_ARGS = [
-    "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
-    "--disable-component-update", "--disable-sync",
-]
-
-
-def launch(playwright):
-    """Launch the system Chromium headless with the project's flags."""
-    return playwright.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS, headless=True)
+__all__ = ["save_png"]
 
 
 def save_png(obj, path, *, width: int = 900, height: int = 600, scale: float = 2.0, title: str = "figure") -> Path:
@@ -49,7 +40,7 @@ def save_png(obj, path, *, width: int = 900, height: int = 600, scale: float = 2
         page_file = Path(tmp) / "figure.html"
         page_file.write_text(html, encoding="utf-8")
         with sync_playwright() as p:
-            browser = launch(p)
+            browser = launch_chromium(p)
             try:
                 page = browser.new_page(viewport={"width": width, "height": height}, device_scale_factor=scale)
                 page.route("**/*", lambda r: r.continue_() if r.request.url.startswith(("file:", "data:"))

@@ -52,20 +52,26 @@ def _add_material(p, *, with_D=True):
 def _restitution(args) -> int:
     from . import api
 
-    common = dict(target=args.target, E=args.E, nu=args.nu, rho=args.rho, d=args.d, D=args.D,
-                  criterion=args.criterion)
+    common = dict(target=args.target, E=args.E, nu=args.nu, rho=args.rho, d=args.d, D=args.D)
     if args.gamma is not None:
         from . import cohesion
 
+        if args.criterion is not None:
+            raise ValueError(
+                f"criterion = {args.criterion!r} does not apply with --gamma; a JKR contact ends by "
+                "--break-at (delta-c or max-tension)"
+            )
         res = cohesion.cohesive_collide(
             args.v, gamma=args.gamma, adhesion_convention=args.adhesion_convention,
-            break_at=args.break_at, **common,
+            break_at=args.break_at, damping=args.jkr_damping, **common,
         )
         out = {"v": list(map(float, res.v)), "eps": list(map(float, res.eps)),
-               "tau": [float(t) if np.isfinite(t) else None for t in res.tau],
+               # a captured pair has no collision time: null, not the moment capture became certain
+               "tau": [None if c or not np.isfinite(t) else float(t) for t, c in zip(res.tau, res.captured)],
                "captured": [bool(c) for c in res.captured]}
     else:
-        res = api.collide(args.v, method=args.method, damping=args.damping, eps0=args.eps0, **common)
+        res = api.collide(args.v, method=args.method, damping=args.damping, eps0=args.eps0,
+                          criterion=args.criterion or "force", **common)
         out = {"v": list(map(float, res.v)), "eps": list(map(float, res.eps)), "tau": list(map(float, res.tau))}
     if args.json:
         print(json.dumps(out))
@@ -73,8 +79,11 @@ def _restitution(args) -> int:
     head = f"{'v [m/s]':>14} {'eps [-]':>18} {'tau [s]':>14}"
     if "captured" in out:
         head += "  captured"
-    print(f"# target={args.target} criterion={args.criterion} damping="
-          f"{'jkr' if args.gamma is not None else args.damping}")
+    if args.gamma is not None:
+        print(f"# target={args.target} JKR gamma={args.gamma:g} J/m^2 ({args.adhesion_convention}) "
+              f"break-at={args.break_at} damping={args.jkr_damping}")
+    else:
+        print(f"# target={args.target} criterion={args.criterion or 'force'} damping={args.damping}")
     print(head)
     for i, v in enumerate(out["v"]):
         tau = out["tau"][i]
@@ -105,7 +114,8 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--target", choices=list(TARGETS), default="plane", help="Table I collision type")
     _add_material(r)
     r.add_argument("--v", type=float, nargs="+", required=True, help="impact velocities [m/s]")
-    r.add_argument("--criterion", choices=CRITERIA, default="force", help="end of contact (Sec. III C)")
+    r.add_argument("--criterion", choices=CRITERIA, default=None,
+                   help="end of contact (Sec. III C): force (default) or overlap")
     r.add_argument("--method", default="table", help="table (default), direct, DOP853, RK45, LSODA, Radau")
     r.add_argument("--damping", choices=("hkk", "prescribed"), default="hkk", help="eq. 5 (hkk) or eq. 6")
     r.add_argument("--eps0", type=float, default=None, help="eps that eq. 6 is built for (--damping prescribed)")
@@ -114,6 +124,9 @@ def build_parser() -> argparse.ArgumentParser:
                    default="surface-energy", help="w = 2 gamma (surface-energy) or w = gamma")
     r.add_argument("--break-at", choices=("delta-c", "max-tension"), default="delta-c",
                    help="JKR separation rule")
+    r.add_argument("--jkr-damping", choices=("eq10", "eq16", "critical"), default="eq10",
+                   help="dissipation with cohesion: eq. 10 (D a ddelta, default), eq. 16, or the critically "
+                   "damped spring of eq. 6 with eps = 0")
     r.add_argument("--json", action="store_true", help='print {"v": [...], "eps": [...], "tau": [...]} (SI)')
     r.set_defaults(func=_restitution)
 
@@ -140,3 +153,6 @@ def main(argv=None) -> int:
     except ValueError as err:
         sys.stderr.write(f"{parser.prog} {args.command}: error: {err}\n")
         return 2
+    except Exception as err:  # never a traceback to a user: one line, exit 1
+        sys.stderr.write(f"{parser.prog} {args.command}: internal error: {type(err).__name__}: {err}\n")
+        return 1

@@ -75,3 +75,25 @@ def test_bad_velocity_exits_2():
 def test_tables_command_prints_provenance():
     p = run("tables")
     assert p.returncode == 0 and json.loads(p.stdout)["generator"] == "python -m physics tables --rebuild"
+
+
+def test_cohesive_restitution_json_has_captured():
+    args = ["restitution", "--target", "free-sphere", "--E", "6e9", "--nu", "0.3", "--rho", "1560", "--d", "3e-4",
+            "--D", "12000", "--v", "1e-4", "1", "--gamma", "0.07", "--json"]
+    p = run(*args)
+    assert p.returncode == 0, p.stderr
+    out = json.loads(p.stdout)
+    assert set(out) == {"v", "eps", "tau", "captured"}
+    assert out["captured"] == [True, True]  # 300 um MCC at 70 mJ/m^2: dissipative capture (Sec. V)
+    assert out["eps"] == [0.0, 0.0] and out["tau"] == [None, None]
+    args[args.index("--gamma") + 1] = "0.0001"
+    weak = json.loads(run(*args).stdout)
+    assert weak["captured"] == [True, False] and weak["eps"][1] > 0
+
+
+@pytest.mark.parametrize("extra, needle", [(["--gamma", "-1"], "gamma = -1.0"),
+                                           (["--gamma", "0.01", "--criterion", "force"], "does not apply"),
+                                           (["--gamma", "0.01", "--break-at", "never"], "invalid choice")])
+def test_cohesive_bad_input_exits_2(extra, needle):
+    p = run(*BASE, "--v", "1", *extra)
+    assert p.returncode == 2 and needle in p.stderr and len(p.stderr.splitlines()) == 1

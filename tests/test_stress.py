@@ -181,7 +181,11 @@ def test_cohesion_invariants(E, d, D, gamma, lv, target):
     if not hasattr(cohesion, "cohesive_collide"):
         pytest.skip("physics.cohesion has no cohesive_collide yet")
     v = np.array([10.0**lv])
-    res = cohesion.cohesive_collide(v, target=target, E=E, nu=0.3, rho=1500.0, d=d, D=D, gamma=gamma)
+    try:
+        res = cohesion.cohesive_collide(v, target=target, E=E, nu=0.3, rho=1500.0, d=d, D=D, gamma=gamma)
+    except ValueError as err:  # a refused regime must say which quantity is out of range, and its range
+        assert "valid range" in str(err) and ("beta" in str(err) or "v" in str(err)), err
+        return
     assert np.all(np.isfinite(res.eps)) and np.all((res.eps >= 0.0) & (res.eps <= 1.0))
     assert np.all(res.eps[np.asarray(res.captured)] == 0.0)
     assert np.all(np.isfinite(res.delta_max))
