@@ -87,7 +87,8 @@ def _restitution(args) -> int:
     print(head)
     for i, v in enumerate(out["v"]):
         tau = out["tau"][i]
-        line = f"{v:14.6g} {out['eps'][i]:18.12g} {tau if tau is not None else float('nan'):14.6g}"
+        tau_s = f"{tau:14.6g}" if tau is not None else f"{'-':>14}"
+        line = f"{v:14.6g} {out['eps'][i]:18.12g} {tau_s}"
         if "captured" in out:
             line += f"  {'yes' if out['captured'][i] else 'no'}"
         print(line)
@@ -95,14 +96,20 @@ def _restitution(args) -> int:
 
 
 def _tables(args) -> int:
-    from . import master
+    from . import assets, cohesion, master
 
     if args.rebuild:
-        path = master.build()
-        print(f"wrote {path} and {master.SIDECAR_for(path).name}")
+        if args.only in (None, "master"):
+            path = master.build()
+            print(f"wrote {path} and {assets.sidecar(path).name}")
+        if args.only in (None, "fig6"):
+            cohesion.build_fig6_tables(progress=sys.stderr)
+            print(f"wrote {cohesion.FIG6_ASSET} and {assets.sidecar(cohesion.FIG6_ASSET).name}")
         return 0
-    tab = master.load(rebuild=False)
-    print(json.dumps(tab.meta, indent=2))
+    out = {"master": master.load(rebuild=False).meta}
+    cols = [f"{dm}_{br}_eps_max" for dm, br in cohesion.FIG6_VARIANTS]
+    out["fig6"] = assets.read(cohesion.FIG6_ASSET, {"format": cohesion.FIG6_FORMAT}, cols)[1]
+    print(json.dumps(out, indent=2))
     return 0
 
 
@@ -130,8 +137,9 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--json", action="store_true", help='print {"v": [...], "eps": [...], "tau": [...]} (SI)')
     r.set_defaults(func=_restitution)
 
-    t = sub.add_parser("tables", help="show the master tables' provenance, or --rebuild them")
+    t = sub.add_parser("tables", help="verify the cached tables and show their provenance, or --rebuild them")
     t.add_argument("--rebuild", action="store_true", help="integrate every knot again (minutes)")
+    t.add_argument("--only", choices=("master", "fig6"), default=None, help="rebuild only one of the tables")
     t.set_defaults(func=_tables)
 
     for name in _PLUGINS:

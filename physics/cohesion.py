@@ -76,6 +76,7 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq, minimize_scalar
 
 from . import _validate as V
+from . import assets
 from . import jkr
 from .geometry import ContactGeometry, target_geometry
 from .reduced import beta as _beta, length_scale, time_scale
@@ -669,10 +670,9 @@ class Fig6Table:
         return np.where(cap, 0.0, np.maximum(e, 0.0)), np.where(cap, np.nan, np.exp(b))
 
 
-@functools.lru_cache(maxsize=8)
-def fig6_table(damping: str = "eq10", break_at: str = "delta-c", n: int = 22,
-               n_edge: int = 12, log10_chi_min: float = -9.0) -> Fig6Table:
-    """Build (once per process) the universal Fig. 6 table.
+def _build_fig6_table(damping: str, break_at: str, n: int = 22, n_edge: int = 12,
+                      log10_chi_min: float = -9.0) -> Fig6Table:
+    """Integrate the universal Fig. 6 table (about 15 s).
 
     ``n`` points uniform in ``ln chi`` from ``10^log10_chi_min`` to ``chi_c/2``, then ``n_edge``
     points ``chi_c (1 - q)`` with ``q`` geometric from 1/2 down to 1e-4 (``eps_max`` falls steeply
@@ -686,6 +686,61 @@ def fig6_table(damping: str = "eq10", break_at: str = "delta-c", n: int = 22,
         e, b = max_restitution(math.exp(l), damping=damping, break_at=break_at)
         em[i], lb[i] = e, (math.log(b) if b > 0 and math.isfinite(b) else math.nan)
     return Fig6Table(lc, em, lb, cc, damping, break_at)
+
+
+FIG6_ASSET = assets.ASSETS / "fig6_tables.npz"
+FIG6_FORMAT = 1
+FIG6_VARIANTS = tuple((dm, br) for dm in ("eq10", "eq16") for br in ("delta-c", "max-tension"))
+
+
+def build_fig6_tables(path=FIG6_ASSET, progress=None) -> dict:
+    """Build every Fig. 6 table variant and store them with provenance (``python -m physics tables --rebuild``)."""
+    import time
+
+    t0 = time.perf_counter()
+    arrays = {}
+    for i, (dm, br) in enumerate(FIG6_VARIANTS, 1):
+        t = _build_fig6_table(dm, br)
+        key = f"{dm}_{br}"
+        # log_beta_star is nan where eps_max = 0 (capture); store a finite marker and the mask
+        arrays[f"{key}_log_chi"] = t.log_chi
+        arrays[f"{key}_eps_max"] = t.eps_max
+        arrays[f"{key}_log_beta_star"] = np.nan_to_num(t.log_beta_star, nan=0.0)
+        arrays[f"{key}_chi_c"] = np.array([t.chi_c])
+        if progress is not None:
+            progress.write(f"  fig6 table {i}/{len(FIG6_VARIANTS)} ({dm}, {br}) {time.perf_counter() - t0:5.0f} s\n")
+            progress.flush()
+    return assets.write(path, arrays, {
+        "format": FIG6_FORMAT,
+        "what": "Fig. 6 universal curves: max over v of eps, and beta at that max, vs chi = beta^3 kappa",
+        "paper": "Antypov, Elliott & Hancock, Phys. Rev. E 84, 021303 (2011), Sec. V, Fig. 6",
+        "generator": "python -m physics tables --rebuild",
+        "variants": [list(v) for v in FIG6_VARIANTS],
+        "seconds": round(time.perf_counter() - t0, 1),
+    })
+
+
+@functools.lru_cache(maxsize=8)
+def fig6_table(damping: str = "eq10", break_at: str = "delta-c") -> Fig6Table:
+    """The universal Fig. 6 table: read from ``assets/fig6_tables.npz`` (verified), else integrated.
+
+    Measured error against direct maximisation: <= 6e-6 in ``eps_max``, <= 5e-3 relative in the
+    velocity of the maximum (``tests/test_cohesion.py``). Loading costs milliseconds; integrating a
+    missing variant about 15 s (reported on stderr).
+    """
+    import sys
+
+    key = f"{damping}_{break_at}"
+    if (damping, break_at) in FIG6_VARIANTS:
+        try:
+            cols = [f"{key}_{c}" for c in ("log_chi", "eps_max", "log_beta_star", "chi_c")]
+            data, _ = assets.read(FIG6_ASSET, {"format": FIG6_FORMAT}, cols)
+            em = data[f"{key}_eps_max"]
+            lb = np.where(em > 0, data[f"{key}_log_beta_star"], np.nan)
+            return Fig6Table(data[f"{key}_log_chi"], em, lb, float(data[f"{key}_chi_c"][0]), damping, break_at)
+        except assets.StaleAssetError as err:
+            sys.stderr.write(f"hkk-explorer: {err}; integrating the Fig. 6 table ({damping}, {break_at}), ~15 s\n")
+    return _build_fig6_table(damping, break_at)
 
 
 def fig6(gamma, *, d, target: str = "free-sphere", E, nu, rho, D,

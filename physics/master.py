@@ -31,11 +31,8 @@ and rebuilt, with a message and progress on stderr, if missing or stale. Regener
 from __future__ import annotations
 
 import functools
-import hashlib
-import json
 import math
 import os
-import platform
 import sys
 import time
 from dataclasses import dataclass
@@ -43,13 +40,14 @@ from pathlib import Path
 
 import numpy as np
 
+from . import assets
 from .closed_forms import C1_SMALL_DAMPING, TAU_ELASTIC, X_MAX_ELASTIC
 
 __all__ = ["Table", "lookup", "load", "build", "ASSET", "SIDECAR", "BETA_MIN", "BETA_MAX", "FORMAT"]
 
 FORMAT = 2
-ASSET = Path(__file__).resolve().parent.parent / "assets" / "master_tables.npz"
-SIDECAR = ASSET.with_suffix(".json")
+ASSET = assets.ASSETS / "master_tables.npz"
+SIDECAR = assets.sidecar(ASSET)
 BETA_MIN = 1e-7
 BETA_MAX = {"force": 1e7, "overlap": 1e3}
 KNOTS_PER_DECADE = 100
@@ -122,7 +120,6 @@ def write(values: dict, path: Path = ASSET, *, seconds: float | None = None) -> 
     knots of :func:`_grid`. The splines are stored as Taylor coefficients on each knot interval, so
     a lookup is a Horner evaluation in NumPy and loading needs no SciPy.
     """
-    import scipy
     from scipy.interpolate import make_interp_spline
 
     arrays = {}
@@ -140,11 +137,7 @@ def write(values: dict, path: Path = ASSET, *, seconds: float | None = None) -> 
                     fact *= kk
                 coef[kk] = spl.derivative(kk)(u[:-1]) / fact if kk else spl(u[:-1])
             arrays[f"{c}_{f}_poly"] = coef
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(".tmp.npz")
-    np.savez(tmp, **arrays)
-    os.replace(tmp, path)
-    meta = {
+    return assets.write(path, arrays, {
         "format": FORMAT,
         "what": "HKK master curves: ln(1-eps), ln eps, ln tau*, ln x_max* vs u = ln beta",
         "paper": "Antypov, Elliott & Hancock, Phys. Rev. E 84, 021303 (2011), Sec. III",
@@ -154,20 +147,8 @@ def write(values: dict, path: Path = ASSET, *, seconds: float | None = None) -> 
         "beta_max": BETA_MAX,
         "knots_per_decade": KNOTS_PER_DECADE,
         "spline_order": SPLINE_ORDER,
-        "versions": {"python": platform.python_version(), "numpy": np.__version__, "scipy": scipy.__version__},
         "seconds": None if seconds is None else round(seconds, 1),
-        "sha256": _sha256(path),
-    }
-    SIDECAR_for(path).write_text(json.dumps(meta, indent=2) + "\n")
-    return meta
-
-
-def SIDECAR_for(path: Path) -> Path:  # noqa: N802 - mirrors the SIDECAR constant
-    return path.with_suffix(".json")
-
-
-def _sha256(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()
+    })
 
 
 @dataclass(frozen=True)
@@ -275,29 +256,13 @@ def _make_curve(criterion: str, data) -> _Curve:
     return _Curve(criterion, float(u[0]), float(u[-1]), spl, edge_lo, edge_hi)
 
 
-class StaleTableError(RuntimeError):
-    """The asset is missing, corrupt or from another format version."""
+StaleTableError = assets.StaleAssetError
 
 
 def _read(path: Path) -> tuple[dict, dict]:
-    side = SIDECAR_for(path)
-    if not path.exists() or not side.exists():
-        raise StaleTableError(f"{path} or its sidecar is missing")
-    meta = json.loads(side.read_text())
-    if meta.get("format") != FORMAT:
-        raise StaleTableError(f"{path} has format {meta.get('format')}, expected {FORMAT}")
-    if meta.get("knots_per_decade") != KNOTS_PER_DECADE or meta.get("beta_max") != BETA_MAX:
-        raise StaleTableError(f"{path} was built with another grid")
-    if _sha256(path) != meta.get("sha256"):
-        raise StaleTableError(f"{path} does not match the SHA-256 in {side.name}")
-    with np.load(path) as z:
-        data = {k: z[k] for k in z.files}
-    for c in ("force", "overlap"):
-        for f in ("u",) + _FIELDS + tuple(f + "_poly" for f in _FIELDS):
-            arr = data.get(f"{c}_{f}")
-            if arr is None or not np.all(np.isfinite(arr)):
-                raise StaleTableError(f"{path}: column {c}_{f} missing or not finite")
-    return data, meta
+    cols = [f"{c}_{f}" for c in ("force", "overlap") for f in ("u",) + _FIELDS + tuple(x + "_poly" for x in _FIELDS)]
+    expect = {"format": FORMAT, "knots_per_decade": KNOTS_PER_DECADE, "beta_max": BETA_MAX}
+    return assets.read(path, expect, cols)
 
 
 def load(path: Path = ASSET, *, rebuild: bool = True) -> Table:

@@ -543,19 +543,26 @@ def eps_free_spheres():
 
 
 def type_d_six_percent():
+    from scipy.optimize import brentq
+
     d = _sphere_d()
 
-    def drop_pct(D):
-        c = _eps(V_DROP, target="free-sphere", d=d, D=D)
-        return 100.0 * (1.0 - _eps(V_DROP, target="free-cylinder", d=d, D=D) / c)
+    def drop_pct(D, v=V_DROP):
+        c = _eps(v, target="free-sphere", d=d, D=D)
+        return 100.0 * (1.0 - _eps(v, target="free-cylinder", d=d, D=D) / c)
 
     p, p_pi = drop_pct(PAPER_D), drop_pct(D_EQ9)
+    lo, lo_pi = drop_pct(PAPER_D, 0.5), drop_pct(D_EQ9, 0.5)
+    v6 = math.exp(brentq(lambda u: drop_pct(D_EQ9, math.exp(u)) - 6.0, math.log(0.05), math.log(V_DROP)))
     bc = 100 * (1 - 0.574 / 0.612)
-    return _row("type-D-6pct", "Free sphere-cylinder (D) eps about 6 % below free spheres (C) at 4.43 m/s",
+    return _row("type-D-6pct", "Free sphere-cylinder (D) eps about 6 % below free spheres (C)",
                 "Sec. IV A, Table I", "6", p,
-                f"1 - eps_D/eps_C at 4.43 m/s: {p:.2f} % with D = 12000 Pa s. The paper's own B -> C step "
-                f"(0.612 -> 0.574) is {bc:.1f} %, the same beta factor 2^(1/5) as C -> D.",
-                unit="%", alternatives=[(p_pi, "D = 12000 pi")])
+                f"1 - eps_D/eps_C at 4.43 m/s: {p:.2f} % with D = 12000 Pa s ({lo:.2f} % at 0.5 m/s). With "
+                f"D = 12000 pi the drop is {lo_pi:.1f} % at 0.5 m/s, 6.0 % at {v6:.2f} m/s and {p_pi:.1f} % at "
+                f"4.43 m/s: 'approximately 6 %' fits pi D over the drop velocities but the paper names no "
+                f"velocity, so this is not counted as explained. The paper's own B -> C step (0.612 -> "
+                f"0.574, the same beta factor 2^(1/5) as C -> D) is {bc:.1f} %.",
+                unit="%", alternatives=[(p_pi, "D = 12000 pi at 4.43 m/s")])
 
 
 def damping_A():
@@ -582,7 +589,7 @@ def fig5a_rebounds():
                 "Sec. IV B, Fig. 5a", "1", float(n),
                 f"physics.gravity.drop (force criterion, g = 9.80665): {n} rebounds with D = 12000 Pa s. "
                 f"With D = 12000 pi: {n_pi[0]}, {n_pi[1]}, {n_pi[2]} rebounds for d = 0.1 mm, 1 mm, 1 cm.",
-                unit="rebounds", alternatives=[(float(n_pi[0]), "D = 12000 pi")])
+                unit="rebound(s)", alternatives=[(float(n_pi[0]), "D = 12000 pi")])
 
 
 def fig5a_eps():
@@ -743,13 +750,13 @@ def _cohesion():
 _CHI_BETA = 10.0
 
 
-def _capture_gamma(d, D, convention="surface-energy"):
+def _capture_gamma(d, D, convention="surface-energy", *, target="free-sphere", damping="eq10"):
     from . import jkr
     from .geometry import target_geometry
 
     co = _cohesion()
-    cc = co.capture_chi(beta_asymptotic=_CHI_BETA)
-    c1 = co.chi(target_geometry("free-sphere", d=d, **MCC), D, 1.0)
+    cc = co.capture_chi(beta_asymptotic=_CHI_BETA, damping=damping)
+    c1 = co.chi(target_geometry(target, d=d, **MCC), D, 1.0)
     return (cc / c1) ** 2 / jkr.ADHESION_CONVENTIONS[convention]
 
 
@@ -764,13 +771,21 @@ def fig6_gamma():
         return _no_cohesion("fig6-gamma", claim, "Sec. V, Fig. 6", "0.71", "mJ/m^2")
     g = _capture_gamma(3e-4, PAPER_D) * 1e3
     alts = [(_capture_gamma(3e-4, PAPER_D, "work-of-adhesion") * 1e3, "w = gamma (eq. 11 as printed)"),
+            (_capture_gamma(3e-4, PAPER_D, target="free-cylinder") * 1e3, "a free-cylinder target (D)"),
+            (_capture_gamma(3e-4, PAPER_D, damping="eq16") * 1e3, "eq. 16 damping"),
             (_capture_gamma(3e-4, D_EQ9) * 1e3, "D = 12000 pi")]
     D_need = PAPER_D * (g / 0.71) ** (1 / 6)
+    from .geometry import target_geometry
+
+    chi071 = _cohesion().chi(target_geometry("free-sphere", d=3e-4, **MCC), PAPER_D, 2 * 0.71e-3)
+    e071 = _cohesion().max_restitution(chi071)[0]
     return _row("fig6-gamma", claim, "Sec. V, Fig. 6", "0.71", g,
                 f"Free spheres, eq. 10 damping, break at the end of the stable JKR branch, w = 2 gamma "
                 f"(physics.cohesion: capture for chi >= chi_c = {_cohesion().capture_chi(beta_asymptotic=_CHI_BETA):.6f}, "
                 f"chi ~ D^3 d^(-7/2) gamma^(1/2), so gamma_c ~ D^(-6) d^7): {g:.3f} mJ/m^2 with D = 12000. "
-                f"0.71 would need D = {D_need:.0f} Pa s.", unit="mJ/m^2", alternatives=alts)
+                f"0.71 would need D = {D_need:.0f} Pa s. At 0.71 mJ/m^2 the maximum eps of 300 um spheres is "
+                f"{e071:.3f} (chi = {chi071:.3f}): small but not zero; on a linear plot it may look like "
+                f"capture (a hypothesis, notes/cohesion_findings.md).", unit="mJ/m^2", alternatives=alts)
 
 
 def fig6_diameter():

@@ -74,7 +74,9 @@ def test_bad_velocity_exits_2():
 
 def test_tables_command_prints_provenance():
     p = run("tables")
-    assert p.returncode == 0 and json.loads(p.stdout)["generator"] == "python -m physics tables --rebuild"
+    assert p.returncode == 0, p.stderr
+    out = json.loads(p.stdout)
+    assert out["master"]["generator"] == out["fig6"]["generator"] == "python -m physics tables --rebuild"
 
 
 def test_cohesive_restitution_json_has_captured():

@@ -93,14 +93,14 @@ def test_api_table_and_direct_give_the_same_numbers():
 def test_the_table_verifies_its_checksum(tmp_path):
     bad = tmp_path / "master_tables.npz"
     shutil.copy(master.ASSET, bad)
-    shutil.copy(master.SIDECAR, master.SIDECAR_for(bad))
+    shutil.copy(master.SIDECAR, master.assets.sidecar(bad))
     master.load(bad, rebuild=False)  # an intact copy loads
     raw = bytearray(bad.read_bytes())
     raw[-100] ^= 0xFF
     bad.write_bytes(bytes(raw))
     with pytest.raises(master.StaleTableError, match="SHA-256"):
         master.load(bad, rebuild=False)
-    master.SIDECAR_for(bad).unlink()
+    master.assets.sidecar(bad).unlink()
     with pytest.raises(master.StaleTableError, match="missing"):
         master.load(bad, rebuild=False)
 

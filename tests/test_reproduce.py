@@ -188,3 +188,59 @@ def test_readme_block_matches_the_command(rows, capsys):
     assert _main(["reproduce"]) == 0
     printed = capsys.readouterr().out.strip("\n")
     assert R.readme_block(readme.read_text(encoding="utf-8")) == printed
+
+
+def test_status_follows_the_numbers_not_a_label(monkeypatch):
+    # A = D (1 - nu^2)/E reproduces 1.8e-6 s with the stated E; with E = 7 GPa it must stop reproducing.
+    assert R.run(["A-1.8e-6"])[0].status == "reproduced"
+    monkeypatch.setitem(R.MCC, "E", 7e9)
+    r = R.run(["A-1.8e-6"])[0]
+    assert r.status == "differs-unexplained" and r.project == pytest.approx(12000 * 0.91 / 7e9)
+
+
+def test_report_is_fast():
+    import time
+
+    t0 = time.perf_counter()
+    R.run()
+    assert time.perf_counter() - t0 < 30.0
+
+
+# --- figures (layouts only; rendering to PNG is `python -m physics reproduce --figures`) ------
+
+def _walk(model):
+    yield model
+    for child in getattr(model, "children", []) or []:
+        yield from _walk(child[0] if isinstance(child, tuple) else child)
+
+
+@pytest.mark.parametrize("name", ["fig1", "fig2", "fig3", "fig4", "fig5"])
+def test_figure_layouts(name):
+    from bokeh.plotting import figure as Figure
+
+    from physics import figures
+
+    layout = figures.FIGURES[name][0]()
+    plots = [m for m in _walk(layout) if isinstance(m, Figure)]
+    assert plots
+    for p in plots:
+        assert p.toolbar_location is None
+        assert p.xaxis[0].axis_label and p.yaxis[0].axis_label
+        assert p.legend and len(p.legend[0].items) >= 3
+    if name in ("fig2", "fig3", "fig5"):
+        assert all("[m/s]" in p.xaxis[0].axis_label for p in plots)
+
+
+@pytest.mark.slow
+def test_fig6_layout_and_capture_markers():
+    from physics import figures
+
+    layout = figures.fig6()
+    assert "0.71" in str([m.text for m in _walk(layout) if hasattr(m, "text")])
+
+
+def test_figure_names_are_validated(tmp_path):
+    from physics import figures
+
+    with pytest.raises(ValueError, match="figure = 'fig9'"):
+        figures.build_all(["fig9"], out=tmp_path, progress=None)

@@ -1,0 +1,548 @@
+"""The traced collision as an animation: the bodies of Table I drawn to scale, the overlap magnified.
+
+Everything per frame runs in the browser (``CustomJS`` driven by ``requestAnimationFrame`` over the
+embedded frame arrays); the server only replaces the frames when the traced collision changes. The
+same objects work in the served dashboard and in a static page: :func:`build_animation` returns a
+pure Bokeh layout.
+
+What is drawn
+-------------
+The bodies are the undeformed outlines of Table I at their true relative size (sphere diameter
+``d``; the free cylinder is drawn with diameter ``d`` and length ``2d/3``, the equal-mass cylinder of
+the same density, Sec. III B). Their relative normal coordinate, the overlap ``delta`` (positive in
+contact, minus the gap before and after), is drawn **multiplied by** :attr:`AnimationFrames.magnification`
+(a round number stated in the title): a Hertzian overlap is a small fraction of ``d``. The
+interpenetration of the outlines is the overlap (the usual soft-sphere picture):
+
+* free targets (``free-sphere``, ``free-cylinder``, equal masses): both bodies move, in the
+  centre-of-mass frame, each by half of the relative coordinate;
+* fixed targets (``fixed-sphere``, ``plane``): only the sphere moves.
+
+Time is the reduced time ``t/T`` of Fig. 1 (``T`` = :attr:`physics.Trace.time_unit`). Outside the
+contact the relative coordinate moves at constant speed: ``delta = L t`` before first touch (``L =
+v T``, the trace's slope at ``t = 0``) and with the trace's final slope (``-eps v``) after the end of
+contact. With the force criterion (Sec. III C) the bodies separate while the overlap is still
+positive: that residual deformation is drawn hatched, and the outline at the moment of separation
+stays as a dashed ghost.
+
+Controls: play/pause, step back/forward, speed (slow motion), loop, and a time slider. The time is a
+cursor shared with a Fig. 1 figure (:class:`Animation` ``link_figure``): a vertical line and a marker
+on the overlap curve. Keyboard: space plays/pauses, left/right arrows step, ``n``/``p`` click the
+models named ``tour_next``/``tour_prev`` if the document has them; keys typed into a text field or
+a focused slider are left alone.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+from bokeh.layouts import column, row
+from bokeh.models import (
+    Button, CheckboxGroup, ColumnDataSource, CustomJS, Div, Range1d, RadioButtonGroup, Slider, Span, Toggle,
+)
+from bokeh.plotting import figure
+
+__all__ = ["AnimationFrames", "animation_frames", "Animation", "build_animation", "SPEEDS", "FLAT_TARGETS",
+           "FREE_TARGETS", "nice_magnification"]
+
+#: Playback speeds, reduced time units ``T`` per second of wall-clock time (1 = one T per second).
+SPEEDS = (0.1, 0.25, 0.5, 1.0, 2.0)
+DEFAULT_SPEED = 3  # index of 1.0
+#: Targets with a flat face (plane, free cylinder's flat face) and targets that move (equal masses).
+FLAT_TARGETS = ("plane", "free-cylinder")
+FREE_TARGETS = ("free-sphere", "free-cylinder")
+#: Drawn overlap at its maximum, as a fraction of d (sets the magnification, rounded down to 1-2-5).
+OVERLAP_DRAWN = 0.2
+#: Reduced time shown before first touch and after the end of contact.
+PRE, POST = 1.5, 1.5
+N_FRAMES = 400
+#: Frame of the drawing [px]; the data ranges keep one length unit per pixel in x and y.
+FRAME_W, FRAME_H = 600, 250
+
+_COL = {"sphere": "#0072B2", "target": "#9aa5b1", "contact": "#D55E00", "residual": "#CC79A7", "ink": "#14213d"}
+
+
+def nice_magnification(x: float) -> float:
+    """The largest of 1, 2, 5 x 10^k not above ``x`` (at least 1)."""
+    if not math.isfinite(x) or x <= 1:
+        return 1.0
+    k = math.floor(math.log10(x))
+    for m in (5, 2, 1):
+        if m * 10**k <= x * (1 + 1e-12):
+            return float(m * 10**k)
+    return float(10**k)
+
+
+def _length_unit(d: float) -> tuple[float, str]:
+    if d >= 1e-3:
+        return 1e-3, "mm"
+    if d >= 1e-6:
+        return 1e-6, "\u00b5m"
+    return 1e-9, "nm"
+
+
+@dataclass(frozen=True)
+class AnimationFrames:
+    """The frames of one animated collision (display units: :attr:`unit_name`).
+
+    Attributes
+    ----------
+    t : ndarray
+        Reduced time ``t/T`` of each frame, uniform [-].
+    x1 : ndarray
+        Centre of the moving sphere [display unit].
+    x2 : ndarray
+        Centre of the target sphere, or the position of the flat face (plane, cylinder) [display unit].
+    delta_n, force_n : ndarray
+        Overlap over its maximum and total force over its maximum |F| (0 outside contact) [-].
+    rel : ndarray
+        Drawn relative coordinate ``magnification * delta`` (minus the gap) [display unit].
+    t_end : float
+        End of contact [-] (reduced).
+    delta_end_rel : float
+        Residual overlap at separation over the maximum overlap [-].
+    magnification : float
+        Factor applied to the overlap and gap [-].
+    radius : float
+        Sphere radius ``d/2`` [display unit].
+    unit, unit_name : float, str
+        Display length unit [m] and its symbol.
+    target : str
+        Table I target key.
+    time_unit : float or None
+        ``T`` [s] when known.
+    eps : float or None
+        Restitution coefficient when known.
+    """
+
+    t: np.ndarray
+    x1: np.ndarray
+    x2: np.ndarray
+    delta_n: np.ndarray
+    force_n: np.ndarray
+    rel: np.ndarray
+    t_end: float
+    delta_end_rel: float
+    magnification: float
+    radius: float
+    unit: float
+    unit_name: str
+    target: str
+    time_unit: float | None
+    eps: float | None
+
+
+def _normalised(trace, delta_max, t_end):
+    """``(t/T, delta/delta_max, F/|F|max, t_end/T, delta_max [m], T or None, eps or None)``."""
+    if hasattr(trace, "delta") and hasattr(trace, "time_unit") and hasattr(trace, "F_total"):
+        T = float(trace.time_unit)
+        t = np.asarray(trace.t, float)
+        delta = np.asarray(trace.delta, float)
+        F = np.asarray(trace.F_total, float)
+        if hasattr(trace, "delta_max"):  # explorer.store.TraceData: already normalised, reduced time
+            return t, delta, F, float(trace.t_end), float(trace.delta_max), T, float(trace.eps)
+        dmax = float(np.max(delta))
+        fmax = float(np.max(np.abs(F))) or 1.0
+        return t / T, delta / dmax, F / fmax, float(trace.t_end) / T, dmax, T, float(trace.eps)
+    if isinstance(trace, Mapping):
+        if delta_max is None or t_end is None:
+            raise ValueError("delta_max and t_end are required with a column mapping (columns t/T, delta/delta_max)")
+        t = np.asarray(trace["t"], float)
+        dn = np.asarray(trace["delta"], float)
+        fn = np.asarray(trace.get("F_total", np.zeros_like(t)), float)
+        return t, dn, fn, float(t_end), float(delta_max), None, None
+    raise ValueError(f"trace = {type(trace).__name__} is not valid; valid: physics.Trace, "
+                     f"explorer.store.TraceData or a mapping with columns t, delta")
+
+
+def animation_frames(trace, target: str, *, d: float, delta_max: float | None = None, t_end: float | None = None,
+                     magnification: float | None = None, n_frames: int = N_FRAMES) -> AnimationFrames:
+    """Frames of the animation of one traced collision.
+
+    Parameters
+    ----------
+    trace : physics.Trace, explorer.store.TraceData or mapping
+        The collision. A mapping (e.g. the dashboard's ``trace`` ColumnDataSource ``data``) holds
+        columns ``t`` (reduced time ``t/T``), ``delta`` (``delta/delta_max``) and optionally
+        ``F_total`` (over its max); then ``delta_max`` and ``t_end`` are required.
+    target : str
+        Table I target (a key of :data:`physics.TARGETS`).
+    d : float
+        Sphere diameter [m] (sizes are drawn to scale).
+    delta_max : float, optional
+        Maximum overlap [m] (mapping input only).
+    t_end : float, optional
+        End of contact in reduced time [-] (mapping input only).
+    magnification : float, optional
+        Factor for the drawn overlap; default: :func:`nice_magnification` of
+        ``OVERLAP_DRAWN d / delta_max``.
+    n_frames : int
+        Number of uniform frames.
+    """
+    import physics
+
+    if target not in physics.TARGETS:
+        raise ValueError(f"target = {target!r} is not valid; valid values: {', '.join(physics.TARGETS)}")
+    if not (math.isfinite(d) and d > 0):
+        raise ValueError(f"d = {d!r} is out of range; valid range: (0, inf) m")
+    t, dn, fn, te, dmax, T, eps = _normalised(trace, delta_max, t_end)
+    if t.size < 3 or not (dmax > 0):
+        raise ValueError(f"trace has {t.size} points and delta_max = {dmax!r}; need >= 3 points and delta_max > 0")
+    M = nice_magnification(OVERLAP_DRAWN * d / dmax) if magnification is None else float(magnification)
+    unit, uname = _length_unit(d)
+    r = 0.5 * d / unit
+    s0 = (dn[1] - dn[0]) / (t[1] - t[0])        # slope at first touch: L / delta_max (x = t - ... for small t)
+    s1 = (dn[-1] - dn[-2]) / (t[-1] - t[-2])    # slope at separation: -eps L / delta_max
+    tf = np.linspace(-PRE, te + POST, n_frames)
+    inside = (tf >= 0) & (tf <= t[-1])
+    delta_f = np.where(tf < 0, s0 * tf, np.where(inside, np.interp(tf, t, dn), dn[-1] + s1 * (tf - t[-1])))
+    force_f = np.where(inside, np.interp(tf, t, fn), 0.0)
+    rel = M * dmax * delta_f / unit
+    if target in FREE_TARGETS:
+        x1, x2 = -r + 0.5 * rel, (r if target == "free-sphere" else 0.0) - 0.5 * rel
+    else:
+        x1, x2 = -r + rel, np.full_like(rel, r if target == "fixed-sphere" else 0.0)
+    return AnimationFrames(t=tf, x1=x1, x2=x2, delta_n=np.where(inside, delta_f, np.nan), force_n=force_f,
+                           rel=rel, t_end=te, delta_end_rel=float(np.interp(te, t, dn)), magnification=M,
+                           radius=r, unit=unit, unit_name=uname, target=target, time_unit=T, eps=eps)
+
+
+# ------------------------------------------------------------------------------------------------ JS
+#: ``draw(t)``: place the bodies, the overlap lens, the ghost, the clock text and the cursor at time t.
+_DRAW_JS = """
+function hkk_draw(t) {
+  const F = frames.data, m = meta.data, n = F.t.length;
+  if (n < 2) { return; }
+  const t0 = F.t[0], t1 = F.t[n - 1];
+  t = Math.min(Math.max(t, t0), t1);
+  const u = (t - t0) / (t1 - t0) * (n - 1), i = Math.min(Math.floor(u), n - 2), w = u - i;
+  const L = (a) => a[i] * (1 - w) + a[i + 1] * w;
+  const x1 = L(F.x1), x2 = L(F.x2), r = m.r[0], flat = m.flat[0], tend = m.t_end[0];
+  sph.data.x[0] = x1; sph.change.emit();
+  if (flat) {
+    box.data.left[0] = x2; box.data.right[0] = x2 + m.box_len[0]; box.change.emit();
+  } else { tsph.data.x[0] = x2; tsph.change.emit(); }
+  // overlap of the outlines: a lens (two spheres) or a circular segment (sphere and a flat face)
+  const xs = [], ys = [], K = 24;
+  const o = flat ? (x1 + r - x2) : (2 * r - (x2 - x1));
+  if (o > 0) {
+    if (flat) {
+      const a = Math.acos(Math.max(-1, Math.min(1, (x2 - x1) / r)));
+      for (let k = 0; k <= K; k++) { const th = -a + 2 * a * k / K; xs.push(x1 + r * Math.cos(th)); ys.push(r * Math.sin(th)); }
+    } else {
+      const a = Math.acos(Math.max(-1, Math.min(1, (x2 - x1) / (2 * r))));
+      for (let k = 0; k <= K; k++) { const th = -a + 2 * a * k / K; xs.push(x1 + r * Math.cos(th)); ys.push(r * Math.sin(th)); }
+      for (let k = 0; k <= K; k++) { const th = Math.PI - a + 2 * a * k / K; xs.push(x2 + r * Math.cos(th)); ys.push(r * Math.sin(th)); }
+    }
+  }
+  const after = t >= tend;
+  lens.data.x = after ? [] : xs; lens.data.y = after ? [] : ys; lens.change.emit();
+  resid.data.x = after ? xs : []; resid.data.y = after ? ys : []; resid.change.emit();
+  ghost.data.x = after ? [m.ghost_x[0]] : []; ghost.data.y = after ? [0] : []; ghost.data.r = after ? [r] : [];
+  ghost.change.emit();
+  const phase = t < 0 ? 'approach' : (t == 0 ? 'first touch' : (t < tend ? 'in contact' : 'separated'));
+  clock.data.t[0] = t;
+  clock.data.text[0] = 't/T = ' + t.toFixed(3) + '   ' + phase;
+  clock.data.text[1] = after ? m.sep_text[0] : '';
+  clock.change.emit();
+  const inside = t >= 0 && t <= tend;
+  cursor.data.t[0] = t; cursor.data.dn[0] = inside ? L(F.delta_n) : NaN; cursor.data.fn[0] = inside ? L(F.force_n) : NaN;
+  cursor.change.emit();
+}
+"""
+
+#: Play/pause, the clock (requestAnimationFrame), step, scrub, keyboard. ``act`` selects the action.
+_CONTROL_JS = _DRAW_JS + """
+const S = clock._hkk || (clock._hkk = {raf: null, last: null, syncs: 0});
+const m = meta.data;
+const tmin = m.tmin[0], tmax = m.tmax[0];
+function set_slider(t) { S.internal = true; slider.value = Math.min(Math.max(t, slider.start), slider.end); S.internal = false; }
+function stop() { if (S.raf !== null) { cancelAnimationFrame(S.raf); S.raf = null; } S.last = null; clock.data.playing[0] = 0; clock.change.emit(); }
+function tick(ts) {
+  if (!play.active) { stop(); return; }
+  if (S.last === null) { S.last = ts; }
+  const speed = SPEEDS[speedw.active == null ? 3 : speedw.active];
+  let t = clock.data.t[0] + (ts - S.last) / 1000 * speed;
+  S.last = ts;
+  if (t >= tmax) {
+    if (loopw.active.includes(0)) { t = tmin; } else { t = tmax; hkk_draw(t); set_slider(t); play.active = false; return; }
+  }
+  hkk_draw(t);
+  S.syncs += 1;
+  if (S.syncs % 6 == 0) { set_slider(t); }  // the slider handle follows at ~10 Hz (the drawing at frame rate)
+  S.raf = requestAnimationFrame(tick);
+}
+function toggle() {
+  play.label = play.active ? '\u275a\u275a Pause' : '\u25b6 Play';
+  if (play.active) {
+    if (clock.data.t[0] >= tmax - 1e-9) { hkk_draw(tmin); }
+    clock.data.playing[0] = 1; clock.change.emit();
+    if (S.raf === null) { S.last = null; S.raf = requestAnimationFrame(tick); }
+  } else { stop(); set_slider(clock.data.t[0]); }
+}
+function step(k) { if (play.active) { play.active = false; } const t = Math.min(Math.max(clock.data.t[0] + k * m.step[0], tmin), tmax); hkk_draw(t); set_slider(t); }
+if (act === 'toggle') { toggle(); }
+else if (act === 'back') { step(-1); }
+else if (act === 'fwd') { step(1); }
+else if (act === 'scrub') { if (!S.internal) { hkk_draw(slider.value); } }
+else if (act === 'redraw') { hkk_draw(clock.data.t[0]); }
+else if (act === 'install') {
+  hkk_draw(clock.data.t[0]);
+  const K = window.__hkk_keys || (window.__hkk_keys = {});
+  K.play = play; K.back = back; K.fwd = fwd; K.doc = play.document;
+  if (!K.installed) {
+    K.installed = true;
+    document.addEventListener('keydown', (ev) => {
+      if (ev.ctrlKey || ev.metaKey || ev.altKey || ev.defaultPrevented) { return; }
+      const el = (ev.composedPath && ev.composedPath()[0]) || ev.target;
+      const tag = ((el && el.tagName) || '').toLowerCase();
+      if (tag === 'input' || tag === 'textarea' || tag === 'select' || (el && el.isContentEditable)) { return; }
+      const role = el && el.getAttribute ? el.getAttribute('role') : null;
+      const click = (model) => { const v = model && Bokeh.index.find_one(model); if (v && v.click) { v.click(); return true; } return false; };
+      const k = window.__hkk_keys;
+      if (ev.key === ' ' || ev.code === 'Space') {
+        if (tag === 'button') { return; }  // a focused button keeps its own space key
+        k.play.active = !k.play.active; ev.preventDefault();
+      } else if (ev.key === 'ArrowRight' || ev.key === 'ArrowLeft') {
+        if (role === 'slider') { return; }  // a focused slider handle moves itself
+        click(ev.key === 'ArrowRight' ? k.fwd : k.back); ev.preventDefault();
+      } else if (ev.key === 'n' || ev.key === 'p') {
+        const doc = k.doc || (window.Bokeh && Bokeh.documents[0]);
+        const model = doc && doc.get_model_by_name(ev.key === 'n' ? 'tour_next' : 'tour_prev');
+        if (model && click(model)) { ev.preventDefault(); }
+      }
+    });
+  }
+}
+"""
+
+
+class Animation:
+    """The animation of one traced collision: Bokeh models, updated in place.
+
+    Parameters
+    ----------
+    trace : physics.Trace, explorer.store.TraceData, mapping or None
+        See :func:`animation_frames`; ``None`` starts empty (call :meth:`update`).
+    target : str
+        Table I target.
+    d : float
+        Sphere diameter [m].
+    link_figure : bokeh figure, optional
+        A Fig. 1 figure (x = t/T, y = normalised) that gets the time cursor and a marker on the
+        overlap. Without it a compact one is built into :attr:`layout` (``strip=True``).
+    strip : bool
+        Build the compact Fig. 1 strip (overlap and total force) below the drawing.
+    **kw
+        Passed to :func:`animation_frames` (``delta_max``, ``t_end``, ``magnification``).
+    """
+
+    def __init__(self, trace=None, target: str = "free-sphere", *, d: float, link_figure=None, strip: bool = True,
+                 **kw):
+        self.frames = ColumnDataSource(data={k: [] for k in ("t", "x1", "x2", "delta_n", "force_n")},
+                                       name="anim_frames")
+        self.meta = ColumnDataSource(data=self._meta_data(None), name="anim_meta")
+        self.sph = ColumnDataSource(data={"x": [0.0], "y": [0.0], "r": [1.0]}, name="anim_sphere")
+        self.tsph = ColumnDataSource(data={"x": [], "y": [], "r": []}, name="anim_target_sphere")
+        self.box = ColumnDataSource(data={"left": [], "right": [], "bottom": [], "top": []}, name="anim_target_box")
+        self.support = ColumnDataSource(data={"left": [], "right": [], "bottom": [], "top": []}, name="anim_support")
+        self.lens = ColumnDataSource(data={"x": [], "y": []}, name="anim_overlap")
+        self.resid = ColumnDataSource(data={"x": [], "y": []}, name="anim_residual")
+        self.ghost = ColumnDataSource(data={"x": [], "y": [], "r": []}, name="anim_ghost")
+        self.com = ColumnDataSource(data={"x": [], "y": [], "text": []}, name="anim_com")
+        self.clock = ColumnDataSource(data={"t": [0.0, 0.0], "playing": [0, 0], "x": [0.0, 0.0], "y": [0.0, 0.0],
+                                            "text": ["", ""]}, name="anim_clock")
+        self.cursor = ColumnDataSource(data={"t": [0.0], "dn": [float("nan")], "fn": [float("nan")],
+                                             "y0": [-1.15], "y1": [1.15]}, name="anim_cursor")
+        self.fig = self._drawing()
+        self.play = Toggle(label="\u25b6 Play", active=False, button_type="primary", width=96, name="anim_play")
+        self.back = Button(label="\u25c0 step", width=70, name="anim_back")
+        self.fwd = Button(label="step \u25b6", width=70, name="anim_fwd")
+        self.speed = RadioButtonGroup(labels=[f"{s:g}\u00d7" for s in SPEEDS], active=DEFAULT_SPEED, width=250,
+                                      name="anim_speed")
+        self.loop = CheckboxGroup(labels=["loop"], active=[0], width=60, name="anim_loop")
+        self.slider = Slider(start=-PRE, end=PRE, value=0.0, step=0.001, title="t / T", width=590,
+                             name="anim_time", format="0.000")
+        self.caption = Div(text="", width=600, name="anim_caption",
+                           styles={"color": "#52606d", "font-size": "0.92em"})
+        self.strip = self._strip() if (strip and link_figure is None) else None
+        self._link(link_figure if link_figure is not None else self.strip)
+        self._install_js()
+        controls = row(self.play, self.back, self.fwd, Div(text="speed", styles={"margin-top": "6px"}),
+                       self.speed, self.loop)
+        parts = [self.fig, controls, self.slider]
+        if self.strip is not None:
+            parts.append(self.strip)
+        parts.append(self.caption)
+        self.layout = column(*parts, name="anim_layout")
+        self.data: AnimationFrames | None = None
+        if trace is not None:
+            self.update(trace, target, d=d, **kw)
+
+    # -------------------------------------------------------------------- models
+    def _drawing(self):
+        f = figure(frame_width=FRAME_W, frame_height=FRAME_H, x_range=Range1d(-2, 2), y_range=Range1d(-1, 1),
+                   tools="", toolbar_location=None, title="", name="anim_figure",
+                   background_fill_color="#ffffff", border_fill_color="#ffffff", outline_line_color="#d9dee3")
+        f.grid.visible = False
+        f.yaxis.visible = False
+        f.xaxis.axis_label_text_font_size = "10pt"
+        f.quad(left="left", right="right", bottom="bottom", top="top", source=self.support, fill_color="white",
+               hatch_pattern="/", hatch_color="#52606d", hatch_scale=10, line_color=None, name="anim_support")
+        f.quad(left="left", right="right", bottom="bottom", top="top", source=self.box, fill_color=_COL["target"],
+               line_color="#52606d", line_width=1.5, name="anim_target_box")
+        f.circle(x="x", y="y", radius="r", source=self.tsph, fill_color=_COL["target"], line_color="#52606d",
+                 line_width=1.5, name="anim_target_sphere")
+        f.circle(x="x", y="y", radius="r", source=self.sph, fill_color=_COL["sphere"], fill_alpha=0.88,
+                 line_color="#003f7f", line_width=1.5, name="anim_sphere")
+        f.circle(x="x", y="y", radius="r", source=self.ghost, fill_color=None, line_color=_COL["ink"],
+                 line_dash="dashed", line_width=1.5, name="anim_ghost")
+        f.patch(x="x", y="y", source=self.lens, fill_color=_COL["contact"], fill_alpha=0.9, line_color="#8a3c00",
+                name="anim_overlap")
+        f.patch(x="x", y="y", source=self.resid, fill_color="white", hatch_pattern="x", hatch_color=_COL["residual"],
+                hatch_scale=6, line_color=_COL["residual"], line_width=1.5, name="anim_residual")
+        f.scatter(x="x", y="y", source=self.com, marker="cross", size=14, line_color=_COL["ink"], line_width=2)
+        f.text(x="x", y="y", text="text", source=self.com, text_font_size="9.5pt", text_color="#52606d",
+               x_offset=10, text_baseline="middle", name="anim_com_text")
+        self._clock_text = f.text(x="x", y="y", text="text", source=self.clock, text_font_size="11pt",
+                                  text_color=_COL["ink"], text_baseline="top", name="anim_clock_text")
+        return f
+
+    def _strip(self):
+        f = figure(width=FRAME_W + 40, height=170, x_range=Range1d(-PRE, PRE), y_range=Range1d(-1.15, 1.15),
+                   tools="", toolbar_location=None, name="anim_strip", x_axis_label="t / T",
+                   background_fill_color="#fbfcfd", border_fill_color="#ffffff", outline_line_color="#d9dee3")
+        f.grid.grid_line_color = "#e6e9ed"
+        f.line("t", "delta_n", source=self.frames, line_color=_COL["sphere"], line_width=2.5, legend_label="\u03b4/\u03b4max")
+        f.line("t", "force_n", source=self.frames, line_color="#000000", line_width=2, legend_label="F/Fmax")
+        f.legend.location = "top_right"
+        f.legend.background_fill_alpha = 0.7
+        f.legend.label_text_font_size = "9pt"
+        f.legend.padding = 2
+        f.legend.spacing = 0
+        self.strip_end = Span(location=0, dimension="height", line_color=_COL["ink"], line_dash="dotdash",
+                              line_width=1.5)
+        f.add_layout(self.strip_end)
+        return f
+
+    def _link(self, fig):
+        if fig is None:
+            return
+        fig.segment(x0="t", x1="t", y0="y0", y1="y1", source=self.cursor, line_color=_COL["residual"],
+                    line_width=2, line_alpha=0.9, name="anim_cursor_line")
+        fig.scatter("t", "dn", source=self.cursor, size=12, fill_color=_COL["residual"], line_color="white",
+                    line_width=2, name="anim_trace_marker")
+
+    def _install_js(self):
+        args = dict(frames=self.frames, meta=self.meta, sph=self.sph, tsph=self.tsph, box=self.box, lens=self.lens,
+                    resid=self.resid, ghost=self.ghost, clock=self.clock, cursor=self.cursor, play=self.play,
+                    slider=self.slider, speedw=self.speed, loopw=self.loop, back=self.back, fwd=self.fwd)
+        code = f"const SPEEDS = {list(SPEEDS)};\n" + _CONTROL_JS
+
+        def cb(act):
+            return CustomJS(args={**args, "act": act}, code=code)
+
+        self.play.js_on_change("active", cb("toggle"))
+        self.back.js_on_event("button_click", cb("back"))
+        self.fwd.js_on_event("button_click", cb("fwd"))
+        self.slider.js_on_change("value", cb("scrub"))
+        self.frames.js_on_change("data", cb("redraw"))
+        self.meta.js_on_change("data", cb("redraw"))
+        # runs once the drawing is laid out (static page, server, notebook alike): first frame + keyboard
+        self.fig.js_on_change("inner_width", cb("install"))
+
+    @staticmethod
+    def _meta_data(fr: AnimationFrames | None) -> dict:
+        if fr is None:
+            return {"r": [1.0], "flat": [0], "t_end": [0.0], "tmin": [-PRE], "tmax": [PRE], "step": [0.05],
+                    "box_len": [1.0], "ghost_x": [0.0], "sep_text": [""]}
+        return {"r": [fr.radius], "flat": [int(fr.target in FLAT_TARGETS)], "t_end": [fr.t_end],
+                "tmin": [float(fr.t[0])], "tmax": [float(fr.t[-1])], "step": [float((fr.t[-1] - fr.t[0]) / 100)],
+                "box_len": [fr.radius * (4.0 / 3.0 if fr.target == "free-cylinder" else 0.9)],
+                "ghost_x": [float(np.interp(fr.t_end, fr.t, fr.x1))],
+                "sep_text": [f"separation at t/T = {fr.t_end:.3f}: residual \u03b4 = {fr.delta_end_rel:.2f} \u03b4max "
+                             f"(hatched), no force"]}
+
+    # -------------------------------------------------------------------- update
+    def update(self, trace, target: str, *, d: float, **kw) -> AnimationFrames:
+        """Replace the frames (server side, in place); the browser redraws the current time."""
+        fr = animation_frames(trace, target, d=d, **kw)
+        self.data = fr
+        r = fr.radius
+        gap = float(np.max(np.abs(fr.rel)))
+        half_x = 2 * r + 0.5 * gap + 0.25 * r if fr.target in FREE_TARGETS else 2 * r + gap + 0.25 * r
+        x_lo, x_hi = (-half_x, half_x) if fr.target in FREE_TARGETS else (-2 * r - gap - 0.25 * r, 2 * r + 0.7 * r)
+        if fr.target == "plane":
+            x_hi = 1.6 * r
+        span = x_hi - x_lo
+        half_y = 0.5 * span * FRAME_H / FRAME_W
+        self.fig.x_range.start, self.fig.x_range.end = x_lo, x_hi
+        self.fig.y_range.start, self.fig.y_range.end = -half_y, half_y
+        flat = fr.target in FLAT_TARGETS
+        self.sph.data = {"x": [float(fr.x1[0])], "y": [0.0], "r": [r]}
+        if flat:
+            L = r * (4.0 / 3.0 if fr.target == "free-cylinder" else 0.9)
+            h = r if fr.target == "free-cylinder" else 2 * half_y
+            self.box.data = {"left": [float(fr.x2[0])], "right": [float(fr.x2[0]) + L], "bottom": [-h], "top": [h]}
+            self.tsph.data = {"x": [], "y": [], "r": []}
+        else:
+            self.box.data = {"left": [], "right": [], "bottom": [], "top": []}
+            self.tsph.data = {"x": [float(fr.x2[0])], "y": [0.0], "r": [r]}
+        if fr.target == "plane":
+            self.support.data = {"left": [0.9 * r], "right": [x_hi], "bottom": [-2 * half_y], "top": [2 * half_y]}
+        elif fr.target == "fixed-sphere":
+            self.support.data = {"left": [1.85 * r], "right": [x_hi], "bottom": [-0.45 * r], "top": [0.45 * r]}
+        else:
+            self.support.data = {"left": [], "right": [], "bottom": [], "top": []}
+        if fr.target in FREE_TARGETS:
+            xc = float(0.5 * (fr.x1[0] + fr.x2[0] + (2 * r / 3 if fr.target == "free-cylinder" else 0.0)))
+            self.com.data = {"x": [xc], "y": [-0.86 * half_y], "text": ["centre of mass (frame at rest)"]}
+        else:
+            self.com.data = {"x": [], "y": [], "text": []}
+        self.frames.data = {"t": fr.t, "x1": fr.x1, "x2": fr.x2, "delta_n": fr.delta_n, "force_n": fr.force_n}
+        self.meta.data = self._meta_data(fr)
+        t_now = float(np.clip(self.clock.data["t"][0], fr.t[0], fr.t[-1]))
+        self.clock.data = {"t": [t_now, t_now], "playing": [0, 0],
+                           "x": [x_lo + 0.03 * span] * 2, "y": [0.95 * half_y, 0.80 * half_y],
+                           "text": ["", ""]}
+        self.slider.start, self.slider.end = float(fr.t[0]), float(fr.t[-1])
+        self.slider.value = float(np.clip(self.slider.value, fr.t[0], fr.t[-1]))
+        if self.strip is not None:
+            self.strip.x_range.start, self.strip.x_range.end = float(fr.t[0]), float(fr.t[-1])
+            self.strip_end.location = fr.t_end
+        from physics import TARGETS
+
+        tt = TARGETS[fr.target]
+        who = "both bodies move in the centre-of-mass frame" if fr.target in FREE_TARGETS else "only the sphere moves"
+        self.fig.title.text = (f"{tt.letter} \u00b7 {tt.label.split(' (')[0]}: sizes to scale (d = "
+                               f"{2 * r:.3g} {fr.unit_name}), overlap \u00d7 {fr.magnification:g}")
+        self.fig.xaxis.axis_label = (f"position [{fr.unit_name}]  (sizes to scale; overlap and gap "
+                                     f"\u00d7 {fr.magnification:g})")
+        T = f" (T = {fr.time_unit:.3g} s)" if fr.time_unit else ""
+        e = f"; \u03b5 = {fr.eps:.3f}" if fr.eps is not None else ""
+        self.caption.text = (f"Reduced time t/T{T}; {who}. Overlap and gap drawn {fr.magnification:g}\u00d7 "
+                             f"(orange: in contact; hatched: the residual deformation after separation, "
+                             f"dashed: outline at separation){e}. Keys: space play/pause, \u2190 \u2192 step.")
+        return fr
+
+
+def build_animation(trace, target: str, *, d: float, strip: bool = True, link_figure=None, **kw):
+    """A pure Bokeh layout animating ``trace`` (see :class:`Animation`); for static pages and embedding.
+
+    Parameters
+    ----------
+    trace : physics.Trace, explorer.store.TraceData or mapping
+        The collision (see :func:`animation_frames`).
+    target : str
+        Table I target.
+    d : float
+        Sphere diameter [m].
+    strip : bool
+        Include the compact Fig. 1 strip with the time cursor.
+    link_figure : bokeh figure, optional
+        Put the cursor on this Fig. 1 figure instead of the strip.
+    """
+    return Animation(trace, target, d=d, strip=strip, link_figure=link_figure, **kw).layout
