@@ -28,7 +28,7 @@ stays as a dashed ghost.
 Controls: play/pause, step back/forward, speed (slow motion), loop, and a time slider. The time is a
 cursor shared with a Fig. 1 figure (:class:`Animation` ``link_figure``): a vertical line and a marker
 on the overlap curve. Keyboard: space plays/pauses, left/right arrows step, ``n``/``p`` click the
-models named ``tour_next``/``tour_prev`` if the document has them; keys typed into a text field or
+models named ``tour_next``/``tour_prev`` (or with the CSS classes ``tour-next``/``tour-prev``) if the document has them; keys typed into a text field or
 a focused slider are left alone.
 """
 
@@ -311,7 +311,11 @@ else if (act === 'install') {
         click(ev.key === 'ArrowRight' ? k.fwd : k.back); ev.preventDefault();
       } else if (ev.key === 'n' || ev.key === 'p') {
         const doc = k.doc || (window.Bokeh && Bokeh.documents[0]);
-        const model = doc && doc.get_model_by_name(ev.key === 'n' ? 'tour_next' : 'tour_prev');
+        const want = ev.key === 'n' ? 'next' : 'prev';
+        let model = doc && doc.get_model_by_name('tour_' + want);
+        if (!model && doc) {  // a Panel button carries the CSS class tour-next / tour-prev
+          for (const mm of doc.all_models) { if (mm.css_classes && mm.css_classes.includes('tour-' + want)) { model = mm; break; } }
+        }
         if (model && click(model)) { ev.preventDefault(); }
       }
     });
@@ -391,19 +395,19 @@ class Animation:
         f.yaxis.visible = False
         f.xaxis.axis_label_text_font_size = "10pt"
         f.quad(left="left", right="right", bottom="bottom", top="top", source=self.support, fill_color="white",
-               hatch_pattern="/", hatch_color="#52606d", hatch_scale=10, line_color=None, name="anim_support")
+               hatch_pattern="/", hatch_color="#52606d", hatch_scale=10, line_color=None, name="anim_support_glyph")
         f.quad(left="left", right="right", bottom="bottom", top="top", source=self.box, fill_color=_COL["target"],
-               line_color="#52606d", line_width=1.5, name="anim_target_box")
+               line_color="#52606d", line_width=1.5, name="anim_target_box_glyph")
         f.circle(x="x", y="y", radius="r", source=self.tsph, fill_color=_COL["target"], line_color="#52606d",
-                 line_width=1.5, name="anim_target_sphere")
+                 line_width=1.5, name="anim_target_sphere_glyph")
         f.circle(x="x", y="y", radius="r", source=self.sph, fill_color=_COL["sphere"], fill_alpha=0.88,
-                 line_color="#003f7f", line_width=1.5, name="anim_sphere")
+                 line_color="#003f7f", line_width=1.5, name="anim_sphere_glyph")
         f.circle(x="x", y="y", radius="r", source=self.ghost, fill_color=None, line_color=_COL["ink"],
-                 line_dash="dashed", line_width=1.5, name="anim_ghost")
+                 line_dash="dashed", line_width=1.5, name="anim_ghost_glyph")
         f.patch(x="x", y="y", source=self.lens, fill_color=_COL["contact"], fill_alpha=0.9, line_color="#8a3c00",
-                name="anim_overlap")
+                name="anim_overlap_glyph")
         f.patch(x="x", y="y", source=self.resid, fill_color="white", hatch_pattern="x", hatch_color=_COL["residual"],
-                hatch_scale=6, line_color=_COL["residual"], line_width=1.5, name="anim_residual")
+                hatch_scale=6, line_color=_COL["residual"], line_width=1.5, name="anim_residual_glyph")
         f.scatter(x="x", y="y", source=self.com, marker="cross", size=14, line_color=_COL["ink"], line_width=2)
         f.text(x="x", y="y", text="text", source=self.com, text_font_size="9.5pt", text_color="#52606d",
                x_offset=10, text_baseline="middle", name="anim_com_text")

@@ -14,7 +14,8 @@ import panel as pn
 if not __package__:  # `panel serve explorer/app.py` runs this file as a script, outside its package
     sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from explorer.state import URL_PARAMETERS, DashboardState  # noqa: E402
+from explorer.state import URL_ALIASES, URL_PARAMETERS, DashboardState  # noqa: E402
+from explorer.tour import TourPanel, apply_step  # noqa: E402
 from explorer.views import CSS, Dashboard, _CARD, _html  # noqa: E402
 
 __all__ = ["create_app", "HELP"]
@@ -43,8 +44,8 @@ deformed: the residual overlap.</p>
 #: Page-wide fonts: CSS custom properties inherit into every component's shadow root.
 BASE_STYLE = {"background": "#eef1f4", "--bokeh-font-size": "13px", "font-size": "13px",
               "--bokeh-base-font": "system-ui, -apple-system, 'Segoe UI', Roboto, Helvetica, Arial, sans-serif"}
-TEACHING_STYLE = {**BASE_STYLE, "background": "#ffffff", "--bokeh-font-size": "17px", "font-size": "17px",
-                  "color": "#000000"}
+PROJECTOR_STYLE = {**BASE_STYLE, "background": "#ffffff", "--bokeh-font-size": "19px", "font-size": "19px",
+                   "color": "#000000"}
 
 
 def create_app(state: DashboardState | None = None) -> pn.viewable.Viewable:
@@ -59,8 +60,15 @@ def create_app(state: DashboardState | None = None) -> pn.viewable.Viewable:
         if holder:
             _url_error(holder[0], refused)
 
+    query = {}
     if pn.state.location is not None:
+        query = dict(pn.state.location.query_params or {})
+        for old, new in URL_ALIASES.items():  # ?teaching=true still opens projector mode
+            if old in query and new not in query:
+                state.projector = str(query[old]).lower() in ("true", "1", "yes")
         pn.state.location.sync(state, dict(URL_PARAMETERS), on_error=on_error)
+    if state.tour:  # ?tour=fig3 opens that step; parameters also in the link win over the step's
+        apply_step(state, state.tour, keep=set(query) - {"tour"})
     dash = Dashboard(state)
     holder.append(dash)
     if refused:
@@ -70,7 +78,7 @@ def create_app(state: DashboardState | None = None) -> pn.viewable.Viewable:
         _html("<p class='hkk-title'>Viscoelastic sphere collisions &mdash; the HKK model</p>"
               "<p class='hkk-sub'>Antypov, Elliott &amp; Hancock, Phys. Rev. E 84, 021303 (2011) &middot; "
               "SI units throughout</p>", sizing_mode="stretch_width"),
-        pn.Row(_html("<span style='line-height:38px'>teaching mode</span>", margin=(0, 4)), dash.teaching,
+        pn.Row(_html("<span style='line-height:38px'>projector mode</span>", margin=(0, 4)), dash.projector,
                margin=(6, 12)),
         styles={"background": "#ffffff", "border-bottom": "1px solid #d9dee3"}, sizing_mode="stretch_width",
         margin=0,
@@ -96,17 +104,24 @@ def create_app(state: DashboardState | None = None) -> pn.viewable.Viewable:
                         dash.readout, styles=_CARD, margin=(6, 6), width=370)
     help_card = pn.Card(_html(HELP, width=1080), title="What am I seeing?", collapsed=True, styles=_CARD,
                         margin=(6, 6), header_background="#ffffff", width=1120)
-    main = pn.Column(dash.alert, pn.Row(dash.rule, styles=_CARD, margin=(8, 6), width=1120), plots,
-                     pn.Row(dash.trace_card, readout, margin=0), help_card, margin=0)
+    tour = TourPanel(state, stylesheets=[CSS])
+    anim_card = pn.Card(pn.pane.Bokeh(dash.animation.layout, margin=0),
+                        title="Animation — the traced collision (space: play/pause, ← →: step)",
+                        styles=_CARD, margin=(6, 6), header_background="#ffffff", width=1120)
+    main = pn.Column(dash.alert, pn.Row(tour.panel, styles=_CARD, margin=(8, 6), width=1120),
+                     pn.Row(dash.rule, styles=_CARD, margin=(8, 6), width=1120), plots,
+                     pn.Row(dash.trace_card, readout, margin=0), anim_card, help_card, margin=0)
     root = pn.Column(header, pn.Row(sidebar, main, margin=0), styles=dict(BASE_STYLE),
                      stylesheets=[CSS], sizing_mode="stretch_width", margin=0)
 
-    def teach(_=None):
-        root.styles = dict(TEACHING_STYLE if state.teaching else BASE_STYLE)
+    def projector(_=None):
+        root.styles = dict(PROJECTOR_STYLE if state.projector else BASE_STYLE)
+        help_card.visible = not state.projector
 
-    state.param.watch(teach, "teaching")
-    teach()
+    state.param.watch(projector, "projector")
+    projector()
     root.dashboard = dash  # for tests and the screenshot command
+    root.tour = tour
     return root
 
 

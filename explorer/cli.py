@@ -32,10 +32,23 @@ def _run_serve(args: argparse.Namespace) -> int:
     return 0
 
 
+def _configure_export(p: argparse.ArgumentParser) -> None:
+    from .export import add_arguments
+
+    add_arguments(p)
+
+
+def _run_export(args: argparse.Namespace) -> int:
+    from .export import run_cli
+
+    return run_cli(args)
+
+
 #: Subcommands: name -> (help, configure(parser), run(args) -> exit code).
-#: Hook for ``export`` (static page, another issue): add ``"export": (help, configure, run)`` here.
 COMMANDS = {
     "serve": ("serve the dashboard at / (localhost by default)", _configure_serve, _run_serve),
+    "export": ("write the dashboard as one self-contained, offline, interactive HTML file", _configure_export,
+               _run_export),
 }
 
 

@@ -27,8 +27,11 @@ def free_port() -> int:
 
 
 @contextlib.contextmanager
-def served(port: int | None = None, timeout: float = 60.0):
-    """``explorer serve`` in a subprocess; yields the base URL ``http://127.0.0.1:PORT/``."""
+def served(port: int | None = None, timeout: float = 60.0, *, with_process: bool = False):
+    """``explorer serve`` in a subprocess; yields the base URL ``http://127.0.0.1:PORT/``.
+
+    With ``with_process=True`` it yields ``(url, popen)`` (benchmarks read the server's memory).
+    """
     port = port or free_port()
     env = {**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
     proc = subprocess.Popen([sys.executable, "-m", "explorer.cli", "serve", "--port", str(port)], cwd=ROOT,
@@ -51,7 +54,7 @@ def served(port: int | None = None, timeout: float = 60.0):
             if time.monotonic() - t0 > timeout:
                 raise RuntimeError("server did not start")
             time.sleep(0.3)
-        yield url
+        yield (url, proc) if with_process else url
     finally:
         proc.terminate()
         try:

@@ -15,15 +15,18 @@ import physics
 from physics.api import Collision, Material
 
 from .presets import DEFAULT_PRESET, PRESETS
+from .tour import STEP_KEYS as TOUR_KEYS
 
-__all__ = ["DashboardState", "LOG_PARAMETERS", "URL_PARAMETERS", "UNITS", "parse_entry", "format_si"]
+__all__ = ["DashboardState", "LOG_PARAMETERS", "URL_PARAMETERS", "URL_ALIASES", "UNITS", "parse_entry", "format_si"]
 
 #: Parameters shown as log-scale sliders with typed entry, in display order.
 LOG_PARAMETERS = ("E", "D", "d", "rho", "gamma", "v")
 
 #: Parameters synced with the URL query string (SI values), query name -> parameter name.
 URL_PARAMETERS = {n: n for n in ("preset", "E", "D", "d", "rho", "nu", "gamma", "target", "criterion", "v",
-                                 "gravity", "teaching", "preset")}
+                                 "gravity", "projector", "tour")}
+#: Older query names still accepted on load: ``?teaching=true`` is ``?projector=true``.
+URL_ALIASES = {"teaching": "projector"}
 
 UNITS = {"E": "Pa", "D": "Pa s", "d": "m", "rho": "kg/m^3", "gamma": "J/m^2", "v": "m/s", "nu": ""}
 
@@ -99,7 +102,10 @@ class DashboardState(param.Parameterized):
     gravity = param.Boolean(default=False, doc="Include gravity during the contact (physics.gravity).")
     v = param.Number(default=_MCC.v, bounds=(1e-6, 1e3), doc=(
         "Impact velocity v [m/s] of the traced collision (Fig. 1) and the readout."))
-    teaching = param.Boolean(default=False, doc="Teaching mode: large fonts, high contrast.")
+    projector = param.Boolean(default=False, doc=(
+        "Projector mode: large type, thick lines, high-contrast light theme, no toolbars or side notes."))
+    tour = param.Selector(default="", objects=("",) + TOUR_KEYS, doc=(
+        "Guided-tour step (a figure or table of the paper); '' = no tour. Choosing one sets its parameters."))
 
     def physical(self) -> dict:
         """The parameters the backend needs, as a plain dict."""

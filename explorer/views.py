@@ -23,12 +23,13 @@ from bokeh.plotting import figure
 import physics
 
 from . import clientside, store
+from .animation import Animation
 from .presets import PRESETS
 from .state import UNITS, DashboardState, format_html, format_si, parse_entry
 
 __all__ = ["Dashboard", "COLORS", "target_icon"]
 
-#: Palette (Okabe-Ito: safe for colour-blind readers); teaching mode uses the second entry.
+#: Palette (Okabe-Ito: safe for colour-blind readers); projector mode uses the second entry.
 COLORS = {
     "current": ("#0072B2", "#003f7f"), "reference": ("#9aa5b1", "#555555"),
     "guide": ("#D55E00", "#b34700"), "marker": ("#CC79A7", "#a0005f"), "elastic": ("#009E73", "#006b4d"),
@@ -226,8 +227,9 @@ class Dashboard:
         st.param.watch(lambda e: setattr(self.preset, "value", e.new), "preset")
         self.reset = pn.widgets.Button(label="Reset", color="default", width=80, margin=(4, 6))
         self.reset.on_click(lambda _e: st.reset())
-        self.teaching = pn.widgets.Switch(value=st.teaching, margin=(10, 4, 0, 4), width=40)
-        self.teaching.link(st, value="teaching", bidirectional=True)
+        self.projector = pn.widgets.Switch(value=st.projector, margin=(10, 4, 0, 4), width=40,
+                                           css_classes=["projector-switch"])
+        self.projector.link(st, value="projector", bidirectional=True)
         # --- texts ---------------------------------------------------------------------------
         self.alert = pn.pane.Alert("", alert_type="danger", visible=False, margin=(0, 10),
                                    sizing_mode="stretch_width")
@@ -240,6 +242,7 @@ class Dashboard:
         self.tau_fig = self._tau_figure()
         self.trace_fig = self._trace_figure()
         self._install_clientside()
+        self.animation = Animation(None, st.target, d=st.d, link_figure=self.trace_fig, strip=False)
         self.trace_card = pn.Card(pn.pane.Bokeh(self.trace_fig, margin=0), title="Fig. 1 \u2014 one collision at v",
                                   collapsed=False, styles=_CARD, margin=(6, 6), header_background="#ffffff")
         self.trace_card.param.watch(lambda e: self.update_trace() if not e.new else None, "collapsed")
@@ -248,11 +251,11 @@ class Dashboard:
                                                         "preset"])
         st.param.watch(lambda *_e: self.update_point(), ["v"])
         st.param.watch(lambda *_e: self.update_notes(), ["gamma", "gravity"])
-        st.param.watch(lambda *_e: self.apply_teaching(), ["teaching"])
+        st.param.watch(lambda *_e: self.apply_projector(), ["projector"])
         st.param.watch(lambda *_e: setattr(self.target_pic, "object", self._target_svg()), ["target"])
         self.update_curves()
         self.update_notes()
-        self.apply_teaching()
+        self.apply_projector()
 
     # ------------------------------------------------------------------ figures
     def _base_fig(self, **kw):
@@ -447,6 +450,10 @@ class Dashboard:
         self.end_label.text = (f"end of contact ({end_word}) at t/T = {tr.t_end:.3f}\n"
                                f"residual \u03b4/\u03b4max = {tr.delta_end_rel:.3f}")
         self.trace_fig.x_range.start = 0
+        try:
+            self.animation.update(tr, st.target, d=st.d)
+        except ValueError as exc:
+            self._error("The animation", exc)
         self._render_readout(tr)
 
     def _render_readout(self, tr):
@@ -488,10 +495,22 @@ class Dashboard:
         self.physics_notes.object = "<br>".join(notes)
 
     @_bokeh_edit
-    def apply_teaching(self):
-        big = self.state.teaching
+    def apply_projector(self):
+        """Projector mode: large type, thick lines, high-contrast colours, no toolbars or side notes."""
+        big = self.state.projector
         k = 1 if big else 0
+        self.source_note.visible = self.physics_notes.visible = not big
+        an = self.animation
+        an.fig.title.text_font_size = "16pt" if big else "11pt"
+        an.fig.xaxis.axis_label_text_font_size = "14pt" if big else "10pt"
+        an.fig.xaxis.major_label_text_font_size = "13pt" if big else "9.5pt"
+        an._clock_text.glyph.text_font_size = "16pt" if big else "11pt"
+        for name in ("anim_sphere", "anim_target_sphere", "anim_target_box", "anim_ghost", "anim_residual"):
+            name += "_glyph"
+            an.fig.select_one({"name": name}).glyph.line_width = 3 if big else 1.5
+        self.trace_fig.select_one({"name": "anim_cursor_line"}).glyph.line_width = 4 if big else 2
         for f in (self.eps_fig, self.tau_fig, self.trace_fig):
+            f.toolbar_location = None if big else "above"
             f.title.text_font_size = "17pt" if big else "12pt"
             for ax in (f.xaxis, f.yaxis):
                 ax.axis_label_text_font_size = "16pt" if big else "11pt"
@@ -515,4 +534,8 @@ class Dashboard:
         for name, w in (("current", 5 if big else 3),):
             for f, rn in ((self.eps_fig, "eps_curve"), (self.tau_fig, "tau_curve")):
                 f.select_one({"name": rn}).glyph.line_width = w
+        for key in ("delta", "ddelta", "F_total", "F_el", "F_dis"):
+            self.trace_fig.select_one({"name": f"trace_{key}"}).glyph.line_width = 4.5 if big else 2.5
+        for rn, f in (("eps_reference", self.eps_fig), ("tau_reference", self.tau_fig)):
+            f.select_one({"name": rn}).glyph.line_alpha = 0.6 if big else 0.45
 

@@ -25,7 +25,7 @@ from .reduced import CRITERIA
 __all__ = ["main", "build_parser"]
 
 #: Modules that add subcommands: each has ``register(subparsers)``. Missing ones are skipped.
-_PLUGINS = ("physics.cli_experiment", "physics.cli_extra")
+_PLUGINS = ("physics.cli_experiment", "physics.cli_extra", "physics.cli_reproduce")
 
 
 class _Parser(argparse.ArgumentParser):

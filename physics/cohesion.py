@@ -583,14 +583,23 @@ def capture_kappa(beta: float, *, damping: str = "eq10", break_at: str = "delta-
     return math.exp(0.5 * (lo + hi))
 
 
-def capture_chi(*, damping: str = "eq10", break_at: str = "delta-c", beta_asymptotic: float = 30.0):
+#: beta at which chi_c is evaluated when the tables are built (converged to ~1e-8 by beta = 10).
+BETA_ASYMPTOTIC = 30.0
+
+
+def capture_chi(*, damping: str = "eq10", break_at: str = "delta-c", beta_asymptotic: float | None = None):
     """``chi_c``: above it particles are captured at every velocity.
+
+    With ``beta_asymptotic=None`` the value stored with the Fig. 6 tables is used (computed at
+    :data:`BETA_ASYMPTOTIC`; integrating it again costs minutes of bisection in the attractive creep).
 
     ``beta^3 kappa_c(beta)`` increases with ``beta`` (velocity) and tends to a constant: at large
     ``beta`` both the HKK rebound energy (``eps ~ beta^-5`` with the overlap end) and the JKR
     hysteresis (``~ kappa^(10/3) = chi^(10/3) beta^-10``) scale alike. ``chi_c`` is that limit,
     evaluated at ``beta_asymptotic`` (converged to ~1e-8 relative already at ``beta = 10``; see the notes).
     """
+    if beta_asymptotic is None:
+        return fig6_table(damping, break_at).chi_c
     b = float(beta_asymptotic)
     return b**3 * capture_kappa(b, damping=damping, break_at=break_at)
 
@@ -678,7 +687,7 @@ def _build_fig6_table(damping: str, break_at: str, n: int = 22, n_edge: int = 12
     points ``chi_c (1 - q)`` with ``q`` geometric from 1/2 down to 1e-4 (``eps_max`` falls steeply
     to 0 at ``chi_c``).
     """
-    cc = capture_chi(damping=damping, break_at=break_at)
+    cc = capture_chi(damping=damping, break_at=break_at, beta_asymptotic=BETA_ASYMPTOTIC)
     lc = np.concatenate([np.linspace(log10_chi_min * math.log(10.0), math.log(0.5 * cc), n)[:-1],
                          np.log(cc * (1.0 - np.geomspace(0.5, 1e-4, n_edge)))])
     em, lb = np.empty(lc.size), np.empty(lc.size)

@@ -230,11 +230,13 @@ def fig4():
               legend_label="paper: \u03b5 = 0.612 (plane), 0.574 (free spheres)")
     e_b = float(restitution([V_DROP], target="plane", D=D_EQ9, rho=MCC["rho"], **kw)[0])
     e_c = float(restitution([V_DROP], target="free-sphere", D=D_EQ9, rho=MCC["rho"], **kw)[0])
+    s_b = float(restitution([V_DROP], target="plane", D=PAPER_D, rho=MCC["rho"], **kw)[0])
+    s_c = float(restitution([V_DROP], target="free-sphere", D=PAPER_D, rho=MCC["rho"], **kw)[0])
     p.scatter([V_DROP, V_DROP], [e_b, e_c], size=5, color="black")
     _legend(p, "bottom_left")
     cap = (f"Bold: D = 12000\u03c0 Pa s, the damping that reproduces the paper's numbers (eq. 9 as transcribed "
            f"lacks the \u03c0 of eq. 7); it gives {e_b:.4f} and {e_c:.4f} at 4.43 m/s (dots in the circles). "
-           f"Pale: the printed D = 12000 Pa s gives 0.845 and 0.825. No experimental points are shipped.")
+           f"Pale: the printed D = 12000 Pa s gives {s_b:.3f} and {s_c:.3f}. No experimental points are shipped.")
     return _column(p, _caption(cap))
 
 
@@ -278,11 +280,15 @@ def fig5():
     pa.legend.label_text_font_size = pb.legend.label_text_font_size = "11px"
     title = _caption("<b style='font-size:15px;color:#222'>Fig. 5 \u2014 MCC spheres bouncing off a plane "
                      "(D = 12000\u03c0 Pa s)</b>", width=1240)
+    from .gravity import drop
+
+    stated = drop(d=1e-4, D=PAPER_D, **MCC).rebounds
+    mine = sc.drops[2].rebounds
     cap = ("Without gravity the three curves are one curve shifted by 10^5 in v per decade of d (Table II); "
            "gravity breaks the scaling and adds a cutoff below which the sphere stays on the plane. "
-           "Circles: successive rebounds of a sphere dropped from 100 d. With the printed D = 12000 Pa s the "
-           "0.1 mm sphere rebounds 3 times (first \u03b5 = 0.025); with 12000\u03c0 once, \u03b5 = 0.0041 "
-           "(paper: 0.0045).")
+           f"Circles: successive rebounds of a sphere dropped from 100 d. With the printed D = 12000 Pa s the "
+           f"0.1 mm sphere rebounds {len(stated)} time(s) (first \u03b5 = {stated[0].eps:.3f}); with 12000\u03c0 "
+           f"{len(mine)} time(s), \u03b5 = {mine[0].eps:.4f} (paper: once, 0.0045).")
     return _column(title, row(pa, pb), _caption(cap, width=1240))
 
 
@@ -295,7 +301,7 @@ def fig6(diameters=(300e-6, 400e-6, 500e-6, 650e-6), n_chi=30):
     from . import cohesion, jkr
     from .geometry import target_geometry
 
-    cc = cohesion.capture_chi(beta_asymptotic=10.0)
+    cc = cohesion.capture_chi()
     lchi = np.linspace(math.log(1e-4), math.log(cc * (1 - 1e-9)), n_chi)
     emax = np.array([cohesion.max_restitution(math.exp(x))[0] for x in lchi])
     p = _fig("Fig. 6 \u2014 maximum restitution of free MCC spheres against surface energy (D = 12000 Pa s)",
@@ -303,10 +309,12 @@ def fig6(diameters=(300e-6, 400e-6, 500e-6, 650e-6), n_chi=30):
              y_range=(0, 1.0), x_range=(1e-4, 3e3))
     colors = (BLUE, GREEN, ORANGE, RED)
     f = jkr.ADHESION_CONVENTIONS["surface-energy"]
+    gcs = []
     for d, c in zip(diameters, colors):
         c1 = cohesion.chi(target_geometry("free-sphere", d=d, **MCC), PAPER_D, 1.0)
         gamma = (np.exp(lchi) / c1) ** 2 / f  # chi = c1 sqrt(w), w = 2 gamma
         gc = (cc / c1) ** 2 / f
+        gcs.append(gc)
         p.line(np.append(gamma, gc) * 1e3, np.append(emax, 0.0), color=c, line_width=3,
                legend_label=f"d = {d * 1e6:.0f} \u00b5m (capture above {gc * 1e3:.3g} mJ/m\u00b2)")
         p.scatter([gc * 1e3], [0.0], size=9, marker="triangle", color=c)
@@ -320,7 +328,8 @@ def fig6(diameters=(300e-6, 400e-6, 500e-6, 650e-6), n_chi=30):
     cap = ("Eq. 10 damping, contact broken at the end of the stable JKR branch, w = 2\u03b3 (physics.cohesion). "
            "The maximum is one universal function of \u03c7 = \u03b2\u00b3\u03ba \u221d D\u00b3 d^(\u22127/2) "
            "\u03b3^(1/2); capture at every velocity for \u03c7 \u2265 \u03c7_c, so \u03b3_c \u221d d^7. With the "
-           "printed D the 300 \u00b5m threshold is 2.1 mJ/m\u00b2 (paper 0.71) and d_c(70 mJ/m\u00b2) = 494 \u00b5m "
+           f"printed D the {diameters[0] * 1e6:.0f} \u00b5m threshold is {gcs[0] * 1e3:.2f} mJ/m\u00b2 (paper: 0.71 "
+           f"for 300 \u00b5m) and d_c(70 mJ/m\u00b2) = {diameters[0] * (0.07 / gcs[0]) ** (1 / 7) * 1e6:.0f} \u00b5m "
            "(paper 650).")
     return _column(p, _caption(cap))
 

@@ -38,7 +38,7 @@ Direct integration is used, not a 2-D table in ``(beta, G)``: one contact costs 
 (1-33 rebounds for MCC, d = 0.1-10 mm) takes 0.08-0.18 s, a 100-point Fig. 5a curve 0.27-0.5 s;
 a 30-point curve is ~0.1 s. A table would have to resolve the rebound/stick boundary
 ``G_c(beta)``, where ``eps`` falls steeply to the cutoff; not done (measurements in
-``notes/experiment_findings.md``).
+``assets/findings-sec4.md``).
 """
 
 from __future__ import annotations

@@ -17,7 +17,7 @@ The status is never typed in: :func:`_judge` derives it from the numbers. The mo
 changed to hit a number; alternatives appear only in the notes. The recurring alternative is the
 damping ``pi D`` (``D_EQ9 = pi * 12000 Pa s``): the transcribed eq. 9 has no ``pi`` in its damping
 term, while eq. 7 divided by ``m g / d`` has one, so a code built on eq. 9 damps ``pi`` times harder
-than eq. 5 with the printed ``D`` (``notes/experiment_findings.md``).
+than eq. 5 with the printed ``D`` (``assets/findings-sec4.md``).
 
 Run time is kept small (cached master curves, :mod:`physics.master`; a few gravity drops and one
 cohesive threshold): ``python -m physics reproduce`` takes a few seconds.
@@ -745,9 +745,6 @@ def _cohesion():
     return cohesion if all(hasattr(cohesion, n) for n in needed) else None
 
 
-#: chi_c from the asymptotic capture bisection at beta = 10 (equal to the beta = 1e3 value to 1e-8,
-#: measured: 1.6464485657 vs 1.6464485596; the default beta = 1e3 takes minutes).
-_CHI_BETA = 10.0
 
 
 def _capture_gamma(d, D, convention="surface-energy", *, target="free-sphere", damping="eq10"):
@@ -755,7 +752,7 @@ def _capture_gamma(d, D, convention="surface-energy", *, target="free-sphere", d
     from .geometry import target_geometry
 
     co = _cohesion()
-    cc = co.capture_chi(beta_asymptotic=_CHI_BETA, damping=damping)
+    cc = co.capture_chi(damping=damping)
     c1 = co.chi(target_geometry(target, d=d, **MCC), D, 1.0)
     return (cc / c1) ** 2 / jkr.ADHESION_CONVENTIONS[convention]
 
@@ -781,11 +778,11 @@ def fig6_gamma():
     e071 = _cohesion().max_restitution(chi071)[0]
     return _row("fig6-gamma", claim, "Sec. V, Fig. 6", "0.71", g,
                 f"Free spheres, eq. 10 damping, break at the end of the stable JKR branch, w = 2 gamma "
-                f"(physics.cohesion: capture for chi >= chi_c = {_cohesion().capture_chi(beta_asymptotic=_CHI_BETA):.6f}, "
+                f"(physics.cohesion: capture for chi >= chi_c = {_cohesion().capture_chi():.6f}, "
                 f"chi ~ D^3 d^(-7/2) gamma^(1/2), so gamma_c ~ D^(-6) d^7): {g:.3f} mJ/m^2 with D = 12000. "
                 f"0.71 would need D = {D_need:.0f} Pa s. At 0.71 mJ/m^2 the maximum eps of 300 um spheres is "
                 f"{e071:.3f} (chi = {chi071:.3f}): small but not zero; on a linear plot it may look like "
-                f"capture (a hypothesis, notes/cohesion_findings.md).", unit="mJ/m^2", alternatives=alts)
+                f"capture (a hypothesis, assets/findings-sec5.md).", unit="mJ/m^2", alternatives=alts)
 
 
 def fig6_diameter():

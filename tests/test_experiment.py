@@ -1,7 +1,7 @@
 """Sec. IV: tablet density correction, target conversions, Table III, Fig. 4/5 numbers.
 
 Paper numbers are compared where they come out; where they do not, the test records the erratum
-and the evidence (see /work/notes/experiment_findings.md).
+and the evidence (see assets/findings-sec4.md).
 """
 
 import math

@@ -142,7 +142,7 @@ def test_fig5a_one_rebound_of_the_01mm_sphere_needs_the_pi_convention():
     """Sec. IV B: 'the smallest particle experiences only one rebound' (0.1 mm, H = 100 d).
 
     With D = 12000 Pa s read literally in eq. 5 it rebounds three times; with the damping pi times
-    larger (the paper's eq. 9 without its pi, see notes/experiment_findings.md) exactly once. The
+    larger (the paper's eq. 9 without its pi, see assets/findings-sec4.md) exactly once. The
     printed eps = 0.0045 is not reproduced (0.0041 here).
     """
     assert len(gr.drop(d=1e-4, D=12000.0, **MCC).rebounds) == 3

@@ -1,0 +1,796 @@
+"""Headless export: the dashboard as one self-contained, offline HTML page that stays interactive.
+
+``explorer export OUT.html [--preset NAME] [--E 6e10 --d 1e-3 --target plane ...]`` or, from Python,
+:func:`export_html`. No browser and no display are needed: the page is a pure Bokeh document
+(``bokeh.embed.file_html`` with ``bokeh.resources.INLINE``), so every script and style is inside the
+file and opening it makes no network request (``/work/shared/PANEL-NOTES.md``: Panel's own static
+export either bloats or still points at a CDN).
+
+Why the page can stay live without Python
+-----------------------------------------
+Without gravity or cohesion every HKK collision is the one reduced problem of
+:mod:`physics.reduced`: ``eps = f(beta)``, ``tau = T(v) tau*(beta)``, ``delta_max = L(v) x*(beta)``
+with ``beta = c k^(-3/5) v^(1/5)``, ``T = k^(-2/5) v^(-1/5)``, ``L = (v^2/k)^(2/5)``. The page embeds
+the master curve ``(beta_i, eps_i, tau*_i, x*_i)`` of both end criteria
+(:func:`physics.master.sample`) placed on the velocity axis of the *reference* collision (the
+preset), ``v0_i = (beta_i / (c0 k0^(-3/5)))^5``. Any other parameter set has the same ``beta_i`` at
+
+.. math:: v_i = s\\,v0_i, \\qquad \\tau_i = u\\,\\tau0_i,\\qquad
+          \\delta_{\\max}(v) = u\\,s\\,\\delta_{\\max,0}(v/s),
+
+with the exact Table II factors ``s, u`` computed in the browser by the same JavaScript the served
+dashboard uses while a slider is dragged (:data:`explorer.clientside.SHIFT_JS`; target factors
+read from :func:`physics.reduced_coefficients`). So the curves drawn are not an approximation:
+``eps_curve`` at ``v_i`` equals ``physics.restitution(v_i, ...)`` to rounding. The readout at the
+traced velocity interpolates the embedded curve (cubic in ``ln beta``) and says so; Fig. 1 shows the
+trace of the nearest of :data:`TRACE_BETAS` (a normalised trace depends on ``beta`` only) and says
+which. Gravity and cohesion change the curve's shape, not only its position: they need the Python
+backend and are left out, with a note on the page.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime as _dt
+import html
+import json
+import math
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["export_html", "render_html", "build_document", "resolve_parameters", "ExportResult",
+           "TRACE_BETAS", "SAMPLE_PER_DECADE", "add_arguments", "run_cli", "screenshot", "PAGE_JS"]
+
+#: Reduced groups beta of the embedded Fig. 1 traces (4 per decade, 1e-3 .. 1e2; both criteria).
+TRACE_BETAS = tuple(float(f"{10.0 ** (k / 4.0):.12g}") for k in range(-12, 9))
+#: Points per trace (stored as float32: they are normalised to their maximum and only drawn).
+TRACE_POINTS = 200
+#: Master-curve points per decade of beta (both criteria).
+SAMPLE_PER_DECADE = 40
+#: The physical parameters a page can be exported with, in display order.
+PARAMETERS = ("E", "D", "d", "rho", "nu", "target", "criterion", "v")
+_NUMERIC = ("E", "D", "d", "rho", "nu", "v")
+
+
+# --------------------------------------------------------------------------------------- parameters
+def resolve_parameters(preset: str | None = None, **overrides) -> dict:
+    """The full parameter set of an export: ``preset`` (default MCC), then the given overrides.
+
+    Same bounds and messages as the dashboard (:class:`explorer.state.DashboardState`): a value out of
+    range raises ``ValueError`` naming the parameter, its value and the valid range. ``None`` means
+    "take the preset's value".
+    """
+    from physics import _validate as V
+
+    from .presets import DEFAULT_PRESET, PRESETS
+    from .state import UNITS, DashboardState, parse_entry
+
+    unknown = set(overrides) - set(PARAMETERS)
+    if unknown:
+        raise TypeError(f"unknown parameter(s) {sorted(unknown)}; valid: {', '.join(PARAMETERS)}")
+    preset = DEFAULT_PRESET if preset is None else preset
+    V.choice("preset", preset, PRESETS)
+    state = DashboardState()
+    state.apply_preset(preset)
+    out = {"preset": preset, **{k: getattr(state, k) for k in PARAMETERS}}
+    for name, value in overrides.items():
+        if value is None:
+            continue
+        if name in _NUMERIC:
+            if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
+                raise ValueError(f"{name} = {value!r} is not a number; expected a real number in "
+                                 f"{UNITS.get(name) or '[-]'}")
+            x, msg = parse_entry(state, name, repr(float(value)))
+            if x is None:
+                raise ValueError(msg)
+            out[name] = x
+        else:
+            opts = state.param[name].objects
+            out[name] = V.choice(name, value, opts)
+    return out
+
+
+# --------------------------------------------------------------------------------------- embedded data
+def _bank(criterion: str, ref) -> dict:
+    """The master curve of ``criterion`` on the reference collision's velocity axis (SI)."""
+    from physics import closed_forms, master
+    from physics.reduced import beta as beta_of, time_scale
+
+    geom = ref.geometry
+    B0 = float(beta_of(geom, ref.material.D, 1.0))  # c0 k0^(-3/5) [s^(1/5) m^(-1/5)]
+    b, eps, tau_star, x_star = master.sample(criterion, per_decade=SAMPLE_PER_DECADE)
+    v0 = (b / B0) ** 5
+    T0 = np.asarray(time_scale(geom, v0), float)
+    small = np.where(b <= 0.3, 1.0 - closed_forms.one_minus_eps_small_damping(b), np.nan)
+    p = -5.0 / 3.0 if criterion == "force" else -5.0  # eps ~ beta^p  <=>  v^(-1/3) or v^(-1)
+    large = np.where(b >= 3.0, eps[-1] * (b / b[-1]) ** p, np.nan)
+    return {"beta": b, "eps": eps, "tau_star": tau_star, "x_star": x_star, "v0": v0, "tau0": T0 * tau_star,
+            "tau_el0": closed_forms.TAU_ELASTIC * T0, "eps_small": small, "eps_large": large}
+
+
+def _trace_bank(ref) -> dict:
+    """Normalised Fig. 1 traces at :data:`TRACE_BETAS` for both criteria (float32, drawn only)."""
+    from physics.reduced import beta as beta_of
+
+    from . import store
+
+    B0 = float(beta_of(ref.geometry, ref.material.D, 1.0))
+    m = ref.material
+    cols = {k: [] for k in ("beta", "criterion", "t", "delta", "ddelta", "F_el", "F_dis", "F_total",
+                            "t_end", "delta_end_rel")}
+    for crit in ("force", "overlap"):
+        for b in TRACE_BETAS:
+            tr = store.trace(E=m.E, nu=m.nu, rho=m.rho, D=m.D, d=ref.d, target=ref.target, criterion=crit,
+                             v=(b / B0) ** 5, points=TRACE_POINTS)
+            cols["beta"].append(b)
+            cols["criterion"].append(crit)
+            for k in ("t", "delta", "ddelta", "F_el", "F_dis", "F_total"):
+                cols[k].append(np.asarray(getattr(tr, k), dtype=np.float32))
+            cols["t_end"].append(float(tr.t_end))
+            cols["delta_end_rel"].append(float(tr.delta_end_rel))
+    return cols
+
+
+# --------------------------------------------------------------------------------------- JavaScript
+#: Helpers shared by every callback (after ``explorer.clientside.shift_factors_js``): number formats
+#: that mirror :func:`explorer.state.format_si` and the rule text of :func:`physics.scaling.shift`.
+PAGE_JS = r"""
+function fmt_g(x, p) {            // Python's f"{x:.{p}g}"
+  if (x === 0) return "0";
+  if (!isFinite(x)) return String(x);
+  const [m, e] = x.toExponential(p - 1).split("e");
+  const ex = parseInt(e, 10);
+  if (ex < -4 || ex >= p) {
+    let mm = m.includes(".") ? m.replace(/0+$/, "").replace(/\.$/, "") : m;
+    return mm + "e" + (ex < 0 ? "-" : "+") + String(Math.abs(ex)).padStart(2, "0");
+  }
+  let f = x.toFixed(Math.max(0, p - 1 - ex));
+  if (f.includes(".")) f = f.replace(/0+$/, "").replace(/\.$/, "");
+  return f;
+}
+function fmt_si(x, digits) {      // explorer.state.format_si
+  if (x === null || x === undefined || !isFinite(x)) return "\u2014";
+  if (x === 0) return "0";
+  const r = Number(x.toPrecision(digits));
+  if (Math.abs(x) >= 1e-3 && Math.abs(x) < 1e5) return fmt_g(r, 12);
+  let [m, e] = r.toExponential(digits - 1).split("e");
+  if (m.includes(".")) m = m.replace(/0+$/, "").replace(/\.$/, "");
+  return m + "e" + parseInt(e, 10);
+}
+function fmt_html(x, digits) {    // explorer.state.format_html
+  const s = fmt_si(x, digits);
+  if (!s.includes("e")) return s;
+  const [m, e] = s.split("e");
+  return m + "\u00d710<sup>" + e.replace("-", "\u2212") + "</sup>";
+}
+function num(x) {                 // physics.scaling._num
+  if (Math.abs(x - Math.round(x)) < 1e-9 * Math.max(1.0, x)) {
+    const r = Math.round(x);
+    if (x < 1e4) return String(r);
+    const digits = BigInt(r).toString();
+    let out = "";
+    for (let i = 0; i < digits.length; i++) {
+      if (i > 0 && (digits.length - i) % 3 === 0) out += "\u2009";
+      out += digits[i];
+    }
+    return out;
+  }
+  return fmt_g(x, 4);
+}
+function describe(f, axis) {      // physics.scaling.describe_factor
+  if (Math.abs(Math.log(f)) < 1e-12) return "unchanged";
+  const word = axis === "v" ? (f > 1 ? "up" : "down") : (f > 1 ? "right" : "left");
+  return word + " by " + num(f > 1 ? f : 1.0 / f);
+}
+function shift_rule(b, n, s, u) { // physics.scaling.shift(...).rule
+  const bits = [];
+  for (const k of ["E", "D", "d", "rho"]) {
+    if (b[k] !== n[k]) bits.push(b[k] > 0 ? k + " x" + num(n[k] / b[k]) : k + " " + fmt_g(n[k], 6));
+  }
+  if (b.nu !== n.nu) bits.push("nu " + fmt_g(b.nu, 6) + "->" + fmt_g(n.nu, 6));
+  if (b.target !== n.target) bits.push("target " + b.target + "->" + n.target);
+  const parts = [describe(u, "v"), describe(s, "h")].filter((p) => p !== "unchanged");
+  return (bits.length ? bits.join(", ") : "no change") + ": eps(v) " + describe(s, "h") + "; tau(v) "
+    + (parts.length ? parts.join(", ") : "unchanged");
+}
+function interp(bank, beta) {     // cubic Lagrange in ln(beta) on the uniform embedded grid
+  const B = bank.beta, n = B.length;
+  const u0 = Math.log(B[0]), h = (Math.log(B[n - 1]) - u0) / (n - 1);
+  const x = (Math.log(beta) - u0) / h;
+  if (x < 0) return [1.0 - C1 * beta, TAU_EL, X_EL, "below"];  // near-elastic limit, error O(beta^2)
+  if (x > n - 1) return [NaN, NaN, NaN, "above"];
+  const i = Math.min(Math.max(Math.floor(x) - 1, 0), n - 4);
+  const out = [0, 0, 0];
+  const cols = [bank.eps, bank.tau_star, bank.x_star];
+  for (let j = 0; j < 4; j++) {
+    let w = 1.0;
+    for (let k = 0; k < 4; k++) if (k !== j) w *= (x - (i + k)) / (j - k);
+    for (let c = 0; c < 3; c++) out[c] += w * Math.log(cols[c][i + j]);
+  }
+  return [Math.exp(out[0]), Math.exp(out[1]), Math.exp(out[2]), "inside"];
+}
+"""
+
+#: Body of the one ``CustomJS`` attached to every control and to ``DocumentReady``.
+UPDATE_JS = r"""
+const P = state.data;
+const LOGS = [["E", sE], ["D", sD], ["d", sd], ["rho", srho], ["v", sv]];
+if (cb_obj === reset_w) {
+  for (const k in EXPORTED) P[k][0] = EXPORTED[k];
+  for (const [k, w] of LOGS) w.value = Math.log10(P[k][0]);
+  snu.value = P.nu[0];
+  target_w.active = TARGET_KEYS.indexOf(P.target[0]);
+  crit_w.active = CRITERIA.indexOf(P.criterion[0]);
+} else if (cb_obj === target_w) {
+  P.target[0] = TARGET_KEYS[target_w.active];
+} else if (cb_obj === crit_w) {
+  P.criterion[0] = CRITERIA[crit_w.active];
+} else if (cb_obj === snu) {
+  if (Math.abs(P.nu[0] - snu.value) > 1e-12) P.nu[0] = Math.round(snu.value * 1000) / 1000;
+} else {
+  for (const [k, w] of LOGS) {  // a moved log slider: its value rounded to 3 figures, as on the server
+    if (cb_obj === w && Math.abs(Math.log10(P[k][0]) - w.value) > 1e-9) {
+      P[k][0] = Number(Math.pow(10, w.value).toPrecision(3));
+    }
+  }
+}
+const crit = P.criterion[0];
+const bank = (crit === "force" ? bank_force : bank_overlap).data;
+const cur = {E: P.E[0], nu: P.nu[0], rho: P.rho[0], d: P.d[0], D: P.D[0], target: P.target[0]};
+const f = hkk_shift(REF, cur, GT);
+const s = f[0], u = f[1];
+const n = bank.beta.length;
+const v = new Float64Array(n), tau = new Float64Array(n), tau_el = new Float64Array(n);
+for (let i = 0; i < n; i++) {
+  v[i] = bank.v0[i] * s; tau[i] = bank.tau0[i] * u; tau_el[i] = bank.tau_el0[i] * u;
+}
+src.data = {v: v, eps: bank.eps, tau: tau, tau_el: tau_el, v0: bank.v0, tau0: bank.tau0, beta: bank.beta,
+            eps_small: bank.eps_small, eps_large: bank.eps_large};
+// tau axis: the visible part of the current and the elastic curve, padded by a factor 3 (log axis)
+let lo = Infinity, hi = 0;
+for (let i = 0; i < n; i++) {
+  if (v[i] < VWIN[0] || v[i] > VWIN[1]) continue;
+  for (const y of [tau[i], tau_el[i]]) { if (y > 0 && isFinite(y)) { lo = Math.min(lo, y); hi = Math.max(hi, y); } }
+}
+if (hi > 0) { tau_y.start = lo / 3; tau_y.end = hi * 3; }
+// the shift arrow joins equal-beta points, reference -> current, near the middle of the window
+let best = 0, bd = Infinity;
+for (let i = 0; i < n; i++) {
+  const dd = Math.abs(Math.log(v[i] / VMID));
+  if (dd < bd) { bd = dd; best = i; }
+}
+const moved = Math.abs(Math.log(s)) > 1e-12 || Math.abs(Math.log(u)) > 1e-12;
+arrow_eps.data = moved ? {x0: [bank.v0[best]], y0: [bank.eps[best]], x1: [v[best]], y1: [bank.eps[best]]}
+                       : {x0: [], y0: [], x1: [], y1: []};
+arrow_tau.data = moved ? {x0: [bank.v0[best]], y0: [bank.tau0[best]], x1: [v[best]], y1: [tau[best]]}
+                       : {x0: [], y0: [], x1: [], y1: []};
+const rule_text = shift_rule(REF, cur, s, u);
+P.rule[0] = rule_text; P.s[0] = s; P.u[0] = u;
+shift_label.x = v[best]; shift_label.y = bank.eps[best];
+shift_label.text = moved ? "eps(v) " + describe(s, "h") : "";
+rule.text = "<b>Table II shift from the preset (grey curves):</b> " + rule_text
+  + " <span class='hkk-note'>(s = " + fmt_si(s, 4) + ", u = " + fmt_si(u, 4) + ")</span>";
+// the traced collision: beta exact, eps/tau/delta_max interpolated from the embedded master curve
+const vt = P.v[0];
+const beta = B0 * Math.pow(vt / s, 0.2);
+const q = interp(bank, beta);
+const T = u * Math.pow(K0, -0.4) * Math.pow(vt / s, -0.2);
+const L = u * s * Math.pow((vt / s) * (vt / s) / K0, 0.4);
+P.beta[0] = beta; P.eps[0] = q[0]; P.tau[0] = T * q[1]; P.delta_max[0] = L * q[2];
+marker.data = {v: [vt], eps: [q[0]], tau: [T * q[1]]};
+const rows = [["v", fmt_html(vt, 4), "m/s", "traced"], ["\u03b2", fmt_html(beta, 4), "", "exact"],
+              ["\u03b5", fmt_html(q[0], 5), "", "interpolated"], ["\u03c4", fmt_html(T * q[1], 4), "s", "interpolated"],
+              ["\u03b4max", fmt_html(L * q[2], 4), "m", "interpolated"], ["T", fmt_html(T, 4), "s", "time unit"]];
+let body = "";
+for (const [a, b, c, d] of rows) {
+  body += "<tr><td>" + a + "</td><td class='val'>" + b + "</td><td class='unit'>" + c
+        + "</td><td class='unit'>" + d + "</td></tr>";
+}
+const where = q[3] === "inside" ? "" : (q[3] === "below"
+  ? "<div class='hkk-note'>\u03b2 below the table: near-elastic limit 1\u2212\u03b5 = C\u2081\u03b2.</div>"
+  : "<div class='hkk-note'>\u03b2 above the embedded table: no value (run <code>explorer serve</code>).</div>");
+readout.text = "<table class='hkk-readout'>" + body + "</table>" + where
+  + "<div class='hkk-note'>Interpolated: cubic in ln \u03b2 between the embedded master-curve points "
+  + "(" + SAMPLE_PER_DECADE + " per decade). The curves themselves are exact.</div>";
+// Fig. 1: the nearest precomputed beta of this criterion
+const tb = trace_bank.data;
+let j = -1, jd = Infinity;
+for (let i = 0; i < tb.beta.length; i++) {
+  if (tb.criterion[i] !== crit) continue;
+  const dd = Math.abs(Math.log(tb.beta[i] / beta));
+  if (dd < jd) { jd = dd; j = i; }
+}
+trace_src.data = {t: tb.t[j], delta: tb.delta[j], ddelta: tb.ddelta[j], F_el: tb.F_el[j], F_dis: tb.F_dis[j],
+                  F_total: tb.F_total[j]};
+trace_end.data = {t: [tb.t_end[j]], y: [tb.delta_end_rel[j]]};
+end_span.location = tb.t_end[j];
+trace_x.start = 0; trace_x.end = tb.t[j][tb.t[j].length - 1] * 1.02;
+end_label.text = "end of contact (" + (crit === "force" ? "F = 0" : "\u03b4 = 0") + ") at t/T = "
+  + tb.t_end[j].toFixed(3) + "\nresidual \u03b4/\u03b4max = " + tb.delta_end_rel[j].toFixed(3);
+P.trace_beta[0] = tb.beta[j];
+const outside = jd > 0.5 * Math.log(10) / 4 + 1e-9;
+trace_note.text = "<b>Precomputed trace:</b> shown at the nearest precomputed \u03b2 = " + fmt_si(tb.beta[j], 3)
+  + " (traced v gives \u03b2 = " + fmt_si(beta, 4) + ")" + (outside ? ", <b>outside the precomputed range</b>" : "")
+  + ". A normalised trace depends on \u03b2 only; this file holds " + TRACE_COUNT + " of them per criterion, \u03b2 = "
+  + fmt_si(TRACE_MIN, 3) + " to " + fmt_si(TRACE_MAX, 3) + ".";
+"""
+
+CSS = """
+:host { font-family: system-ui, -apple-system, "Segoe UI", Roboto, Helvetica, Arial, sans-serif; color: #1f2933; }
+.hkk-title { font-size: 1.5em; font-weight: 650; margin: 0; color: #14213d; }
+.hkk-sub { color: #52606d; margin: 3px 0 0 0; font-size: 0.95em; }
+.hkk-note { color: #52606d; font-size: 0.9em; line-height: 1.4; }
+.hkk-sec { font-weight: 650; color: #14213d; border-bottom: 1px solid #e4e7eb; margin: 4px 0 2px 0; }
+.hkk-badge { display: inline-block; background: #e6f1fa; color: #0b4f80; border-radius: 999px;
+             padding: 1px 9px; font-size: 0.85em; font-weight: 600; margin-right: 6px; }
+.hkk-warn { background: #fff7e6; border-left: 4px solid #e69f00; padding: 6px 10px; border-radius: 6px; }
+code { background: #f0f2f5; padding: 0 4px; border-radius: 4px; font-size: 0.95em; }
+table.hkk-readout { border-collapse: collapse; width: 100%; font-variant-numeric: tabular-nums; }
+table.hkk-readout td { padding: 4px 8px; border-bottom: 1px solid #e4e7eb; white-space: nowrap; }
+table.hkk-readout td.val { text-align: right; font-weight: 600; color: #14213d; }
+table.hkk-readout td.unit { color: #52606d; }
+table.hkk-params td { padding: 1px 10px 1px 0; white-space: nowrap; }
+"""
+
+_CARD = {"background": "#ffffff", "border-radius": "10px", "box-shadow": "0 1px 4px rgba(20,33,61,0.12)",
+         "padding": "8px 12px"}
+
+#: Extra page head: a description, a provenance comment and the page background (no external file).
+_TEMPLATE = """
+{% block preamble %}
+<meta name="description" content="{{ description | e }}">
+<!-- {{ provenance }} -->
+{% endblock %}
+{% block postamble %}
+<style>html, body { background: #eef1f4; } body { padding: 10px 14px; }</style>
+{% endblock %}
+"""
+
+
+# --------------------------------------------------------------------------------------- document
+@dataclass(frozen=True)
+class _Page:
+    document: object
+    parameters: dict
+    created: str
+    version: str
+    query: str
+    title: str = field(default="HKK collision explorer (static export)")
+
+
+def _div(text, **kw):
+    from bokeh.models import Div, InlineStyleSheet
+
+    return Div(text=text, stylesheets=[InlineStyleSheet(css=CSS)], **kw)
+
+
+def _log_slider(title, lo, hi, value, name, width=300):
+    from bokeh.models import CustomJSTickFormatter, Slider
+
+    fmt = CustomJSTickFormatter(code=PAGE_JS + "return fmt_si(Number(Math.pow(10, tick).toPrecision(3)), 3);")
+    return Slider(title=title, start=math.log10(lo), end=math.log10(hi), step=0.01, value=math.log10(value),
+                  format=fmt, width=width, name=name, bar_color="#0072B2", margin=(2, 6, 6, 6))
+
+
+def _figure(**kw):
+    from bokeh.plotting import figure
+
+    f = figure(width=560, height=370, tools="pan,wheel_zoom,box_zoom,reset,save", toolbar_location="above",
+               background_fill_color="#fbfcfd", border_fill_color="#ffffff", outline_line_color="#d9dee3", **kw)
+    f.grid.grid_line_color = "#e6e9ed"
+    f.toolbar.logo = None
+    f.title.text_font_size = "12pt"
+    f.title.text_color = "#14213d"
+    return f
+
+
+def build_document(*, now: _dt.datetime | None = None, preset: str | None = None, **params) -> _Page:
+    """Build the page's Bokeh document (no file written). See :func:`export_html` for the parameters."""
+    from bokeh.document import Document
+    from bokeh.events import DocumentReady
+    from bokeh.layouts import column, row
+    from bokeh.models import (Arrow, Button, ColumnDataSource, CustomJS, HoverTool, Label, Legend, NormalHead,
+                              RadioButtonGroup, Range1d, Slider, Span)
+
+    import physics
+    from physics import closed_forms, reduced, scaling
+    from physics.api import Collision, Material
+
+    from . import clientside, store
+    from .presets import PRESETS
+    from .state import DashboardState, format_si
+    from .views import COLORS, V_WINDOW, target_icon
+
+    p = resolve_parameters(preset, **params)
+    pre = PRESETS[p["preset"]]
+    ref = Collision(Material(E=pre.E, nu=pre.nu, rho=pre.rho, D=pre.D), d=pre.d, target=pre.target)
+    cur = Collision(Material(E=p["E"], nu=p["nu"], rho=p["rho"], D=p["D"]), d=p["d"], target=p["target"])
+    sh = scaling.shift(ref, cur)  # also refuses parameter sets without a Table II shift
+    now = now or _dt.datetime.now(_dt.timezone.utc)
+    created = now.strftime("%Y-%m-%d %H:%M UTC")
+    version = physics.__version__
+    st = DashboardState()
+    st.param.update(**{k: p[k] for k in ("preset",) + PARAMETERS})
+    query = st.query()
+
+    banks = {c: ColumnDataSource(data=_bank(c, ref), name=f"bank_{c}") for c in ("force", "overlap")}
+    b0 = banks[p["criterion"]].data
+    src = ColumnDataSource(data={"v": b0["v0"] * sh.v_factor, "eps": b0["eps"], "tau": b0["tau0"] * sh.tau_factor,
+                                 "tau_el": b0["tau_el0"] * sh.tau_factor, "v0": b0["v0"], "tau0": b0["tau0"],
+                                 "beta": b0["beta"], "eps_small": b0["eps_small"], "eps_large": b0["eps_large"]},
+                           name="curves")
+    state = ColumnDataSource(data={**{k: [p[k]] for k in PARAMETERS}, "rule": [sh.rule], "s": [sh.v_factor],
+                                   "u": [sh.tau_factor], "beta": [math.nan], "eps": [math.nan],
+                                   "tau": [math.nan], "delta_max": [math.nan], "trace_beta": [math.nan]},
+                             name="state")
+    arrow_eps = ColumnDataSource(data={k: [] for k in ("x0", "y0", "x1", "y1")}, name="arrow_eps")
+    arrow_tau = ColumnDataSource(data={k: [] for k in ("x0", "y0", "x1", "y1")}, name="arrow_tau")
+    marker = ColumnDataSource(data={"v": [], "eps": [], "tau": []}, name="marker")
+    trace_bank = ColumnDataSource(data=_trace_bank(ref), name="trace_bank")
+    trace_src = ColumnDataSource(data={k: [] for k in ("t", "delta", "ddelta", "F_el", "F_dis", "F_total")},
+                                 name="trace")
+    trace_end = ColumnDataSource(data={"t": [], "y": []}, name="trace_end")
+
+    # ---- figures ------------------------------------------------------------------------------
+    head = dict(end=NormalHead(size=11, fill_color="#14213d", line_color="#14213d"), x_start="x0",
+                y_start="y0", x_end="x1", y_end="y1", line_width=2, line_color="#14213d")
+    eps_fig = _figure(x_axis_type="log", y_axis_type="log", x_range=Range1d(*V_WINDOW), y_range=Range1d(3e-4, 1.6),
+                      title="Restitution coefficient \u03b5(v)  (eq. 1)", x_axis_label="impact velocity v [m/s]",
+                      y_axis_label="\u03b5 [-]")
+    ref_e = eps_fig.line("v0", "eps", source=src, line_color=COLORS["reference"][0], line_width=6, line_alpha=0.45,
+                         name="eps_reference")
+    small = eps_fig.line("v", "eps_small", source=src, line_color=COLORS["guide"][0], line_dash="dashed",
+                         line_width=2, name="eps_small_guide")
+    large = eps_fig.line("v", "eps_large", source=src, line_color=COLORS["guide"][0], line_dash="dotted",
+                         line_width=2.5, name="eps_large_guide")
+    cur_e = eps_fig.line("v", "eps", source=src, line_color=COLORS["current"][0], line_width=3, name="eps_curve")
+    mk_e = eps_fig.scatter("v", "eps", source=marker, size=13, fill_color=COLORS["marker"][0], line_color="white",
+                           line_width=2, name="eps_marker")
+    eps_fig.add_layout(Arrow(source=arrow_eps, name="eps_arrow", **head))
+    shift_label = Label(x=1.0, y=1.0, text="", text_font_size="10pt", text_color="#14213d", y_offset=8,
+                        text_align="center", background_fill_color="white", background_fill_alpha=0.8,
+                        name="eps_shift_label")
+    eps_fig.add_layout(shift_label)
+    eps_fig.add_tools(HoverTool(renderers=[cur_e], mode="vline", tooltips=[
+        ("v", "@v{0.000e} m/s"), ("\u03b5", "@eps{0.0000}"), ("\u03c4", "@tau{0.000e} s"), ("\u03b2", "@beta{0.000e}")]))
+    eps_fig.add_layout(Legend(items=[
+        ("current", [cur_e]), ("reference (preset)", [ref_e]),
+        ("small v: 1\u2212\u03b5 \u2248 C\u2081\u03b2 \u221d v^1/5", [small]),
+        ("large v: \u03b5 \u221d v^\u22121/3 (F=0) or v^\u22121 (\u03b4=0)", [large]), ("traced v", [mk_e])],
+        location="bottom_left", background_fill_alpha=0.85, label_text_font_size="9.5pt", spacing=0, padding=6))
+
+    tau_fig = _figure(x_axis_type="log", y_axis_type="log", x_range=eps_fig.x_range, y_range=Range1d(1e-9, 1e-3),
+                      title="Collision time \u03c4(v)",
+                      x_axis_label="impact velocity v [m/s]", y_axis_label="\u03c4 [s]")
+    ref_t = tau_fig.line("v0", "tau0", source=src, line_color=COLORS["reference"][0], line_width=6, line_alpha=0.45,
+                         name="tau_reference")
+    el = tau_fig.line("v", "tau_el", source=src, line_color=COLORS["elastic"][0], line_dash="dashed", line_width=2,
+                      name="tau_elastic")
+    cur_t = tau_fig.line("v", "tau", source=src, line_color=COLORS["current"][0], line_width=3, name="tau_curve")
+    mk_t = tau_fig.scatter("v", "tau", source=marker, size=13, fill_color=COLORS["marker"][0], line_color="white",
+                           line_width=2, name="tau_marker")
+    tau_fig.add_layout(Arrow(source=arrow_tau, name="tau_arrow", **head))
+    tau_fig.add_tools(HoverTool(renderers=[cur_t], mode="vline", tooltips=[
+        ("v", "@v{0.000e} m/s"), ("\u03c4", "@tau{0.000e} s"), ("\u03b5", "@eps{0.0000}")]))
+    tau_fig.add_layout(Legend(items=[("current", [cur_t]), ("reference (preset)", [ref_t]),
+                                     ("elastic (eq. 4, this target): \u03c4 \u221d v^\u22121/5", [el]),
+                                     ("traced v", [mk_t])],
+                              location="bottom_left", background_fill_alpha=0.85, label_text_font_size="9.5pt",
+                              spacing=0, padding=6))
+
+    trace_fig = _figure(title="Fig. 1 \u2014 overlap, rate and forces (each / its max)",
+                        x_axis_label="reduced time t / T", y_axis_label="normalised [-]", y_range=Range1d(-1.15, 1.15),
+                        x_range=Range1d(0, 3.5))
+    trace_fig.width, trace_fig.height = 700, 320
+    items = []
+    for key, label, dash in (("delta", "\u03b4", "solid"), ("ddelta", "d\u03b4/dt", "solid"),
+                             ("F_total", "F total", "solid"), ("F_el", "F elastic", "dashed"),
+                             ("F_dis", "F dissipative", "dashed")):
+        r = trace_fig.line("t", key, source=trace_src, line_color=COLORS[key][0], line_width=2.5, line_dash=dash,
+                           name=f"trace_{key}")
+        items.append((label, [r]))
+    end_span = Span(location=0, dimension="height", line_color="#14213d", line_dash="dotdash", line_width=1.5,
+                    name="trace_end_span")
+    trace_fig.add_layout(end_span)
+    trace_fig.scatter("t", "y", source=trace_end, size=10, fill_color=COLORS["delta"][0], line_color="white",
+                      name="trace_residual")
+    end_label = Label(x=8, x_units="screen", y=-1.1, text="", text_font_size="9.5pt", text_color="#14213d",
+                      background_fill_color="white", background_fill_alpha=0.8, name="trace_end_label")
+    trace_fig.add_layout(end_label)
+    trace_fig.add_layout(Legend(items=items, location="top_left", background_fill_alpha=0.0,
+                                label_text_font_size="9.5pt", spacing=2, padding=4, border_line_alpha=0), "right")
+
+    # ---- controls -----------------------------------------------------------------------------
+    bounds = {k: DashboardState.param[k].bounds for k in _NUMERIC}
+    sE = _log_slider("E \u2014 Young's modulus [Pa]", *bounds["E"], p["E"], "slider_E")
+    sD = _log_slider("D \u2014 damping constant [Pa s]", *bounds["D"], p["D"], "slider_D")
+    sd = _log_slider("d \u2014 sphere diameter [m]", *bounds["d"], p["d"], "slider_d")
+    srho = _log_slider("\u03c1 \u2014 density [kg/m\u00b3]", *bounds["rho"], p["rho"], "slider_rho")
+    sv = _log_slider("v \u2014 traced impact velocity [m/s]", *bounds["v"], p["v"], "slider_v")
+    snu = Slider(title="\u03bd \u2014 Poisson's ratio [-]", start=0.0, end=0.49, step=0.01, value=p["nu"], width=300,
+                 name="slider_nu", bar_color="#0072B2", margin=(2, 6, 6, 6))
+    tkeys = list(physics.TARGETS)
+    tlabels = [f"{t.letter} \u00b7 {t.label.split(' (')[0]}" for t in physics.TARGETS.values()]
+    target_w = RadioButtonGroup(labels=tlabels, active=tkeys.index(p["target"]), orientation="vertical",
+                                width=190, name="target", margin=(4, 6))
+    crits = list(physics.CRITERIA)
+    crit_labels = {"force": "F = 0 (correct)", "overlap": "\u03b4 = 0 (paper)"}
+    crit_w = RadioButtonGroup(labels=[crit_labels.get(c, c) for c in crits], active=crits.index(p["criterion"]),
+                              width=300, name="criterion", margin=(4, 6))
+    reset_w = Button(label="Reset to the exported state", width=300, name="reset", margin=(8, 6, 4, 6))
+
+    # ---- texts --------------------------------------------------------------------------------
+    rule = _div("", name="rule", sizing_mode="stretch_width", styles={"font-size": "1.02em"})
+    readout = _div("", name="readout", width=350)
+    trace_note = _div("", name="trace_note", width=350)
+
+    geom = ref.geometry
+    consts = {
+        "REF": {"E": pre.E, "nu": pre.nu, "rho": pre.rho, "d": pre.d, "D": pre.D, "target": pre.target},
+        "EXPORTED": {k: p[k] for k in PARAMETERS}, "K0": geom.k,
+        "B0": float(reduced.beta(geom, pre.D, 1.0)), "C1": closed_forms.C1_SMALL_DAMPING,
+        "TAU_EL": closed_forms.TAU_ELASTIC, "X_EL": closed_forms.X_MAX_ELASTIC,
+        "TARGET_KEYS": tkeys, "CRITERIA": crits, "VMID": math.sqrt(V_WINDOW[0] * V_WINDOW[1]), "VWIN": list(V_WINDOW),
+        "SAMPLE_PER_DECADE": SAMPLE_PER_DECADE, "TRACE_COUNT": len(TRACE_BETAS), "TRACE_MIN": min(TRACE_BETAS),
+        "TRACE_MAX": max(TRACE_BETAS),
+    }
+    code = (clientside.shift_factors_js(store.target_factors())
+            + "".join(f"const {k} = {json.dumps(v)};\n" for k, v in consts.items()) + PAGE_JS + UPDATE_JS)
+    cb = CustomJS(code=code, args=dict(
+        state=state, bank_force=banks["force"], bank_overlap=banks["overlap"], src=src, arrow_eps=arrow_eps,
+        arrow_tau=arrow_tau, marker=marker, trace_src=trace_src, trace_end=trace_end, trace_bank=trace_bank,
+        end_span=end_span, end_label=end_label, shift_label=shift_label, rule=rule, readout=readout,
+        trace_note=trace_note, tau_y=tau_fig.y_range, trace_x=trace_fig.x_range, sE=sE, sD=sD, sd=sd, srho=srho, snu=snu, sv=sv, target_w=target_w, crit_w=crit_w,
+        reset_w=reset_w))
+    for w in (sE, sD, sd, srho, snu, sv):
+        w.js_on_change("value", cb)
+    target_w.js_on_change("active", cb)
+    crit_w.js_on_change("active", cb)
+    reset_w.js_on_event("button_click", cb)
+
+    # ---- page ---------------------------------------------------------------------------------
+    def fmt(k):
+        from .state import UNITS
+
+        unit = UNITS.get(k, "")
+        return f"{format_si(p[k], 6)}{(' ' + html.escape(unit)) if unit else ''}"
+
+    prows = "".join(f"<tr><td>{k}</td><td><b>{fmt(k)}</b></td></tr>" for k in _NUMERIC)
+    prows += f"<tr><td>target</td><td><b>{p['target']}</b></td></tr><tr><td>end</td><td><b>{p['criterion']}</b></td></tr>"
+    header = _div(
+        "<p class='hkk-title'>Viscoelastic sphere collisions &mdash; the HKK model "
+        "<span class='hkk-badge'>static export</span></p>"
+        "<p class='hkk-sub'>Antypov, Elliott &amp; Hancock, Phys. Rev. E 84, 021303 (2011) &middot; SI units "
+        f"&middot; exported {created} by <code>explorer export</code>, hkk-explorer physics {version}</p>",
+        sizing_mode="stretch_width", styles={**_CARD, "padding": "10px 14px"}, name="header")
+    icons = "".join(f"<div style='height:31.5px;display:flex;align-items:center'>{target_icon(k, 40)}</div>"
+                    for k in tkeys)
+    about = _div(
+        "<div class='hkk-sec'>What this file is</div>"
+        "<div class='hkk-note'>One self-contained HTML file: every script and style is inside it and it makes "
+        "<b>no network request</b>. The sliders, the target and the end criterion rescale the embedded master "
+        "curve in your browser by the exact Table II factors: without gravity or cohesion &epsilon; depends on "
+        "&beta; only, so the curves are exact, not interpolated.</div>"
+        f"<div class='hkk-sec'>Exported parameters</div><div class='hkk-note'>preset <b>{html.escape(pre.label)}</b>"
+        f" (reference, grey)<table class='hkk-params'>{prows}</table></div>"
+        "<div class='hkk-sec'>Live dashboard</div><div class='hkk-note'>For gravity, cohesion and exact traces at "
+        "any v run <code>explorer serve</code> and open the address it prints with this query string:<br>"
+        f"<code style='word-break:break-all'>{html.escape(query)}</code></div>",
+        width=330, name="about")
+    left_out = _div(
+        "<div class='hkk-warn hkk-note'><b>Not in this file:</b> gravity and cohesion (JKR). Each changes the "
+        "<i>shape</i> of &epsilon;(v), not only its position, so no rescaling can give it: they need the Python "
+        "backend (<code>explorer serve</code>).</div>", width=330, name="left_out")
+
+    def sec(t):
+        return _div(f"<div class='hkk-sec'>{t}</div>", width=320, margin=(6, 6, 0, 6))
+
+    sidebar = column(
+        sec("Material"), sE, sD, srho, snu, sec("Size and target (Table I)"), sd,
+        row(target_w, _div(icons, width=60, margin=(4, 2))), sec("End of collision (Sec. III C)"), crit_w,
+        sec("Traced collision (Fig. 1, readout)"), sv, reset_w, left_out, about,
+        width=350, styles=_CARD, margin=(8, 6))
+    readout_card = column(_div("<div class='hkk-sec'>Readout at the traced v</div>", width=340), readout, trace_note,
+                          styles=_CARD, margin=(6, 6), width=380)
+    main = column(row(rule, styles=_CARD, margin=(8, 6), width=1150), row(eps_fig, tau_fig, styles=_CARD, margin=(6, 6)),
+                  row(column(trace_fig, styles=_CARD, margin=(6, 6)), readout_card))
+    extra = _animation_section(p)
+    body = [header, row(sidebar, main)] + ([extra] if extra is not None else [])
+    root = column(*body, name="root", styles={"background": "#eef1f4"})
+    doc = Document()
+    doc.add_root(root)
+    doc.js_on_event(DocumentReady, cb)
+    doc.title = "HKK collision explorer (static export)"
+    return _Page(document=doc, parameters=p, created=created, version=version, query=query)
+
+
+def _animation_section(p: dict):
+    """The teaching animation (:func:`explorer.animation.build_animation`) of the exported traced collision.
+
+    Optional (another issue writes :mod:`explorer.animation`): ``None`` if it is missing or fails. It
+    animates the collision at the exported parameters and ``v`` and does not follow the sliders
+    (its frames are computed in Python); the caption says so.
+    """
+    import importlib.util
+
+    if importlib.util.find_spec("explorer.animation") is None:
+        return None
+    try:
+        from bokeh.layouts import column
+
+        from . import animation, store  # noqa: PLC0415 - optional module of another issue
+
+        tr = store.trace(E=p["E"], nu=p["nu"], rho=p["rho"], D=p["D"], d=p["d"], target=p["target"],
+                         criterion=p["criterion"], v=p["v"])
+        anim = animation.build_animation(tr, p["target"], d=p["d"])
+    except Exception:  # noqa: BLE001 - a missing or broken optional view must not break the export
+        return None
+    from .state import format_si
+
+    note = _div(f"<div class='hkk-sec'>Animation of the exported collision</div><div class='hkk-note'>"
+                f"Computed in Python for the exported parameters at v = {format_si(p['v'])} m/s "
+                f"({p['target']}, end: {p['criterion']}); it does <b>not</b> follow the sliders above "
+                "(for that run <code>explorer serve</code>).</div>", width=900)
+    return column(note, anim, styles=_CARD, margin=(6, 6), name="animation")
+
+
+def render_html(*, now: _dt.datetime | None = None, **params) -> str:
+    """The page as a string (see :func:`export_html`)."""
+    return _render(now=now, **params)[0]
+
+
+def _render(*, now=None, **params):
+    page = build_document(now=now, **params)
+    desc = (f"HKK collision explorer, static export of {page.created}, physics {page.version}; "
+            f"parameters {page.query}")
+    prov = (f"hkk-explorer static export | created {page.created} | physics {page.version} | "
+            f"parameters {page.query} | live dashboard: explorer serve")
+    text = _file_html(page.document, page.title, template=_TEMPLATE,
+                      template_variables={"description": desc, "provenance": prov.replace("--", "- -")})
+    return text, page
+
+
+def _file_html(doc, title: str, **kw) -> str:
+    """``bokeh.embed.file_html(doc, INLINE, ...)`` without other libraries' script and style URLs.
+
+    Bokeh's resources list the ``__javascript__``/``__css__`` URLs of *every registered* model class,
+    so once Panel is imported (the dashboard's views are) a Bokeh page gains e.g. Panel's
+    ``es-module-shims`` script tag even though it uses none of Panel's models. This page holds only
+    Bokeh's own models (checked), whose code is all in the inlined bundles, so every URL is dropped.
+    """
+    from bokeh.embed.bundle import bundle_for_objs_and_resources
+    from bokeh.embed.elements import html_page_for_render_items
+    from bokeh.embed.util import OutputDocumentFor, standalone_docs_json_and_render_items
+    from bokeh.resources import INLINE
+
+    foreign = sorted({type(m).__module__ for m in doc.models if not type(m).__module__.startswith("bokeh.")})
+    if foreign:
+        raise RuntimeError(f"the static page must hold Bokeh models only; found models from {foreign}")
+    with OutputDocumentFor(doc.roots, always_new=False) as d:
+        docs_json, render_items = standalone_docs_json_and_render_items(doc.roots)
+        bundle = bundle_for_objs_and_resources([d], INLINE)
+    bundle.js_files = []
+    bundle.css_files = []
+    return html_page_for_render_items(bundle, docs_json, render_items, title=title, **kw)
+
+
+@dataclass(frozen=True)
+class ExportResult:
+    """What :func:`export_html` wrote.
+
+    Attributes
+    ----------
+    path : Path
+        The HTML file.
+    size_bytes : int
+        Its size [bytes].
+    seconds : float
+        Wall time of the export [s].
+    parameters : dict
+        The exported parameter set (SI units), including ``preset``.
+    """
+
+    path: Path
+    size_bytes: int
+    seconds: float
+    parameters: dict
+
+
+def export_html(path, *, preset: str | None = None, now: _dt.datetime | None = None, **params) -> ExportResult:
+    """Write the dashboard as one self-contained, offline, interactive HTML file.
+
+    Parameters
+    ----------
+    path : str or Path
+        Output file; its directory must exist.
+    preset : str, optional
+        A key of :data:`explorer.presets.PRESETS` (default ``"mcc"``): sets every parameter and is the
+        reference (grey) curve.
+    E, D, d, rho, nu, v : float, optional
+        Young's modulus [Pa], damping constant [Pa s], diameter [m], density [kg/m^3], Poisson's ratio
+        [-], traced impact velocity [m/s]; override the preset. Bounds as on the dashboard.
+    target : str, optional
+        Table I collision type (a key of :data:`physics.TARGETS`).
+    criterion : {"force", "overlap"}, optional
+        End of the collision (Sec. III C).
+    now : datetime, optional
+        Creation time printed on the page (default: now, UTC).
+
+    Raises
+    ------
+    ValueError
+        A parameter out of range (named, with its value and the valid range), or a missing directory.
+    """
+    t0 = time.perf_counter()
+    path = Path(path)
+    if not path.parent.exists():
+        raise ValueError(f"path = {str(path)!r}: directory {str(path.parent)!r} does not exist")
+    text, page = _render(now=now, preset=preset, **params)
+    path.write_text(text, encoding="utf-8")
+    return ExportResult(path=path, size_bytes=path.stat().st_size, seconds=time.perf_counter() - t0,
+                        parameters=page.parameters)
+
+
+# --------------------------------------------------------------------------------------- CLI
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """Arguments of ``explorer export`` (the query-string names of the dashboard)."""
+    from .state import UNITS
+
+    p.add_argument("out", help="output HTML file")
+    p.add_argument("--preset", default=None, help="material preset (default mcc); the reference curve")
+    for name in _NUMERIC:
+        unit = UNITS.get(name) or "-"
+        p.add_argument(f"--{name}", type=float, default=None, metavar="X", help=f"{name} [{unit}]")
+    p.add_argument("--target", default=None, help="Table I target: fixed-sphere, plane, free-sphere, free-cylinder")
+    p.add_argument("--criterion", default=None, help="end of collision: force (default) or overlap")
+
+
+def run_cli(args: argparse.Namespace) -> int:
+    """``explorer export``: write the page, print its path, size and time; exit 2 on bad input."""
+    params = {k: getattr(args, k) for k in PARAMETERS}
+    try:
+        res = export_html(args.out, preset=args.preset, **params)
+    except (ValueError, TypeError) as exc:
+        print(f"explorer export: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        print(f"explorer export: cannot write {args.out!r}: {exc.strerror or exc}", file=sys.stderr)
+        return 2
+    print(f"wrote {res.path} ({res.size_bytes / 1e6:.2f} MB, {res.seconds:.1f} s): self-contained, "
+          f"no network requests; open it in any browser")
+    return 0
+
+
+# --------------------------------------------------------------------------------------- screenshot
+def screenshot(html_path, png_path, *, width: int = 1480, height: int = 1200, scale: float = 1.5) -> Path:
+    """A PNG of an exported page, rendered offline by Debian's Chromium (every request refused)."""
+    from playwright.sync_api import sync_playwright
+
+    from .serving import launch_chromium
+
+    png_path = Path(png_path)
+    png_path.parent.mkdir(parents=True, exist_ok=True)
+    with sync_playwright() as pw:
+        browser = launch_chromium(pw)
+        try:
+            page = browser.new_page(viewport={"width": width, "height": height}, device_scale_factor=scale)
+            page.route("**/*", lambda r: r.continue_() if r.request.url.startswith(("file:", "data:"))
+                       else r.abort())
+            page.goto(Path(html_path).resolve().as_uri())
+            page.wait_for_function("() => window.Bokeh && Bokeh.documents.length > 0 && "
+                                   "Bokeh.documents[0].get_model_by_name('trace').data.t.length > 0")
+            page.wait_for_timeout(600)
+            page.screenshot(path=str(png_path), full_page=True)
+        finally:
+            browser.close()
+    return png_path
+
+
+if __name__ == "__main__":  # python -m explorer.export OUT.html [...]: same as `explorer export`
+    _p = argparse.ArgumentParser(prog="explorer export")
+    add_arguments(_p)
+    sys.exit(run_cli(_p.parse_args()))

@@ -1,0 +1,135 @@
+"""Load check: N concurrent browser sessions move sliders for a minute against one dashboard server.
+
+``python3 tests/benchmarks/bench_load.py [--sessions 20] [--seconds 60]`` writes
+``tests/benchmarks/results/load.md``: the latency of each server recompute (slider release ->
+exact curves back in that page) under load, and the server's resident memory sampled every second
+(it must stay bounded: the store's caches are LRU-limited). Every request goes to localhost only;
+the loops are bounded in count and time and stop by themselves.
+"""
+
+from __future__ import annotations
+
+import argparse
+import asyncio
+import datetime
+import os
+import platform
+import random
+import statistics
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT))
+
+from explorer.serving import CHROMIUM, CHROMIUM_ARGS, served  # noqa: E402
+
+FIND = """() => { for (const m of Bokeh.documents[0].all_models) { if (m.type === 'Slider'
+  && String(m.title).startsWith('E [')) return m.id; } return null; }"""
+
+MOVE = """async ([id, x, E]) => { const doc = Bokeh.documents[0]; const m = doc.get_model_by_id(id);
+  const base = doc.get_model_by_name('curve_base');
+  const t0 = performance.now(); m.setv({value: x, value_throttled: x});
+  while (!(Math.abs(base.data.E[0] / E - 1) < 1e-12)) {
+    await new Promise(r => setTimeout(r, 2));
+    if (performance.now() - t0 > 30000) return -1; }
+  return performance.now() - t0; }"""
+
+READY = """() => { const d = window.Bokeh && Bokeh.documents[0]; if (!d) return false;
+  const r = d.get_model_by_name('eps_curve'); return !!(r && r.data_source.data.v.length); }"""
+
+
+def rss_mb(pid: int) -> float:
+    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+        if line.startswith("VmRSS:"):
+            return int(line.split()[1]) / 1024
+    return float("nan")
+
+
+def pct(xs, q):
+    xs = sorted(xs)
+    k = (len(xs) - 1) * q
+    lo, hi = int(k), min(int(k) + 1, len(xs) - 1)
+    return xs[lo] + (xs[hi] - xs[lo]) * (k - lo)
+
+
+async def session(browser, url, seconds, seed, out, failures):
+    rnd = random.Random(seed)
+    page = await browser.new_page(viewport={"width": 1400, "height": 1000})
+    await page.route("**/*", lambda r: r.continue_() if r.request.url.startswith(url[:-1]) else r.abort())
+    await page.goto(url)
+    await page.wait_for_function(READY, timeout=120_000)
+    sid = await page.evaluate(FIND)
+    x0 = await page.evaluate("(id) => Bokeh.documents[0].get_model_by_id(id).value", sid)
+    t_end = time.monotonic() + seconds
+    n = 0
+    while time.monotonic() < t_end and n < 1000:
+        x = x0 + rnd.uniform(-1.0, 1.0)
+        E = float(f"{10 ** x:.3g}")
+        x = __import__("math").log10(E)
+        ms = await page.evaluate(MOVE, [sid, x, E])
+        (out if ms >= 0 else failures).append(ms)
+        n += 1
+        await asyncio.sleep(rnd.uniform(0.3, 1.0))  # a person moves a slider, looks, moves again
+    await page.close()
+
+
+async def run(url, proc, sessions, seconds):
+    from playwright.async_api import async_playwright
+
+    lat, failures, mem = [], [], []
+    async with async_playwright() as p:
+        browser = await p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS, headless=True)
+
+        async def sample():
+            while True:
+                mem.append((time.monotonic(), rss_mb(proc.pid)))
+                await asyncio.sleep(1.0)
+
+        sampler = asyncio.create_task(sample())
+        t0 = time.monotonic()
+        await asyncio.gather(*(session(browser, url, seconds, i, lat, failures) for i in range(sessions)))
+        wall = time.monotonic() - t0
+        sampler.cancel()
+        await browser.close()
+    return lat, failures, mem, wall
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--sessions", type=int, default=20)
+    ap.add_argument("--seconds", type=float, default=60.0)
+    a = ap.parse_args()
+    with served(with_process=True) as (url, proc):
+        idle = rss_mb(proc.pid)
+        lat, failures, mem, wall = asyncio.run(run(url, proc, a.sessions, a.seconds))
+    rss = [m for _, m in mem]
+    half = rss[len(rss) // 2:]
+    lines = [
+        "# Dashboard under load",
+        "",
+        f"Measured {datetime.datetime.now().isoformat(timespec='minutes')} on {platform.machine()}, "
+        f"{os.cpu_count()} cores (load average {os.getloadavg()[0]:.2f} at the end), by "
+        f"`python3 tests/benchmarks/bench_load.py --sessions {a.sessions} --seconds {a.seconds:g}`: "
+        f"{a.sessions} headless Chromium pages on one server, each releasing the E slider at a random value "
+        "every 0.3-1 s; latency from the release to the exact curves arriving in that page. "
+        "The browsers run on the same 2 cores as the server.",
+        "",
+        "| measure | value |",
+        "|---|---|",
+        f"| slider releases served | {len(lat)} in {wall:.0f} s ({len(failures)} timed out) |",
+        f"| recompute latency p50 / p95 / max | {statistics.median(lat):.0f} / {pct(lat, 0.95):.0f} / "
+        f"{max(lat):.0f} ms |",
+        f"| server RSS: idle / peak / last | {idle:.0f} / {max(rss):.0f} / {rss[-1]:.0f} MB |",
+        f"| server RSS drift over the second half | {half[-1] - half[0]:+.0f} MB |",
+    ]
+    text = "\n".join(lines) + "\n"
+    out = ROOT / "tests" / "benchmarks" / "results" / "load.md"
+    out.write_text(text)
+    print(text)
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,176 @@
+"""The static export (``explorer export``) opened from ``file://`` in headless Chromium, fully offline.
+
+Every request that is not ``file:`` or ``data:`` is aborted and recorded. Reference values come from
+the backend: ``physics.restitution`` / ``physics.collision_time`` / ``physics.collide`` at the page's
+own velocities and parameters, and ``physics.scaling.shift`` for the Table II factors and the rule
+text; for ``E x alpha`` Table II itself (``s = alpha^3``, ``u = 1/alpha``).
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import math
+
+import numpy as np
+import pytest
+
+import physics
+from physics import scaling
+from physics.api import Collision, Material
+from explorer.export import TRACE_BETAS, export_html
+from explorer.presets import PRESETS
+
+pytestmark = pytest.mark.ui
+
+#: The issue's example: MCC preset (the reference) with E, d and the target changed.
+EXPORTED = dict(E=6e10, d=1e-3, target="plane")
+
+STATE_JS = """() => { const s = Bokeh.documents[0].get_model_by_name('state').data; const o = {};
+  for (const k in s) o[k] = s[k][0]; return o; }"""
+CURVES_JS = """() => { const doc = Bokeh.documents[0];
+  const e = doc.get_model_by_name('eps_curve').data_source.data;
+  const t = doc.get_model_by_name('tau_curve').data_source.data;
+  return {v: Array.from(e.v), eps: Array.from(e.eps), tv: Array.from(t.v), tau: Array.from(t.tau)}; }"""
+SET_JS = """([name, prop, x]) => { const m = Bokeh.documents[0].get_model_by_name(name);
+  const o = {}; o[prop] = x; m.setv(o); return true; }"""
+READY_JS = "() => window.Bokeh && Bokeh.documents.length > 0 && " \
+           "Bokeh.documents[0].get_model_by_name('trace').data.t.length > 0"
+
+
+@pytest.fixture(scope="module")
+def export_file(tmp_path_factory):
+    path = tmp_path_factory.mktemp("export") / "hkk.html"
+    export_html(path, now=dt.datetime(2026, 1, 2, 3, 4, tzinfo=dt.timezone.utc), **EXPORTED)
+    return path
+
+
+@pytest.fixture
+def offline(page, export_file):
+    """The exported page, opened from file:// with everything but file:/data: blocked."""
+    page.errors, page.blocked = [], []
+    page.on("console", lambda m: page.errors.append(m.text) if m.type == "error" else None)
+    page.on("pageerror", lambda e: page.errors.append(str(e)))
+
+    def route(r):
+        if r.request.url.startswith(("file:", "data:")):
+            r.continue_()
+        else:
+            page.blocked.append(r.request.url)
+            r.abort()
+
+    page.route("**/*", route)
+    page.set_default_timeout(20_000)
+    page.goto(export_file.as_uri())
+    page.wait_for_function(READY_JS)
+    return page
+
+
+def _params(st):
+    return dict(target=st["target"], E=st["E"], nu=st["nu"], rho=st["rho"], d=st["d"], D=st["D"])
+
+
+def _collision(st):
+    return Collision(Material(E=st["E"], nu=st["nu"], rho=st["rho"], D=st["D"]), d=st["d"], target=st["target"])
+
+
+def _check_against_backend(page, rtol=1e-9):
+    """eps_curve and tau_curve equal physics.restitution / collision_time at the page's own v."""
+    st = page.evaluate(STATE_JS)
+    c = page.evaluate(CURVES_JS)
+    v = np.array(c["v"])
+    assert np.array_equal(v, np.array(c["tv"]))
+    eps = physics.restitution(v, **_params(st), criterion=st["criterion"])
+    tau = physics.collision_time(v, **_params(st), criterion=st["criterion"])
+    np.testing.assert_allclose(c["eps"], eps, rtol=rtol, atol=0)
+    np.testing.assert_allclose(c["tau"], tau, rtol=rtol, atol=0)
+    return st, c
+
+
+def test_opens_offline_from_file_without_console_errors(offline):
+    offline.wait_for_timeout(300)
+    assert offline.errors == []
+    assert offline.blocked == []
+    st, c = _check_against_backend(offline)
+    assert len(c["v"]) > 400
+    assert {k: st[k] for k in EXPORTED} == EXPORTED
+    pre = PRESETS["mcc"]
+    ref = Collision(Material(E=pre.E, nu=pre.nu, rho=pre.rho, D=pre.D), d=pre.d, target=pre.target)
+    assert st["rule"] == scaling.shift(ref, _collision(st)).rule  # the JS port of the rule text
+    body = offline.locator("table.hkk-readout").inner_text()
+    assert "nan" not in body.lower() and "m/s" in body
+    assert offline.locator(".hkk-badge").inner_text() == "static export"  # CSS selectors pierce shadow roots
+    assert "explorer serve" in offline.locator(".hkk-note").filter(has_text="Live").last.inner_text() or \
+        "explorer serve" in offline.evaluate("() => Bokeh.documents[0].get_model_by_name('about').text")
+
+
+def test_E_slider_moves_eps_curve_by_the_table_II_factor(offline):
+    """Keyboard step on the E slider, then E x10: s = 10^3, u = 1/10 (Table II), exact data."""
+    st0, c0 = offline.evaluate(STATE_JS), offline.evaluate(CURVES_JS)
+    handle = offline.get_by_role("slider").first  # the first slider of the page is E
+    handle.focus()
+    handle.press("ArrowRight")
+    offline.wait_for_function(f"() => ({STATE_JS})().E !== {st0['E']!r}")
+    st1, c1 = _check_against_backend(offline)
+    assert st1["E"] == float(f"{10 ** (math.log10(st0['E']) + 0.01):.3g}")  # one step, 3 figures
+    assert {k: st1[k] for k in ("D", "d", "rho", "nu", "target")} == {k: st0[k] for k in ("D", "d", "rho", "nu", "target")}
+    np.testing.assert_allclose(np.array(c1["v"]) / np.array(c0["v"]), (st1["E"] / st0["E"]) ** 3, rtol=1e-12)
+
+    offline.evaluate(SET_JS, ["slider_E", "value", math.log10(st0["E"]) + 1.0])
+    offline.wait_for_function("() => Math.abs(Bokeh.documents[0].get_model_by_name('state').data.E[0] - 6e11) < 1")
+    st2, c2 = _check_against_backend(offline)
+    np.testing.assert_allclose(np.array(c2["v"]) / np.array(c0["v"]), 1e3, rtol=1e-12)
+    np.testing.assert_allclose(np.array(c2["tau"]) / np.array(c0["tau"]), 0.1, rtol=1e-12)
+    base = Collision(Material(E=6e10, nu=0.3, rho=1560.0, D=12000.0), d=1e-3, target="plane")
+    assert scaling.shift(base, _collision(st2)).v_factor == pytest.approx(1e3, rel=1e-12)
+    pre = PRESETS["mcc"]
+    ref = Collision(Material(E=pre.E, nu=pre.nu, rho=pre.rho, D=pre.D), d=pre.d, target=pre.target)
+    assert st2["rule"] == scaling.shift(ref, _collision(st2)).rule
+    assert "right by" in offline.evaluate(
+        "() => Bokeh.documents[0].get_model_by_name('eps_shift_label').text")
+    assert offline.errors == [] and offline.blocked == []
+
+
+def test_target_selector_rescales_to_the_backend(offline):
+    st0, c0 = offline.evaluate(STATE_JS), offline.evaluate(CURVES_JS)
+    for key, label in (("fixed-sphere", "A \u00b7 Fixed sphere"), ("free-cylinder", "D \u00b7 Free cylinder")):
+        offline.get_by_text(label, exact=True).click()
+        offline.wait_for_function(f"() => ({STATE_JS})().target === '{key}'")
+        st, c = _check_against_backend(offline)
+        s = scaling.shift(_collision(st0), _collision(st)).v_factor
+        np.testing.assert_allclose(np.array(c["v"]) / np.array(c0["v"]), s, rtol=1e-12)
+        assert s != pytest.approx(1.0)
+    assert offline.errors == []
+
+
+def test_criterion_switch_uses_the_overlap_master_curve(offline):
+    offline.get_by_text("\u03b4 = 0 (paper)", exact=True).click()
+    offline.wait_for_function(f"() => ({STATE_JS})().criterion === 'overlap'")
+    st, c = _check_against_backend(offline)
+    assert st["criterion"] == "overlap" and len(c["v"]) > 300
+
+
+def test_traced_v_readout_and_nearest_precomputed_trace(offline):
+    offline.evaluate(SET_JS, ["slider_v", "value", -2.0])
+    offline.wait_for_function(f"() => ({STATE_JS})().v === 0.01")
+    st = offline.evaluate(STATE_JS)
+    r = physics.collide(np.array([0.01]), **_params(st), criterion=st["criterion"])
+    assert st["beta"] == pytest.approx(float(r.group[0]), rel=1e-12)  # beta: exact
+    # eps, tau, delta_max: cubic interpolation of the embedded curve (40 points per decade)
+    assert st["eps"] == pytest.approx(float(r.eps[0]), rel=1e-6)
+    assert st["tau"] == pytest.approx(float(r.tau[0]), rel=1e-6)
+    assert st["delta_max"] == pytest.approx(float(r.delta_max[0]), rel=1e-6)
+    nearest = min(TRACE_BETAS, key=lambda b: abs(math.log(b / st["beta"])))
+    assert st["trace_beta"] == nearest
+    note = offline.evaluate("() => Bokeh.documents[0].get_model_by_name('trace_note').text")
+    assert "nearest precomputed" in note
+    assert offline.errors == []
+
+
+def test_reset_returns_to_the_exported_state(offline):
+    offline.evaluate(SET_JS, ["slider_d", "value", -5.0])
+    offline.get_by_text("C \u00b7 Free sphere", exact=True).click()
+    offline.wait_for_function(f"() => ({STATE_JS})().target === 'free-sphere'")
+    offline.get_by_text("Reset to the exported state").click()
+    offline.wait_for_function(f"() => ({STATE_JS})().target === 'plane'")
+    st, _ = _check_against_backend(offline)
+    assert {k: st[k] for k in EXPORTED} == EXPORTED
