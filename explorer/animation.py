@@ -60,7 +60,7 @@ OVERLAP_DRAWN = 0.2
 PRE, POST = 1.5, 1.5
 N_FRAMES = 400
 #: Frame of the drawing [px]; the data ranges keep one length unit per pixel in x and y.
-FRAME_W, FRAME_H = 600, 250
+FRAME_W, FRAME_H = 600, 340
 
 _COL = {"sphere": "#0072B2", "target": "#9aa5b1", "contact": "#D55E00", "residual": "#CC79A7", "ink": "#14213d"}
 
@@ -510,7 +510,7 @@ class Animation:
         self.meta.data = self._meta_data(fr)
         t_now = float(np.clip(self.clock.data["t"][0], fr.t[0], fr.t[-1]))
         self.clock.data = {"t": [t_now, t_now], "playing": [0, 0],
-                           "x": [x_lo + 0.03 * span] * 2, "y": [0.95 * half_y, 0.80 * half_y],
+                           "x": [x_lo + 0.03 * span] * 2, "y": [0.97 * half_y, 0.86 * half_y],
                            "text": ["", ""]}
         self.slider.start, self.slider.end = float(fr.t[0]), float(fr.t[-1])
         self.slider.value = float(np.clip(self.slider.value, fr.t[0], fr.t[-1]))

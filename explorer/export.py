@@ -219,7 +219,7 @@ function interp(bank, beta) {     // cubic Lagrange in ln(beta) on the uniform e
 UPDATE_JS = r"""
 const P = state.data;
 const LOGS = [["E", sE], ["D", sD], ["d", sd], ["rho", srho], ["v", sv]];
-if (cb_obj === reset_w) {
+if (cb_obj === reset_w || (cb_obj && cb_obj.origin === reset_w)) {  // js_on_event hands over the ButtonClick event
   for (const k in EXPORTED) P[k][0] = EXPORTED[k];
   for (const [k, w] of LOGS) w.value = Math.log10(P[k][0]);
   snu.value = P.nu[0];
@@ -559,7 +559,8 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
         unit = UNITS.get(k, "")
         return f"{format_si(p[k], 6)}{(' ' + html.escape(unit)) if unit else ''}"
 
-    prows = "".join(f"<tr><td>{k}</td><td><b>{fmt(k)}</b></td></tr>" for k in _NUMERIC)
+    sym = {"rho": "\u03c1", "nu": "\u03bd (Poisson)", "v": "v (traced)"}
+    prows = "".join(f"<tr><td>{sym.get(k, k)}</td><td><b>{fmt(k)}</b></td></tr>" for k in _NUMERIC)
     prows += f"<tr><td>target</td><td><b>{p['target']}</b></td></tr><tr><td>end</td><td><b>{p['criterion']}</b></td></tr>"
     header = _div(
         "<p class='hkk-title'>Viscoelastic sphere collisions &mdash; the HKK model "

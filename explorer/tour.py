@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import functools
 import html
+import importlib
 import math
 from dataclasses import dataclass, field
 
@@ -28,6 +29,8 @@ STEP_KEYS = ("table1", "fig1", "fig2", "fig3", "table2", "fig4", "fig5", "table3
 G = 9.80665
 #: Sphere of the tablet's curvature radius R = 5.26 mm (Sec. IV A): d = 2R [m].
 TABLET_D = 2 * 5.26e-3
+#: Sphere diameter of the tour's Fig. 1 collision [m] (see :func:`_fig1_velocity`).
+FIG1_D = 1e-3
 
 
 @dataclass(frozen=True)
@@ -74,15 +77,17 @@ def _sig(x: float, n: int = 3) -> float:
 
 @functools.lru_cache(maxsize=1)
 def _fig1_velocity() -> float:
-    """Impact velocity [m/s] of two free 100 um MCC spheres with eps = 0.5 (force criterion, Fig. 1).
+    """Impact velocity [m/s] of two free MCC spheres of d = :data:`FIG1_D` with eps = 0.5 (force criterion).
 
     ``eps`` depends on ``beta = c k^(-3/5) v^(1/5)`` only (Sec. III D): ``v = (beta_0.5 / beta(1 m/s))^5``.
+    Fig. 1 is a generic sample collision; for 100 um spheres eps = 0.5 needs v = 3.8e-7 m/s, below the
+    dashboard's range, so the tour uses 1 mm spheres (Table II: d x 10 moves the curve right by 1e5).
     """
     import physics
     from physics.experiment import beta_of_eps
     from physics.reduced import beta
 
-    p = _mcc()
+    p = _mcc(d=FIG1_D)
     geom = physics.target_geometry("free-sphere", E=p["E"], nu=p["nu"], rho=p["rho"], d=p["d"])
     return _sig((beta_of_eps(0.5) / float(beta(geom, p["D"], 1.0))) ** 5)
 
@@ -118,11 +123,11 @@ def _build(key: str) -> TourStep:
     if key == "fig1":
         v = _fig1_velocity()
         return TourStep(key, "Fig. 1 \u2014 one collision in time",
-                        f"Two free 100 \u00b5m MCC spheres at v = {v:g} m/s, where half the speed comes back "
+                        f"Two free 1 mm MCC spheres at v = {v:g} m/s, where half the speed comes back "
                         f"(\u03b5 = 0.5). The overlap rises and falls lopsided; the total force turns from push to "
                         f"pull <i>before</i> the overlap is gone, so the spheres fly apart still deformed: the "
                         f"residual deformation (hatched in the animation).",
-                        _mcc(v=v), ("fig1-end",),
+                        _mcc(d=FIG1_D, v=v), ("fig1-end",),
                         "Now switch the end of the collision to <b>\u03b4 = 0 (paper)</b>: the contact lasts "
                         "longer, the pull slows the sphere and \u03b5 drops.", {"criterion": "overlap"})
     if key == "fig2":
@@ -230,7 +235,7 @@ def comparison(key: str) -> tuple[dict, ...]:
     """
     s = step(key)
     try:
-        from physics import reproduce
+        reproduce = importlib.import_module("physics.reproduce")
     except ImportError:
         reproduce = None
     if reproduce is not None:

@@ -241,9 +241,9 @@ def make_png(results, path):
                 f.line([1e-7, 1e2], [1e-10, 1e-10], color="gray", line_dash="dotted")
                 row.append(f)
             figs.append(row)
-    labels = {"verlet": "fixed-step Verlet (paper), N steps/elastic collision", "RK45": "SciPy RK45",
+    labels = {"verlet": "fixed-step Verlet (paper)", "RK45": "SciPy RK45",
               "DOP853": "SciPy DOP853", "LSODA": "SciPy LSODA", "Radau": "SciPy Radau",
-              "table": "table lookup (one scalar)", "table-vec": "table lookup (per element of 1000)"}
+              "table": "table, one scalar", "table-vec": "table, per element of 1000"}
     leg_fig = figure(width=1200, height=70, toolbar_location=None, outline_line_color=None)
     leg_fig.axis.visible = False
     leg_fig.grid.visible = False

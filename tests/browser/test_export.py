@@ -65,6 +65,11 @@ def offline(page, export_file):
     return page
 
 
+def _curves(page) -> dict:
+    """The drawn curves as float arrays (Playwright hands whole-number floats over as Python ints)."""
+    return {k: np.asarray(v, dtype=float) for k, v in page.evaluate(CURVES_JS).items()}
+
+
 def _params(st):
     return dict(target=st["target"], E=st["E"], nu=st["nu"], rho=st["rho"], d=st["d"], D=st["D"])
 
@@ -76,9 +81,9 @@ def _collision(st):
 def _check_against_backend(page, rtol=1e-9):
     """eps_curve and tau_curve equal physics.restitution / collision_time at the page's own v."""
     st = page.evaluate(STATE_JS)
-    c = page.evaluate(CURVES_JS)
-    v = np.array(c["v"])
-    assert np.array_equal(v, np.array(c["tv"]))
+    c = _curves(page)
+    v = c["v"]
+    assert np.array_equal(v, c["tv"])
     eps = physics.restitution(v, **_params(st), criterion=st["criterion"])
     tau = physics.collision_time(v, **_params(st), criterion=st["criterion"])
     np.testing.assert_allclose(c["eps"], eps, rtol=rtol, atol=0)
@@ -99,27 +104,28 @@ def test_opens_offline_from_file_without_console_errors(offline):
     body = offline.locator("table.hkk-readout").inner_text()
     assert "nan" not in body.lower() and "m/s" in body
     assert offline.locator(".hkk-badge").inner_text() == "static export"  # CSS selectors pierce shadow roots
-    assert "explorer serve" in offline.locator(".hkk-note").filter(has_text="Live").last.inner_text() or \
-        "explorer serve" in offline.evaluate("() => Bokeh.documents[0].get_model_by_name('about').text")
+    assert "explorer serve" in offline.get_by_text("Live dashboard").locator("..").inner_text()
 
 
 def test_E_slider_moves_eps_curve_by_the_table_II_factor(offline):
     """Keyboard step on the E slider, then E x10: s = 10^3, u = 1/10 (Table II), exact data."""
-    st0, c0 = offline.evaluate(STATE_JS), offline.evaluate(CURVES_JS)
+    st0, c0 = offline.evaluate(STATE_JS), _curves(offline)
     handle = offline.get_by_role("slider").first  # the first slider of the page is E
     handle.focus()
     handle.press("ArrowRight")
     offline.wait_for_function(f"() => ({STATE_JS})().E !== {st0['E']!r}")
     st1, c1 = _check_against_backend(offline)
-    assert st1["E"] == float(f"{10 ** (math.log10(st0['E']) + 0.01):.3g}")  # one step, 3 figures
+    x = offline.evaluate("() => Bokeh.documents[0].get_model_by_name('slider_E').value")
+    assert 0 < x - math.log10(st0["E"]) <= 0.02 + 1e-9  # one step of 0.01 (snapped to the step grid)
+    assert st1["E"] == float(f"{10 ** x:.3g}")  # the slider's value, to 3 figures (as on the server)
     assert {k: st1[k] for k in ("D", "d", "rho", "nu", "target")} == {k: st0[k] for k in ("D", "d", "rho", "nu", "target")}
-    np.testing.assert_allclose(np.array(c1["v"]) / np.array(c0["v"]), (st1["E"] / st0["E"]) ** 3, rtol=1e-12)
+    np.testing.assert_allclose(c1["v"] / c0["v"], (st1["E"] / st0["E"]) ** 3, rtol=1e-12)
 
     offline.evaluate(SET_JS, ["slider_E", "value", math.log10(st0["E"]) + 1.0])
     offline.wait_for_function("() => Math.abs(Bokeh.documents[0].get_model_by_name('state').data.E[0] - 6e11) < 1")
     st2, c2 = _check_against_backend(offline)
-    np.testing.assert_allclose(np.array(c2["v"]) / np.array(c0["v"]), 1e3, rtol=1e-12)
-    np.testing.assert_allclose(np.array(c2["tau"]) / np.array(c0["tau"]), 0.1, rtol=1e-12)
+    np.testing.assert_allclose(c2["v"] / c0["v"], 1e3, rtol=1e-12)
+    np.testing.assert_allclose(c2["tau"] / c0["tau"], 0.1, rtol=1e-12)
     base = Collision(Material(E=6e10, nu=0.3, rho=1560.0, D=12000.0), d=1e-3, target="plane")
     assert scaling.shift(base, _collision(st2)).v_factor == pytest.approx(1e3, rel=1e-12)
     pre = PRESETS["mcc"]
@@ -131,13 +137,13 @@ def test_E_slider_moves_eps_curve_by_the_table_II_factor(offline):
 
 
 def test_target_selector_rescales_to_the_backend(offline):
-    st0, c0 = offline.evaluate(STATE_JS), offline.evaluate(CURVES_JS)
+    st0, c0 = offline.evaluate(STATE_JS), _curves(offline)
     for key, label in (("fixed-sphere", "A \u00b7 Fixed sphere"), ("free-cylinder", "D \u00b7 Free cylinder")):
         offline.get_by_text(label, exact=True).click()
         offline.wait_for_function(f"() => ({STATE_JS})().target === '{key}'")
         st, c = _check_against_backend(offline)
         s = scaling.shift(_collision(st0), _collision(st)).v_factor
-        np.testing.assert_allclose(np.array(c["v"]) / np.array(c0["v"]), s, rtol=1e-12)
+        np.testing.assert_allclose(c["v"] / c0["v"], s, rtol=1e-12)
         assert s != pytest.approx(1.0)
     assert offline.errors == []
 

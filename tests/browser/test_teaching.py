@@ -116,7 +116,7 @@ def test_keyboard_shortcuts_and_text_fields(app_page, server_url):
     box.type(" n")
     app_page.wait_for_timeout(400)
     assert _clock(app_page)[1] == 0
-    assert "Tour 1/9" in app_page.locator(".tour-title").inner_text()
+    expect(app_page.get_by_text("Tour 1/9")).to_be_visible()
     box.fill("6e9")
     app_page.locator("body").click(position={"x": 5, "y": 5})
     app_page.keyboard.press("n")
@@ -140,7 +140,7 @@ def test_projector_mode_applies_and_old_teaching_link_still_works(app_page, serv
     for q in ("?projector=true", "?teaching=true"):
         _open(app_page, server_url + q)
         app_page.wait_for_function(f"() => ({size})() === '16pt'")
-        lw = app_page.evaluate("() => Bokeh.documents[0].get_model_by_name('trace_delta').glyph.line_width")
+        lw = app_page.evaluate("() => Bokeh.documents[0].get_model_by_name('trace_delta').glyph.line_width.value")
         assert lw >= 4
 
 
