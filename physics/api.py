@@ -159,11 +159,42 @@ def _reduced_arrays(group: np.ndarray, law: str, criterion: str, method: str, dt
     if method == "table":  # eq. 6: the group does not depend on v; one cached solve answers all
         method = "direct"
     flat = group.ravel()
+    _check_direct_regime(flat, law, criterion, method)
     out = np.empty((4, flat.size))
     for i, b in enumerate(flat):
         r = _solve_cached(float(b), law, criterion, method, dt)
         out[:, i] = (r.eps, r.one_minus_eps, r.tau, r.x_max)
     return tuple(o.reshape(group.shape) for o in out)
+
+
+#: Above these groups direct integration is refused or flagged (measured in tests/test_stress.py):
+#: the overlap criterion's attractive creep lasts ~beta ln beta (5.6 s per velocity at beta = 1e3,
+#: 41 s at 3e3); the force criterion's tau becomes a nearly tangent root (DOP853 at rtol 1e-13 and
+#: 1e-10 differ by 1.4e-4 at beta = 1e12; LSODA and Radau by 3e-7 already at 1e8).
+OVERLAP_DIRECT_MAX = 3e3
+TAU_DIRECT_MAX = {"DOP853": 1e10, "direct": 1e10, "RK45": 1e10, "LSODA": 1e7, "Radau": 1e7, "verlet": 1e7}
+
+
+def _check_direct_regime(flat: np.ndarray, law: str, criterion: str, method: str) -> None:
+    if law != "hkk" or flat.size == 0:
+        return
+    top = float(np.max(flat))
+    if criterion == "overlap" and top > OVERLAP_DIRECT_MAX:
+        raise ValueError(
+            f"beta = {top:.3g} with criterion = 'overlap' and method = {method!r}: direct integration is "
+            f"impractically slow above beta = {OVERLAP_DIRECT_MAX:g} (the attractive creep lasts ~beta ln beta); "
+            "valid: method = 'table' (exact asymptote eps = 5.158 beta^-5)"
+        )
+    if criterion == "force" and top > TAU_DIRECT_MAX.get(method, 1e10):
+        import warnings
+
+        warnings.warn(
+            f"beta = {top:.3g}: tau from method = {method!r} is ill-conditioned above beta = "
+            f"{TAU_DIRECT_MAX.get(method, 1e10):g} (the contact force stays ~0 in the final creep); eps is "
+            "accurate; use method = 'table' for tau",
+            RuntimeWarning,
+            stacklevel=4,
+        )
 
 
 def _refuse_never_separating(col: Collision, criterion: str) -> None:

@@ -121,9 +121,11 @@ class GravityContact:
         ``sqrt(eps^2 - 2 G x_end)``: the speed when the sphere clears the surface, the ratio of the
         next impact velocity to this one, ``sqrt(h/H)`` of a ball drop (``nan`` if it does not clear).
     tau : float
-        Reduced contact time (to separation, or to the second turning point if it sticks).
+        Reduced contact time: to separation, or to the moment sticking became certain (0 when the
+        energy barrier proves it at first touch).
     x_max, x_end : float
-        Maximum overlap; overlap at separation (``nan`` if none).
+        Maximum overlap (``nan`` when sticking is proven at first touch and nothing is integrated);
+        overlap at separation (``nan`` if none).
     work : float
         Dissipated work per unit mass, ``int beta sqrt(x) x'^2 dt`` (unit ``v^2``).
     """
@@ -184,12 +186,24 @@ def _integrate(b: float, G: float, *, rtol: float, settle: bool = False, s_end: 
 
     turn.direction = -1
 
+    # Clearing needs eps^2 > 2 G x_end at a separation, where x + b x' = 0, so x_end > X_c = 2 G b^2.
+    # Once x < X_c and the energy is below the potential U(X_c) = (2/5) X_c^(5/2) - G X_c, the
+    # overlap can never again reach X_c (U rises beyond x_0 = G^(2/3)): the sphere sticks for good.
+    # With L = max(0, U(X_c)) this sharpens the plain "energy <= 0" test, which alone would follow
+    # the overdamped creep of large b (a stiff crawl lasting ~ b ln b) to the end.
+    X_c = 2.0 * G * b * b
+    L = max(0.0, 0.4 * X_c * X_c * math.sqrt(X_c) - G * X_c)
+
     def energy(s, y):
         x = (y[0] if y[0] > 0.0 else 0.0) / q
-        return 0.5 * y[1] * y[1] + 0.4 * x * x * math.sqrt(x) - G * x
+        # E <= 0 proves sticking anywhere; below X_c the sharper barrier L applies. The function
+        # jumps where x crosses X_c, and a root found there is a genuine proof too (E < L, x < X_c).
+        return 0.5 * y[1] * y[1] + 0.4 * x * x * math.sqrt(x) - G * x - (L if x < X_c else 0.0)
 
     energy.terminal = True
     energy.direction = -1
+    if L >= 0.5 and not settle:
+        return None, q  # below the barrier at first touch (E = 1/2): stuck from the start
 
     if s_end is None:
         # Generous bound on the scaled duration; the energy event always ends a sticking contact
@@ -216,6 +230,10 @@ def solve_contact_gravity(beta: float, G: float, *, rtol: float = 1e-10) -> Grav
     G = V.nonnegative("G", G)
     rtol = V.in_range("rtol", rtol, 1e-14, 1e-3)
     sol, q = _integrate(b, G, rtol=rtol)
+    if sol is None:  # proven stuck at first touch (see _integrate); nothing to integrate
+        nan = float("nan")
+        return GravityContact(beta=b, G=G, separates=False, clears=False, eps=nan, eps_clear=nan, tau=0.0,
+                              x_max=nan, x_end=nan, work=0.0)
     if sol.status != 1:
         raise RuntimeError(f"contact under gravity did not end (beta={b!r}, G={G!r}): {sol.message}")
     turn = sol.y_events[1]

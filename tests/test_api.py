@@ -87,3 +87,13 @@ def test_verlet_method_through_the_api():
     a = physics.restitution([1.0], method="verlet", dt=3.218 / 20000, **kw)
     b = physics.restitution([1.0], **kw)
     assert a[0] == pytest.approx(b[0], rel=1e-6)
+
+
+def test_direct_integration_refuses_or_flags_regimes_it_cannot_compute():
+    kw = dict(target="plane", E=6e9, nu=0.3, rho=1560.0)
+    # beta ~ 1e4 for the overlap criterion: refused with the reason and the alternative
+    with pytest.raises(ValueError, match="impractically slow.*method = 'table'"):
+        physics.collide([1.0], d=1e-9, D=1e5, criterion="overlap", method="direct", **kw)
+    assert physics.collide([1.0], d=1e-9, D=1e5, criterion="overlap", **kw).eps[0] > 0  # the table answers
+    with pytest.warns(RuntimeWarning, match="tau from method = 'direct' is ill-conditioned"):
+        physics.collide([1.0], d=1e-9, D=1e12, method="direct", **kw)

@@ -155,10 +155,10 @@ def test_direct_tau_ill_conditioned_at_huge_beta():
     assert eps_t == pytest.approx(a.eps, rel=1e-12)
 
 
-#: Above beta ~ 500 a contact with gravity that sticks (no clearing: eps^2 < 2 G x_end, which holds
-#: there for any G > ~1e-6) creeps towards equilibrium on the time scale beta, and
-#: physics.gravity.restitution_with_gravity takes > 5 s per velocity (found by this test; reported).
-GRAVITY_BETA_MAX = 300.0
+#: This test found that above beta ~ 500 a sticking contact under gravity used to creep towards
+#: equilibrium on the time scale beta (> 5 s per velocity); physics.gravity now proves sticking by an
+#: energy barrier as soon as it is certain. The bound is kept far out, where eps < 1e-12.
+GRAVITY_BETA_MAX = 1e6
 
 
 @settings(max_examples=25, deadline=None)

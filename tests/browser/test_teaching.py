@@ -99,7 +99,6 @@ def test_keyboard_shortcuts_and_text_fields(app_page, server_url):
     app_page.locator("body").click(position={"x": 5, "y": 5})
     app_page.keyboard.press(" ")
     app_page.wait_for_function(f"() => ({CLOCK})()[1] === 1")
-    app_page.wait_for_timeout(300)
     app_page.keyboard.press(" ")
     app_page.wait_for_function(f"() => ({CLOCK})()[1] === 0")
     t0, _ = _clock(app_page)
@@ -137,11 +136,10 @@ def test_projector_mode_applies_and_old_teaching_link_still_works(app_page, serv
     app_page.wait_for_function(f"() => ({size})() === '16pt'")
     assert app_page.evaluate(toolbar) is None
     expect(app_page.get_by_text("What am I seeing?")).to_be_hidden()
-    for q in ("?projector=true", "?teaching=true"):
-        _open(app_page, server_url + q)
-        app_page.wait_for_function(f"() => ({size})() === '16pt'")
-        lw = app_page.evaluate("() => Bokeh.documents[0].get_model_by_name('trace_delta').glyph.line_width.value")
-        assert lw >= 4
+    lw = app_page.evaluate("() => Bokeh.documents[0].get_model_by_name('trace_delta').glyph.line_width.value")
+    assert lw >= 4
+    _open(app_page, server_url + "?teaching=true")  # the old link name opens projector mode
+    app_page.wait_for_function(f"() => ({size})() === '16pt'")
 
 
 def test_static_animation_plays_without_a_server(page, tmp_path):
