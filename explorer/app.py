@@ -14,6 +14,7 @@ import panel as pn
 if not __package__:  # `panel serve explorer/app.py` runs this file as a script, outside its package
     sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
+from explorer.physics_views import CohesionView, GravityView  # noqa: E402
 from explorer.state import URL_ALIASES, URL_PARAMETERS, DashboardState  # noqa: E402
 from explorer.tour import TourPanel, apply_step  # noqa: E402
 from explorer.views import CSS, Dashboard, _CARD, _html  # noqa: E402
@@ -108,8 +109,10 @@ def create_app(state: DashboardState | None = None) -> pn.viewable.Viewable:
     anim_card = pn.Card(pn.pane.Bokeh(dash.animation.layout, margin=0),
                         title="Animation — the traced collision (space: play/pause, ← →: step)",
                         styles=_CARD, margin=(6, 6), header_background="#ffffff", width=1120)
+    gravity_view, cohesion_view = GravityView(state), CohesionView(state)  # shown only when switched on
     main = pn.Column(dash.alert, pn.Row(tour.panel, styles=_CARD, margin=(8, 6), width=1120),
                      pn.Row(dash.rule, styles=_CARD, margin=(8, 6), width=1120), plots,
+                     gravity_view.panel, cohesion_view.panel,
                      pn.Row(dash.trace_card, readout, margin=0), anim_card, help_card, margin=0)
     root = pn.Column(header, pn.Row(sidebar, main, margin=0), styles=dict(BASE_STYLE),
                      stylesheets=[CSS], sizing_mode="stretch_width", margin=0)
@@ -122,6 +125,7 @@ def create_app(state: DashboardState | None = None) -> pn.viewable.Viewable:
     projector()
     root.dashboard = dash  # for tests and the screenshot command
     root.tour = tour
+    root.gravity_view, root.cohesion_view = gravity_view, cohesion_view
     return root
 
 

@@ -32,7 +32,7 @@ from .presets import DEFAULT_PRESET, PRESETS
 
 __all__ = [
     "CurveData", "PointData", "TraceData", "CANONICAL_V", "curves", "point", "trace", "curve_shift",
-    "table_method", "optional_physics", "quantise",
+    "table_method", "optional_physics", "quantise", "gravity_view", "cohesion_curve", "fig6_curve", "fig6_point",
 ]
 
 #: Canonical impact velocities [m/s] of the MCC preset (free sphere, d = 100 um): beta from 1e-3 to 100
@@ -233,3 +233,170 @@ def target_factors() -> dict[str, float]:
     """
     return {t: physics.reduced_coefficients(t, E=1.0, nu=0.0, rho=1.0, d=1.0, D=1.0)[1] / 6.0
             for t in physics.TARGETS}
+
+
+# --- gravity (Fig. 5a) and cohesion (Fig. 6) views -------------------------------------------------
+# The two modules are imported lazily (inside the functions): nothing is imported at import time and
+# the dashboard still starts without them (:func:`optional_physics`).
+
+#: Points of the Fig. 5a eps(v) curve with gravity (~3 ms each, physics.gravity).
+N_GRAVITY = 40
+#: The Fig. 5a range ends this factor above the cutoff velocity (G ~ v^(-6/5) is then ~1e-5 of its
+#: value at the cutoff: gravity no longer matters there).
+GRAVITY_SPAN = 1e4
+#: Drop height of the rebound sequence, in diameters (Sec. IV B: H = 100 d).
+DROP_HEIGHT_D = 100.0
+#: Points of the cohesive eps(v) curve (~ms to tens of ms each, physics.cohesion).
+N_COHESION = 40
+#: Velocity window [m/s] of the cohesive eps(v) curve (the eps(v) plot's window), cut at BETA_MAX.
+COHESION_V = (1e-6, 1e3)
+#: Surface-energy range [J/m^2] of the Fig. 6 curve, and its points (table lookup: fast).
+FIG6_GAMMA = (1e-6, 10.0)
+N_FIG6 = 200
+
+
+@dataclass(frozen=True)
+class GravityViewData:
+    """Fig. 5a for the current sphere dropped on a plane of its material (SI units).
+
+    Attributes
+    ----------
+    v, eps : ndarray
+        Impact velocities [m/s] where the sphere rebounds and eps there, with gravity (force criterion,
+        :func:`physics.gravity.restitution_with_gravity`).
+    v0, eps0 : ndarray
+        The same range, denser, without gravity (master table, sphere on a plane) [m/s], [-].
+    drop_v, drop_eps : ndarray
+        Rebound sequence of a drop from ``H`` (:func:`physics.gravity.drop`) [m/s], [-].
+    H, v_cutoff, delta_0 : float
+        Drop height [m], cutoff velocity [m/s], equilibrium overlap [m].
+    """
+
+    v: np.ndarray
+    eps: np.ndarray
+    v0: np.ndarray
+    eps0: np.ndarray
+    drop_v: np.ndarray
+    drop_eps: np.ndarray
+    H: float
+    v_cutoff: float
+    delta_0: float
+
+
+@pn.cache(max_items=32, policy="LRU")
+def _gravity_view(E, nu, rho, D, d) -> GravityViewData:
+    from physics import gravity
+
+    H = DROP_HEIGHT_D * d
+    dr = gravity.drop(E=E, nu=nu, rho=rho, d=d, D=D, H=H)
+    vc = dr.v_cutoff
+    v_first = math.sqrt(2.0 * dr.g * H)
+    hi = max(GRAVITY_SPAN * vc, 2.0 * v_first)
+    lo = vc * (1.0 + 1e-4) if vc > 0 else hi / GRAVITY_SPAN
+    v = np.geomspace(lo, hi, N_GRAVITY)
+    gc = gravity.restitution_with_gravity(v, E=E, nu=nu, rho=rho, d=d, D=D)
+    ok = np.asarray(gc.rebounds, bool) & np.isfinite(gc.eps)
+    v0 = np.geomspace(lo, hi, 200)
+    r0 = physics.collide(v0, target="plane", E=E, nu=nu, rho=rho, d=d, D=D, criterion="force",
+                         method=table_method())
+    return GravityViewData(
+        v=v[ok], eps=np.asarray(gc.eps, float)[ok], v0=v0, eps0=np.asarray(r0.eps, float),
+        drop_v=np.array([r.v for r in dr.rebounds], float), drop_eps=np.array([r.eps for r in dr.rebounds], float),
+        H=H, v_cutoff=float(vc), delta_0=float(dr.delta_0))
+
+
+def gravity_view(*, E, nu, rho, D, d) -> GravityViewData:
+    """Fig. 5a data of the current sphere on a plane with gravity (~0.3 s; cached)."""
+    q = quantise
+    return _gravity_view(q(E), q(nu), q(rho), q(D), q(d))
+
+
+@dataclass(frozen=True)
+class CohesionCurveData:
+    """eps(v) with cohesion (JKR + eq. 10 damping, break at delta_c), SI units.
+
+    Attributes
+    ----------
+    v, eps : ndarray
+        Impact velocity [m/s], restitution coefficient [-] (0 where captured).
+    captured : ndarray of bool
+    """
+
+    v: np.ndarray
+    eps: np.ndarray
+    captured: np.ndarray
+
+
+@pn.cache(max_items=32, policy="LRU")
+def _cohesion_curve(E, nu, rho, D, d, target, gamma) -> CohesionCurveData:
+    from physics import cohesion, jkr
+    from physics.geometry import target_geometry
+
+    geom = target_geometry(target, E=E, nu=nu, rho=rho, d=d)
+    v = np.geomspace(*COHESION_V, N_COHESION)
+    beta, _ = cohesion.groups(geom, D, jkr.work_of_adhesion(gamma), v)
+    v = v[np.asarray(beta) <= cohesion.BETA_MAX]
+    r = cohesion.cohesive_collide(v, target=target, E=E, nu=nu, rho=rho, d=d, D=D, gamma=gamma)
+    return CohesionCurveData(v=v, eps=np.asarray(r.eps, float), captured=np.asarray(r.captured, bool))
+
+
+def cohesion_curve(*, E, nu, rho, D, d, target, gamma) -> CohesionCurveData:
+    """eps(v) with cohesion at surface energy ``gamma`` [J/m^2] (up to ~1 s; cached)."""
+    q = quantise
+    return _cohesion_curve(q(E), q(nu), q(rho), q(D), q(d), target, q(gamma))
+
+
+@dataclass(frozen=True)
+class Fig6Data:
+    """Fig. 6 for the current diameter: max over v of eps against gamma (table method), SI units.
+
+    Attributes
+    ----------
+    gamma, eps_max, v_star : ndarray
+        Surface energy [J/m^2], maximum restitution [-], velocity of the maximum [m/s] (nan if captured).
+    gamma_c : float
+        Capture threshold gamma_c(d) [J/m^2]: above it captured at every velocity.
+    """
+
+    gamma: np.ndarray
+    eps_max: np.ndarray
+    v_star: np.ndarray
+    gamma_c: float
+
+
+@pn.cache(max_items=32, policy="LRU")
+def _fig6(E, nu, rho, D, d, target) -> Fig6Data:
+    from physics import cohesion
+
+    kw = dict(target=target, E=E, nu=nu, rho=rho, D=D)
+    gc = float(cohesion.capture_gamma(d, **kw))
+    lo, hi = FIG6_GAMMA
+    if math.isfinite(gc) and gc > 0:
+        # start the curve well below gamma_c, but not below the table (chi ~ sqrt(gamma))
+        tab = cohesion.fig6_table()
+        g_tab = gc * (math.exp(tab.log_chi[0]) / tab.chi_c) ** 2 * 1.001
+        lo = max(min(lo, 1e-4 * gc), g_tab)
+    g = np.geomspace(lo, hi, N_FIG6)
+    e, vs = cohesion.fig6(g, d=d, method="table", **kw)
+    return Fig6Data(gamma=g, eps_max=np.asarray(e, float), v_star=np.asarray(vs, float), gamma_c=gc)
+
+
+def fig6_curve(*, E, nu, rho, D, d, target) -> Fig6Data:
+    """The Fig. 6 curve eps_max(gamma) and gamma_c for the current sphere (table; cached)."""
+    q = quantise
+    return _fig6(q(E), q(nu), q(rho), q(D), q(d), target)
+
+
+@pn.cache(max_items=256, policy="LRU")
+def _fig6_point(E, nu, rho, D, d, target, gamma) -> tuple:
+    from physics import cohesion
+
+    kw = dict(target=target, E=E, nu=nu, rho=rho, D=D)
+    e, vs = cohesion.fig6(np.array([gamma]), d=d, method="table", **kw)
+    return float(e[0]), float(vs[0]), float(cohesion.capture_diameter(gamma, **kw))
+
+
+def fig6_point(*, E, nu, rho, D, d, target, gamma) -> tuple:
+    """``(eps_max [-], v_star [m/s], d_c [m])`` at the current surface energy (cached)."""
+    q = quantise
+    return _fig6_point(q(E), q(nu), q(rho), q(D), q(d), target, q(gamma))

@@ -483,12 +483,12 @@ class Dashboard:
                          "but the cohesion physics (<code>physics.cohesion</code>) is not installed yet; "
                          "curves are without cohesion.")
         else:
-            notes.append("<code>physics.cohesion</code> is installed; its view is not wired into the dashboard "
-                         "yet (hook: <code>Dashboard.update_notes</code>); curves are without cohesion.")
+            notes.append(f"Cohesion is <b>on</b> (\u03b3 = {format_si(st.gamma)} J/m\u00b2): see the cohesion view "
+                         "(Fig. 6) below; the curves above are without cohesion.")
         if st.gravity:
             if store.optional_physics("gravity"):
-                notes.append("<code>physics.gravity</code> is installed; its view is not wired in yet; "
-                             "curves are without gravity.")
+                notes.append("Gravity is <b>on</b>: see the ball-drop view (Fig. 5a, sphere on a plane) below; "
+                             "the curves above are without gravity.")
             else:
                 notes.append("Gravity is <b>not active</b>: <code>physics.gravity</code> is not installed yet; "
                              "curves are without gravity.")

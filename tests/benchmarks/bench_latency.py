@@ -56,6 +56,23 @@ SERVER = """async ([id, x, E]) => { const doc = Bokeh.documents[0]; const m = do
   return performance.now() - t0; }"""
 
 
+#: The same, waiting only for the exact eps(v), tau(v) curves (the Fig. 1 card collapsed: no trace).
+SERVER_CURVES = """async ([id, x, E]) => { const doc = Bokeh.documents[0]; const m = doc.get_model_by_id(id);
+  const base = doc.get_model_by_name('curve_base');
+  const t0 = performance.now(); m.setv({value: x, value_throttled: x});
+  while (!(Math.abs(base.data.E[0] / E - 1) < 1e-12)) {
+    await new Promise(r => setTimeout(r, 1));
+    if (performance.now() - t0 > 20000) return -1; }
+  await new Promise(r => requestAnimationFrame(r));
+  return performance.now() - t0; }"""
+
+#: Collapse (or open) the Fig. 1 card, whose trace is computed only while it is open.
+FIG1_CARD = """(collapsed) => { const doc = Bokeh.documents[0];
+  const card = [...doc.all_models].find(m => m.type && String(m.type).endsWith('Card') &&
+    m.header && String(m.header.text || '').includes('Fig. 1'));
+  if (!card) return false; card.setv({collapsed}); return true; }"""
+
+
 def pct(xs, q):
     xs = sorted(xs)
     k = (len(xs) - 1) * q
@@ -83,13 +100,21 @@ def main() -> int:
             x = x0 + 0.013 * (i + 1) * (1 if i % 2 else -1)
             E = float(f"{10 ** x:.3g}")
             server.append(page.evaluate(SERVER, [sid, x, E]))
+        curves_only = []
+        if page.evaluate(FIG1_CARD, True):
+            page.wait_for_timeout(1000)
+            for i in range(N):
+                x = x0 + 0.011 * (i + 1) * (1 if i % 2 else -1)
+                E = float(f"{10 ** x:.3g}")
+                curves_only.append(page.evaluate(SERVER_CURVES, [sid, x, E]))
         browser.close()
-    if any(t < 0 for t in server):
+    if any(t < 0 for t in server + curves_only):
         print("server recompute timed out", file=sys.stderr)
         return 1
     rows = [("client-side follow: CustomJS rescale alone (synchronous)", callback),
             ("client-side follow: slider value -> next frame", client),
             ("server recompute: value_throttled -> exact curves + readout + trace, next frame", server),
+            ("server recompute, Fig. 1 card collapsed: exact eps(v), tau(v) + readout, next frame", curves_only),
             ("baseline: cheapest server round trip (checkbox -> text), next frame", roundtrip)]
     load = os.getloadavg()
     lines = [
@@ -108,6 +133,9 @@ def main() -> int:
         "|---|---|---|---|",
     ]
     for name, xs in rows:
+        if not xs:
+            lines.append(f"| {name} | not measured (card not found) | | |")
+            continue
         lines.append(f"| {name} | {statistics.median(xs):.1f} | {pct(xs, 0.95):.1f} | {max(xs):.1f} |")
     text = "\n".join(lines) + "\n"
     out = ROOT / "tests" / "benchmarks" / "results" / "latency.md"

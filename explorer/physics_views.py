@@ -1,0 +1,254 @@
+"""The gravity (Fig. 5a) and cohesion (Fig. 6) views: Bokeh figures updated in place.
+
+Each view reads :class:`explorer.state.DashboardState` and the cached :mod:`explorer.store`
+(:func:`store.gravity_view`, :func:`store.cohesion_curve`, :func:`store.fig6_curve`,
+:func:`store.fig6_point`). A view is visible only when its physics is switched on (gravity checkbox;
+``gamma > 0``) and computes only while visible: a parameter change while hidden marks it stale, and it
+recomputes when shown. The state is written on ``value_throttled`` (drag end, :class:`views.LogControl`),
+so nothing here runs while a slider is dragged. A backend failure shows a message in the view and
+keeps the last good data; undefined numbers are shown as an em dash.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import panel as pn
+from bokeh.models import ColumnDataSource, DataRange1d, Legend, Range1d, Span
+from bokeh.plotting import figure
+
+from . import store
+from .state import DashboardState, format_html
+from .views import COLORS, CSS, _CARD, _bokeh_edit, _html
+
+__all__ = ["GravityView", "CohesionView", "GRAVITY_CAPTION", "COHESION_CAPTION"]
+
+GRAVITY_CAPTION = (
+    "<b>Fig. 5a &mdash; ball drop with gravity.</b> Always a sphere dropped on a <i>plane</i> of its own "
+    "material (Table I, B), whatever target is selected above; force end criterion. Line: &epsilon;(v) of "
+    "single impacts with gravity; grey dashed: the same sphere on a plane without gravity (master table). "
+    "Circles: the rebound sequence of a drop from H = 100 d. Below the cutoff velocity (vertical line) the "
+    "sphere never leaves the plane and settles at the overlap &delta;<sub>0</sub>. Gravity adds a second "
+    "dimensionless group, G = g k<sup>&minus;2/5</sup> v<sup>&minus;6/5</sup>, next to &beta; &prop; "
+    "v<sup>1/5</sup>: the two cannot be folded into one rescaling of v, so the Table II scaling no longer "
+    "holds and the curve changes shape with d.")
+
+COHESION_CAPTION = (
+    "<b>Fig. 6 &mdash; cohesion.</b> JKR contact (eq. 14, 15) with the eq. 10 damping "
+    "F<sub>dis</sub> = D a d&delta;/dt; surface-energy convention w = 2&gamma;; the particles separate at "
+    "the end of the stable JKR branch (&delta; = &delta;<sub>c</sub>). Left: &epsilon;(v) for the current "
+    "sphere and target; triangles at the bottom are velocities where the particles are <b>captured</b> "
+    "(&epsilon; = 0). Right: the largest &epsilon; over all velocities against &gamma; for the current d "
+    "(universal table); the dot is the current &gamma;, the vertical line &gamma;<sub>c</sub>(d), above "
+    "which the particles are captured at every velocity.")
+
+
+def _figure(**kw):
+    f = figure(width=540, height=330, tools="pan,wheel_zoom,box_zoom,reset,save", toolbar_location="above",
+               background_fill_color="#fbfcfd", border_fill_color="#ffffff", outline_line_color="#d9dee3", **kw)
+    f.grid.grid_line_color = "#e6e9ed"
+    f.toolbar.logo = None
+    return f
+
+
+def _table(rows) -> str:
+    body = "".join(f"<tr><td>{n}</td><td class='val'>{format_html(x, 4)}</td><td class='unit'>{u}</td>"
+                   f"<td class='unit'>{w}</td></tr>" for n, x, u, w in rows)
+    return f"<table class='hkk-readout'>{body}</table>"
+
+
+def _finite(a) -> np.ndarray:
+    return np.asarray(a, dtype=float)
+
+
+class _PhysicsView:
+    """Shared visibility, staleness and error handling."""
+
+    #: State parameters whose change makes the view stale.
+    depends: tuple = ()
+    title = ""
+
+    def __init__(self, state: DashboardState):
+        self.state = state
+        self.stale = True
+        self.computed = 0  # number of backend calls made (for tests)
+        self.alert = pn.pane.Alert("", alert_type="danger", visible=False, margin=(0, 6),
+                                   sizing_mode="stretch_width")
+        self.readout = _html("", width=360, margin=(4, 8))
+        self.caption = _html("", css_classes=["hkk-note"], sizing_mode="stretch_width", margin=(0, 10))
+
+    def _wire(self):
+        self.state.param.watch(self._on_change, list(self.depends))
+        self.panel.visible = self.is_on()
+        self.refresh()
+
+    def is_on(self) -> bool:
+        raise NotImplementedError
+
+    def _on_change(self, *_events):
+        self.stale = True
+        self.panel.visible = self.is_on()
+        self.refresh()
+
+    def refresh(self):
+        """Recompute if visible and stale; a hidden view does no work."""
+        if self.panel.visible and self.stale:
+            self.update()
+
+    def _error(self, exc: Exception):
+        self.alert.object = (f"**{self.title} failed; showing the last good view.** "
+                             f"{type(exc).__name__}: {exc}")
+        self.alert.visible = True
+
+
+class GravityView(_PhysicsView):
+    """Fig. 5a: eps(v) of a sphere on a plane with and without gravity, a drop's rebounds, the cutoff."""
+
+    depends = ("E", "nu", "rho", "D", "d", "gravity")
+    title = "The gravity view"
+
+    def __init__(self, state: DashboardState):
+        super().__init__(state)
+        self.src = ColumnDataSource(data={"v": [], "eps": []}, name="gravity_curve")
+        self.src0 = ColumnDataSource(data={"v": [], "eps": []}, name="gravity_nograv")
+        self.drop_src = ColumnDataSource(data={"v": [], "eps": [], "n": []}, name="gravity_drop")
+        f = _figure(x_axis_type="log", y_range=DataRange1d(start=0.0),
+                    title="Ball drop: \u03b5(v) with gravity, sphere on a plane (Fig. 5a)",
+                    x_axis_label="impact velocity v [m/s]", y_axis_label="\u03b5 [-]")
+        r0 = f.line("v", "eps", source=self.src0, line_color=COLORS["reference"][1], line_dash="dashed",
+                    line_width=2.5, name="gravity_nograv_line")
+        r1 = f.line("v", "eps", source=self.src, line_color=COLORS["current"][0], line_width=3,
+                    name="gravity_line")
+        r2 = f.scatter("v", "eps", source=self.drop_src, size=11, fill_color=COLORS["marker"][0],
+                       line_color="white", line_width=1.5, name="gravity_drop_markers")
+        self.cutoff = Span(location=1.0, dimension="height", line_color=COLORS["guide"][0], line_dash="dotdash",
+                           line_width=2, visible=False)
+        f.add_layout(self.cutoff)
+        rc = f.line([], [], line_color=COLORS["guide"][0], line_dash="dotdash", line_width=2)  # legend entry
+        f.add_layout(Legend(items=[("with gravity", [r1]), ("without gravity (plane)", [r0]),
+                                   ("drop from H = 100 d", [r2]), ("cutoff velocity", [rc])],
+                            location="top_right", background_fill_alpha=0.85, label_text_font_size="9.5pt",
+                            spacing=0, padding=6))
+        self.fig = f
+        self.caption.object = GRAVITY_CAPTION
+        self.panel = pn.Column(
+            self.alert, pn.Row(pn.pane.Bokeh(f, margin=0), pn.Column(
+                _html("<div style='font-weight:650;color:#14213d'>Ball drop (sphere on a plane)</div>",
+                      margin=(4, 8)), self.readout, margin=0), margin=0),
+            self.caption, styles=_CARD, margin=(6, 6), width=1120, name="gravity_view", stylesheets=[CSS])
+        self._wire()
+
+    def is_on(self) -> bool:
+        return bool(self.state.gravity)
+
+    @_bokeh_edit
+    def update(self):
+        st = self.state
+        try:
+            self.computed += 1
+            g = store.gravity_view(E=st.E, nu=st.nu, rho=st.rho, D=st.D, d=st.d)
+        except Exception as exc:  # noqa: BLE001 - any backend failure: keep the last good view
+            self._error(exc)
+            return
+        self.alert.visible = False
+        self.stale = False
+        self.src.data = {"v": _finite(g.v), "eps": _finite(g.eps)}
+        self.src0.data = {"v": _finite(g.v0), "eps": _finite(g.eps0)}
+        self.drop_src.data = {"v": _finite(g.drop_v), "eps": _finite(g.drop_eps),
+                              "n": np.arange(1, len(g.drop_v) + 1)}
+        ok = math.isfinite(g.v_cutoff) and g.v_cutoff > 0
+        self.cutoff.visible = ok
+        if ok:
+            self.cutoff.location = g.v_cutoff
+        self.data = g
+        first = g.drop_v[0] if len(g.drop_v) else float("nan")
+        self.readout.object = _table([
+            ("cutoff velocity", g.v_cutoff, "m/s", "no rebound below"),
+            ("\u03b4\u2080 (rest)", g.delta_0, "m", "m g = (4/3) E r^1/2 \u03b4\u2080^3/2"),
+            ("drop height H", g.H, "m", "100 d"),
+            ("first impact", first, "m/s", "\u221a(2 g H)"),
+            ("rebounds", float(len(g.drop_v)), "", ""),
+        ])
+
+
+class CohesionView(_PhysicsView):
+    """Cohesion: eps(v) with capture, and the Fig. 6 curve eps_max(gamma) with gamma_c and d_c."""
+
+    depends = ("E", "nu", "rho", "D", "d", "target", "gamma")
+    title = "The cohesion view"
+
+    def __init__(self, state: DashboardState):
+        super().__init__(state)
+        self.src = ColumnDataSource(data={"v": [], "eps": []}, name="cohesion_curve")
+        self.cap_src = ColumnDataSource(data={"v": [], "eps": []}, name="cohesion_captured")
+        self.fig6_src = ColumnDataSource(data={"gamma": [], "eps_max": []}, name="cohesion_fig6")
+        self.now_src = ColumnDataSource(data={"gamma": [], "eps_max": []}, name="cohesion_fig6_now")
+        f = _figure(x_axis_type="log", y_range=Range1d(-0.06, 1.05),
+                    title="\u03b5(v) with cohesion (JKR, eq. 10 damping)",
+                    x_axis_label="impact velocity v [m/s]", y_axis_label="\u03b5 [-]")
+        r1 = f.line("v", "eps", source=self.src, line_color=COLORS["current"][0], line_width=3,
+                    name="cohesion_line")
+        r2 = f.scatter("v", "eps", source=self.cap_src, marker="triangle", size=10,
+                       fill_color=COLORS["guide"][0], line_color="white", name="cohesion_captured_markers")
+        f.add_layout(Legend(items=[("rebounds", [r1]), ("captured (\u03b5 = 0)", [r2])], location="top_right",
+                            background_fill_alpha=0.85, label_text_font_size="9.5pt", spacing=0, padding=6))
+        g = _figure(x_axis_type="log", y_range=Range1d(-0.03, 1.05),
+                    title="Fig. 6: largest \u03b5 over v against \u03b3 (this d)",
+                    x_axis_label="surface energy \u03b3 [J/m\u00b2]", y_axis_label="max over v of \u03b5 [-]")
+        q1 = g.line("gamma", "eps_max", source=self.fig6_src, line_color=COLORS["current"][0], line_width=3,
+                    name="cohesion_fig6_line")
+        q2 = g.scatter("gamma", "eps_max", source=self.now_src, size=13, fill_color=COLORS["marker"][0],
+                       line_color="white", line_width=2, name="cohesion_fig6_marker")
+        self.gamma_c_span = Span(location=1.0, dimension="height", line_color=COLORS["guide"][0],
+                                 line_dash="dotdash", line_width=2, visible=False)
+        g.add_layout(self.gamma_c_span)
+        qc = g.line([], [], line_color=COLORS["guide"][0], line_dash="dotdash", line_width=2)
+        g.add_layout(Legend(items=[("\u03b5 max (table)", [q1]), ("current \u03b3", [q2]),
+                                   ("\u03b3c(d): capture at every v", [qc])], location="top_right",
+                            background_fill_alpha=0.85, label_text_font_size="9.5pt", spacing=0, padding=6))
+        self.fig, self.fig6_fig = f, g
+        self.caption.object = COHESION_CAPTION
+        self.panel = pn.Column(
+            self.alert, pn.Row(pn.pane.Bokeh(f, margin=0), pn.pane.Bokeh(g, margin=0), margin=0),
+            pn.Row(pn.Column(_html("<div style='font-weight:650;color:#14213d'>Capture</div>", margin=(4, 8)),
+                             self.readout, margin=0), self.caption, margin=0),
+            styles=_CARD, margin=(6, 6), width=1120, name="cohesion_view", stylesheets=[CSS])
+        self._wire()
+
+    def is_on(self) -> bool:
+        return self.state.gamma > 0
+
+    @_bokeh_edit
+    def update(self):
+        st = self.state
+        kw = dict(E=st.E, nu=st.nu, rho=st.rho, D=st.D, d=st.d, target=st.target)
+        try:
+            self.computed += 1
+            c = store.cohesion_curve(**kw, gamma=st.gamma)
+            f6 = store.fig6_curve(**kw)
+            e_now, v_star, d_c = store.fig6_point(**kw, gamma=st.gamma)
+        except Exception as exc:  # noqa: BLE001 - any backend failure: keep the last good view
+            self._error(exc)
+            return
+        self.alert.visible = False
+        self.stale = False
+        cap = np.asarray(c.captured, bool)
+        # the line only through rebounds (NaN gaps where captured); captured points at the bottom
+        self.src.data = {"v": _finite(c.v), "eps": np.where(cap, np.nan, _finite(c.eps))}
+        self.cap_src.data = {"v": _finite(c.v[cap]), "eps": np.zeros(int(cap.sum()))}
+        self.fig6_src.data = {"gamma": _finite(f6.gamma), "eps_max": _finite(f6.eps_max)}
+        self.now_src.data = {"gamma": [float(st.gamma)], "eps_max": [e_now]}
+        ok = math.isfinite(f6.gamma_c) and f6.gamma_c > 0
+        self.gamma_c_span.visible = ok
+        if ok:
+            self.gamma_c_span.location = f6.gamma_c
+        self.data = (c, f6, (e_now, v_star, d_c))
+        self.readout.object = _table([
+            ("\u03b3", st.gamma, "J/m\u00b2", "w = 2\u03b3"),
+            ("\u03b3c(d)", f6.gamma_c, "J/m\u00b2", "captured above, any v"),
+            ("dc(\u03b3)", d_c, "m", "captured below, any v"),
+            ("max \u03b5", e_now, "", "Fig. 6"),
+            ("v at max \u03b5", v_star, "m/s", "\u2014 if captured"),
+            ("captured points", float(cap.sum()), "", f"of {cap.size}"),
+        ])

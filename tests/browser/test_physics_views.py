@@ -1,0 +1,36 @@
+"""The gravity (Fig. 5a) and cohesion (Fig. 6) views in a real browser."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from explorer.serving import wait_for_curves
+
+pytestmark = pytest.mark.ui
+
+DATA_JS = """([name, col]) => { const m = Bokeh.documents[0].get_model_by_name(name);
+  return m ? Array.from(m.data[col]) : null; }"""
+
+
+def test_gravity_checkbox_shows_gravity_plot_and_gamma_link_shows_cohesion_plot(app_page, server_url):
+    app_page.goto(server_url)
+    wait_for_curves(app_page)
+    caption = app_page.get_by_text("Fig. 5a \u2014 ball drop with gravity")
+    assert not caption.is_visible()  # hidden until gravity is on
+    app_page.locator("input[type=checkbox]").first.check()  # the gravity checkbox (the page's first)
+    app_page.wait_for_function(f"() => {{ const d = ({DATA_JS})(['gravity_curve', 'eps']); return d && d.length > 10; }}")
+    caption.wait_for(state="visible")
+    eps = app_page.evaluate(DATA_JS, ["gravity_curve", "eps"])
+    assert all(math.isfinite(x) and 0 < x < 1 for x in eps)
+    assert len(app_page.evaluate(DATA_JS, ["gravity_drop", "v"])) >= 1
+    assert "nan" not in app_page.get_by_text("cutoff velocity").first.inner_text().lower()
+    # a link with gamma > 0 opens the cohesion view (MCC at d = 100 um: captured at every velocity)
+    app_page.goto(server_url + "?gamma=0.01")
+    wait_for_curves(app_page)
+    app_page.wait_for_function(
+        f"() => {{ const d = ({DATA_JS})(['cohesion_captured', 'v']); return d && d.length > 10; }}", timeout=60_000)
+    app_page.get_by_text("Fig. 6 \u2014 cohesion.").wait_for(state="visible")
+    assert len(app_page.evaluate(DATA_JS, ["cohesion_fig6", "eps_max"])) > 50
+    assert app_page.errors == [] and app_page.foreign == []
