@@ -68,8 +68,8 @@ SERVER_CURVES = """async ([id, x, E]) => { const doc = Bokeh.documents[0]; const
 
 #: Collapse (or open) the Fig. 1 card, whose trace is computed only while it is open.
 FIG1_CARD = """(collapsed) => { const doc = Bokeh.documents[0];
-  const card = [...doc.all_models].find(m => m.type && String(m.type).endsWith('Card') &&
-    m.header && String(m.header.text || '').includes('Fig. 1'));
+  // the Fig. 1 card is the first Card of the layout (then the animation and the help cards)
+  const card = [...doc.all_models].find(m => String(m.type).endsWith('Card') && !m.collapsed);
   if (!card) return false; card.setv({collapsed}); return true; }"""
 
 

@@ -56,10 +56,11 @@ def pct(xs, q):
 
 async def session(browser, url, seconds, seed, out, failures):
     rnd = random.Random(seed)
+    await asyncio.sleep(2.0 * seed)  # people arrive one after another; 20 page loads at once swamp 2 cores
     page = await browser.new_page(viewport={"width": 1400, "height": 1000})
     await page.route("**/*", lambda r: r.continue_() if r.request.url.startswith(url[:-1]) else r.abort())
-    await page.goto(url)
-    await page.wait_for_function(READY, timeout=120_000)
+    await page.goto(url, timeout=300_000)
+    await page.wait_for_function(READY, timeout=300_000)
     sid = await page.evaluate(FIND)
     x0 = await page.evaluate("(id) => Bokeh.documents[0].get_model_by_id(id).value", sid)
     t_end = time.monotonic() + seconds
