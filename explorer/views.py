@@ -173,7 +173,9 @@ def _bokeh_edit(method):
     """
     @functools.wraps(method)
     def wrapper(self, *args, **kw):
-        with pn.io.unlocked():
+        # hold(): the edits of one callback reach the browser as one combined message (one render
+        # cycle there), not one message per property.
+        with pn.io.unlocked(), pn.io.hold():
             return method(self, *args, **kw)
     return wrapper
 
