@@ -1,6 +1,7 @@
 """``python3 -m explorer.screenshots``: write the dashboard's pictures in ``assets/``.
 
-``dashboard.png``, ``dashboard-projector.png`` (projector mode), ``animation.png`` (the
+``dashboard.png``, ``dashboard-projector.png`` (projector mode), ``dashboard-physics.png`` (the
+ball-drop and cohesion views on, 1 mm spheres, gamma = 10 mJ/m^2), ``animation.png`` (the
 animated collision, paused just after separation), ``tour-fig3.png`` and ``tour-table3.png`` (two
 guided-tour steps). Serves the dashboard on a free localhost port and photographs it with Debian's
 Chromium.
@@ -31,7 +32,8 @@ def main() -> int:
         browser = launch_chromium(p)
         page = browser.new_page(viewport=VIEWPORT, device_scale_factor=1)
         shots = (("?E=6e10&v=0.1", "dashboard.png", False),
-                 ("?E=6e10&v=0.1&projector=true", "dashboard-projector.png", False))
+                 ("?E=6e10&v=0.1&projector=true", "dashboard-projector.png", False),
+                 ("?gravity=true&gamma=0.01&d=0.001", "dashboard-physics.png", False))
         for query, name, open_help in shots:
             page.goto(url + query)
             wait_for_curves(page)
