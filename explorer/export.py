@@ -769,26 +769,11 @@ def run_cli(args: argparse.Namespace) -> int:
 # --------------------------------------------------------------------------------------- screenshot
 def screenshot(html_path, png_path, *, width: int = 1480, height: int = 1200, scale: float = 1.5) -> Path:
     """A PNG of an exported page, rendered offline by Debian's Chromium (every request refused)."""
-    from playwright.sync_api import sync_playwright
+    from .render import html_to_png
 
-    from .serving import launch_chromium
-
-    png_path = Path(png_path)
-    png_path.parent.mkdir(parents=True, exist_ok=True)
-    with sync_playwright() as pw:
-        browser = launch_chromium(pw)
-        try:
-            page = browser.new_page(viewport={"width": width, "height": height}, device_scale_factor=scale)
-            page.route("**/*", lambda r: r.continue_() if r.request.url.startswith(("file:", "data:"))
-                       else r.abort())
-            page.goto(Path(html_path).resolve().as_uri())
-            page.wait_for_function("() => window.Bokeh && Bokeh.documents.length > 0 && "
-                                   "Bokeh.documents[0].get_model_by_name('trace').data.t.length > 0")
-            page.wait_for_timeout(600)
-            page.screenshot(path=str(png_path), full_page=True)
-        finally:
-            browser.close()
-    return png_path
+    return html_to_png(html_path, png_path, width=width, height=height, scale=scale, settle_ms=600,
+                       ready="() => window.Bokeh && Bokeh.documents.length > 0 && "
+                             "Bokeh.documents[0].get_model_by_name('trace').data.t.length > 0")
 
 
 if __name__ == "__main__":  # python -m explorer.export OUT.html [...]: same as `explorer export`

@@ -27,15 +27,18 @@ def free_port() -> int:
 
 
 @contextlib.contextmanager
-def served(port: int | None = None, timeout: float = 60.0, *, with_process: bool = False):
-    """``explorer serve`` in a subprocess; yields the base URL ``http://127.0.0.1:PORT/``.
+def served(port: int | None = None, timeout: float = 60.0, *, with_process: bool = False, command=None,
+           ready_path: str = ""):
+    """A dashboard server in a subprocess; yields the base URL ``http://127.0.0.1:PORT/``.
 
-    With ``with_process=True`` it yields ``(url, popen)`` (benchmarks read the server's memory).
+    By default it runs ``explorer serve``; ``command(port)`` may give another argument list (e.g.
+    ``panel serve explorer/app.py``), answered at ``ready_path``. With ``with_process=True`` it
+    yields ``(url, popen)`` (benchmarks read the server's memory).
     """
     port = port or free_port()
     env = {**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
-    proc = subprocess.Popen([sys.executable, "-m", "explorer.cli", "serve", "--port", str(port)], cwd=ROOT,
-                            env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+    argv = command(port) if command else [sys.executable, "-m", "explorer.cli", "serve", "--port", str(port)]
+    proc = subprocess.Popen(argv, cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
     url = f"http://127.0.0.1:{port}/"
     try:
         t0 = time.monotonic()
@@ -47,7 +50,7 @@ def served(port: int | None = None, timeout: float = 60.0, *, with_process: bool
                 break
             except Exception:  # noqa: BLE001
                 try:
-                    urllib.request.urlopen(url, timeout=5)  # noqa: S310
+                    urllib.request.urlopen(url + ready_path, timeout=5)  # noqa: S310
                     break
                 except Exception:  # noqa: BLE001
                     pass

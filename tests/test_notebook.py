@@ -7,16 +7,13 @@ must produce Panel's notebook display bundle.
 
 from __future__ import annotations
 
-import os
-import subprocess
 import sys
-import time
 import urllib.request
 from pathlib import Path
 
 import pytest
 
-from explorer.serving import free_port
+from explorer.serving import served
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -51,25 +48,10 @@ def test_notebook_displays_the_app_without_errors(tmp_path):
 
 def test_panel_serve_runs_the_app_file():
     """``panel serve explorer/app.py`` (the issue's second way of running it) answers with the page."""
-    port = free_port()
-    env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    proc = subprocess.Popen([sys.executable, "-m", "panel", "serve", str(ROOT / "explorer" / "app.py"), "--port",
-                             str(port), "--address", "127.0.0.1", "--allow-websocket-origin", f"127.0.0.1:{port}"],
-                            cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
-    try:
-        t0, body = time.monotonic(), ""
-        while time.monotonic() - t0 < 60:
-            if proc.poll() is not None:
-                pytest.fail(proc.stdout.read().decode(errors="replace")[-2000:])
-            try:
-                body = urllib.request.urlopen(f"http://127.0.0.1:{port}/app", timeout=30).read().decode()  # noqa: S310
-                break
-            except OSError:
-                time.sleep(0.5)
-        assert "HKK collision explorer" in body or "bokeh" in body.lower()
-    finally:
-        proc.terminate()
-        try:
-            proc.wait(10)
-        except subprocess.TimeoutExpired:
-            proc.kill()
+    def command(port):
+        return [sys.executable, "-m", "panel", "serve", str(ROOT / "explorer" / "app.py"), "--port", str(port),
+                "--address", "127.0.0.1", "--allow-websocket-origin", f"127.0.0.1:{port}"]
+
+    with served(command=command, ready_path="app") as url:
+        body = urllib.request.urlopen(url + "app", timeout=30).read().decode()  # noqa: S310 - localhost
+    assert "HKK collision explorer" in body or "bokeh" in body.lower()

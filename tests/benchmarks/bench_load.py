@@ -23,10 +23,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
+from bench_latency import FIND, pct  # noqa: E402 - the sibling benchmark's slider lookup and percentile
 from explorer.serving import CHROMIUM, CHROMIUM_ARGS, served  # noqa: E402
-
-FIND = """() => { for (const m of Bokeh.documents[0].all_models) { if (m.type === 'Slider'
-  && String(m.title).startsWith('E [')) return m.id; } return null; }"""
 
 MOVE = """async ([id, x, E]) => { const doc = Bokeh.documents[0]; const m = doc.get_model_by_id(id);
   const base = doc.get_model_by_name('curve_base');
@@ -45,13 +43,6 @@ def rss_mb(pid: int) -> float:
         if line.startswith("VmRSS:"):
             return int(line.split()[1]) / 1024
     return float("nan")
-
-
-def pct(xs, q):
-    xs = sorted(xs)
-    k = (len(xs) - 1) * q
-    lo, hi = int(k), min(int(k) + 1, len(xs) - 1)
-    return xs[lo] + (xs[hi] - xs[lo]) * (k - lo)
 
 
 async def session(browser, url, seconds, seed, out, failures):
