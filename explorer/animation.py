@@ -41,7 +41,7 @@ from dataclasses import dataclass
 import numpy as np
 from bokeh.layouts import column, row
 from bokeh.models import (
-    Button, CheckboxGroup, ColumnDataSource, CustomJS, Div, Range1d, RadioButtonGroup, Slider, Span, Toggle,
+    Button, CheckboxGroup, ColumnDataSource, CustomJS, Div, Label, Range1d, RadioButtonGroup, Slider, Span, Toggle,
 )
 from bokeh.plotting import figure
 
@@ -413,6 +413,12 @@ class Animation:
                x_offset=10, text_baseline="middle", name="anim_com_text")
         self._clock_text = f.text(x="x", y="y", text="text", source=self.clock, text_font_size="11pt",
                                   text_color=_COL["ink"], text_baseline="top", name="anim_clock_text")
+        # The values that change with every trace live in the canvas: a changed Div re-lays out the
+        # whole page in the browser (~30 ms measured), a changed Label only repaints this plot.
+        self.values_label = Label(x=FRAME_W - 8, y=8, x_units="screen", y_units="screen", text="",
+                                  text_align="right", text_font_size="10pt", text_color="#52606d",
+                                  background_fill_color="white", background_fill_alpha=0.8, name="anim_values")
+        f.add_layout(self.values_label)
         return f
 
     def _strip(self):
@@ -525,11 +531,13 @@ class Animation:
                                f"{2 * r:.3g} {fr.unit_name}), overlap \u00d7 {fr.magnification:g}")
         self.fig.xaxis.axis_label = (f"position [{fr.unit_name}]  (sizes to scale; overlap and gap "
                                      f"\u00d7 {fr.magnification:g})")
-        T = f" (T = {fr.time_unit:.3g} s)" if fr.time_unit else ""
-        e = f"; \u03b5 = {fr.eps:.3f}" if fr.eps is not None else ""
-        self.caption.text = (f"Reduced time t/T{T}; {who}. Overlap and gap drawn {fr.magnification:g}\u00d7 "
+        values = [f"T = {fr.time_unit:.3g} s" if fr.time_unit else "",
+                  f"\u03b5 = {fr.eps:.3f}" if fr.eps is not None else ""]
+        self.values_label.text = "   ".join(v for v in values if v)
+        self.caption.text = (f"Reduced time t/T{' (T: the time unit, lower right)' if fr.time_unit else ''}; "
+                             f"{who}. Overlap and gap drawn {fr.magnification:g}\u00d7 "
                              f"(orange: in contact; hatched: the residual deformation after separation, "
-                             f"dashed: outline at separation){e}. Keys: space play/pause, \u2190 \u2192 step.")
+                             f"dashed: outline at separation). Keys: space play/pause, \u2190 \u2192 step.")
         return fr
 
 

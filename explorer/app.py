@@ -17,6 +17,7 @@ if not __package__:  # `panel serve explorer/app.py` runs this file as a script,
 from explorer.physics_views import CohesionView, GravityView  # noqa: E402
 from explorer.state import URL_ALIASES, URL_PARAMETERS, DashboardState  # noqa: E402
 from explorer.tour import TourPanel, apply_step  # noqa: E402
+from explorer.transport import configure as configure_transport  # noqa: E402
 from explorer.views import CSS, Dashboard, _CARD, _html  # noqa: E402
 
 __all__ = ["create_app", "HELP"]
@@ -52,6 +53,7 @@ PROJECTOR_STYLE = {**BASE_STYLE, "background": "#ffffff", "--bokeh-font-size": "
 def create_app(state: DashboardState | None = None) -> pn.viewable.Viewable:
     """Build the dashboard for one session (state synced with the URL when served)."""
     pn.extension(notifications=False)
+    configure_transport()  # TCP_NODELAY, no 50 ms change debounce: see explorer.transport
     state = state or DashboardState()
     refused: dict = {}
     holder: list = []
@@ -112,7 +114,7 @@ def create_app(state: DashboardState | None = None) -> pn.viewable.Viewable:
     gravity_view, cohesion_view = GravityView(state), CohesionView(state)  # shown only when switched on
     main = pn.Column(dash.alert, pn.Row(tour.panel, styles=_CARD, margin=(8, 6), width=1120),
                      pn.Row(dash.rule, styles=_CARD, margin=(8, 6), width=1120), plots,
-                     gravity_view.panel, cohesion_view.panel,
+                     gravity_view.slot, cohesion_view.slot,
                      pn.Row(dash.trace_card, readout, margin=0), anim_card, help_card, margin=0)
     root = pn.Column(header, pn.Row(sidebar, main, margin=0), styles=dict(BASE_STYLE),
                      stylesheets=[CSS], sizing_mode="stretch_width", margin=0)

@@ -79,9 +79,18 @@ class _PhysicsView:
         self.caption = _html("", css_classes=["hkk-note"], sizing_mode="stretch_width", margin=(0, 10))
 
     def _wire(self):
+        #: What the page holds: empty until the view is first switched on. A view never shown adds no
+        #: models to the session's document (each message the server sends serialises references to
+        #: all of them) and no layout work to the page.
+        self.slot = pn.Column(margin=0, name=f"{self.panel.name}_slot")
         self.state.param.watch(self._on_change, list(self.depends))
         self.panel.visible = self.is_on()
+        self._attach()
         self.refresh()
+
+    def _attach(self):
+        if self.panel.visible and not self.slot.objects:
+            self.slot.objects = [self.panel]
 
     def is_on(self) -> bool:
         raise NotImplementedError
@@ -89,6 +98,7 @@ class _PhysicsView:
     def _on_change(self, *_events):
         self.stale = True
         self.panel.visible = self.is_on()
+        self._attach()
         self.refresh()
 
     def refresh(self):

@@ -40,6 +40,10 @@ __all__ = [
 CANONICAL_V = (2.2771729071294e-21, 2.2771729071294e4)
 #: Points per curve with the master-table backend and with direct integration (fallback).
 N_TABLE, N_DIRECT = 400, 120
+#: Solver tolerance of the drawn traces: the readout's end time, residual overlap and delta at separation
+#: (4 significant figures at most) change by < 1e-10 against the engine's 1e-13, at half the cost
+#: (``tests/test_explorer_store.py``).
+TRACE_RTOL = 1e-10
 #: Slope-guide ranges in beta: small-v guide below, large-v guide above.
 SMALL_BETA, LARGE_BETA = 0.3, 3.0
 
@@ -203,7 +207,8 @@ def _norm(a: np.ndarray) -> np.ndarray:
 
 @pn.cache(max_items=32, policy="LRU")
 def _trace(E, nu, rho, D, d, target, criterion, v, points) -> TraceData:
-    tr = physics.trace(v, target=target, E=E, nu=nu, rho=rho, d=d, D=D, criterion=criterion, points=points)
+    tr = physics.trace(v, target=target, E=E, nu=nu, rho=rho, d=d, D=D, criterion=criterion, points=points,
+                       rtol=TRACE_RTOL)
     T = tr.time_unit
     dmax = float(np.max(tr.delta))
     return TraceData(

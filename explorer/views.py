@@ -43,6 +43,9 @@ LABELS = {
     "nu": ("\u03bd", "Poisson's ratio"),
 }
 
+#: Delay [ms] between sending the curves and integrating the trace (see Dashboard._schedule_trace).
+TRACE_DELAY_MS = 16
+
 #: Visible velocity window [m/s] of the eps(v), tau(v) plots (the curves extend beyond; pan or zoom).
 V_WINDOW = (1e-6, 1e3)
 
@@ -116,7 +119,7 @@ class LogControl:
         self.text = pn.widgets.TextInput(value=format_si(getattr(state, name)), width=88, margin=(14, 2, 2, 2),
                                          label="", css_classes=[f"entry-{name}"])
         self.tip = pn.widgets.TooltipIcon(value=f"{word}. {p.doc}", margin=(16, 0, 0, 0))
-        self.error = _html("", css_classes=["hkk-err"], margin=(0, 8), width=320, visible=False,
+        self.error = _html("", css_classes=["hkk-err", f"error-{name}"], margin=(0, 8), width=320, visible=False,
                            name=f"error-{name}")
         self.slider.param.watch(self._on_slider, "value_throttled")
         self.text.param.watch(self._on_text, "value")
@@ -157,7 +160,12 @@ class LogControl:
         x = getattr(self.state, self.name)
         self._syncing = True
         try:
-            self.slider.value = min(max(self._to_slider(x), self.slider.start), self.slider.end)
+            pos = min(max(self._to_slider(x), self.slider.start), self.slider.end)
+            # After a release the state holds the value rounded to 3 figures, within half a step of
+            # where the handle was let go: echoing it would re-render the slider in the browser
+            # (~50 ms measured) to move the handle by less than a step.
+            if self.slider.value is None or abs(self.slider.value - pos) > 0.5 * self.slider.step:
+                self.slider.value = pos
             self.text.value = format_si(x)
             self.error.visible = False
         finally:
@@ -175,7 +183,7 @@ def _bokeh_edit(method):
     def wrapper(self, *args, **kw):
         # hold(): the edits of one callback reach the browser as one combined message (one render
         # cycle there), not one message per property.
-        with pn.io.unlocked(), pn.io.hold():
+        with pn.io.hold():
             return method(self, *args, **kw)
     return wrapper
 
@@ -187,6 +195,8 @@ class Dashboard:
         self.state = state or DashboardState()
         st = self.state
         self._last_ref = None
+        self._trace_pending = False
+        self._pending: set[str] = set()
         # --- data sources (updated in place) --------------------------------------------------
         empty = {k: [] for k in ("v", "v0", "eps", "tau", "tau0", "tau_el", "tau_el0", "beta",
                                  "eps_small", "eps_large")}
@@ -249,9 +259,9 @@ class Dashboard:
                                   collapsed=False, styles=_CARD, margin=(6, 6), header_background="#ffffff")
         self.trace_card.param.watch(lambda e: self.update_trace() if not e.new else None, "collapsed")
         # --- wiring --------------------------------------------------------------------------
-        st.param.watch(lambda *_e: self.update_curves(), ["E", "nu", "rho", "D", "d", "target", "criterion",
-                                                        "preset"])
-        st.param.watch(lambda *_e: self.update_point(), ["v"])
+        st.param.watch(lambda *_e: self._request("curves"), ["E", "nu", "rho", "D", "d", "target", "criterion",
+                                                           "preset"])
+        st.param.watch(lambda *_e: self._request("point"), ["v"])
         st.param.watch(lambda *_e: self.update_notes(), ["gamma", "gravity"])
         st.param.watch(lambda *_e: self.apply_projector(), ["projector"])
         st.param.watch(lambda *_e: setattr(self.target_pic, "object", self._target_svg()), ["target"])
@@ -327,7 +337,7 @@ class Dashboard:
     def _trace_figure(self):
         f = self._base_fig(title="Overlap, rate and forces (each / its max)",
                            x_axis_label="reduced time t / T", y_axis_label="normalised [-]",
-                           y_range=Range1d(-1.15, 1.15))
+                           x_range=Range1d(0.0, 3.3), y_range=Range1d(-1.15, 1.15))
         f.width, f.height = 660, 300
         items = []
         for key, label, dash in (("delta", "\u03b4", "solid"), ("ddelta", "d\u03b4/dt", "solid"),
@@ -431,13 +441,61 @@ class Dashboard:
             return
         self.marker_src.data = {"v": [pt.v], "eps": [pt.eps], "tau": [pt.tau]}
         self._point = pt
+        self._schedule_trace()
+
+    def _request(self, what: str):
+        """Recompute ``"curves"`` (and the point) or only the ``"point"``: at once outside a server
+        session, on the next tick inside one.
+
+        Inside a session the change arrives while the server is still answering the browser's message
+        (its reply holds the socket's write lock, and Panel retries a locked write only after 10 ms);
+        on the next tick the lock is free and the new curves are written at once. Several parameter
+        changes in one tick (a preset, a link) give one recompute.
+        """
+        doc = pn.state.curdoc
+        if doc is None or doc.session_context is None:
+            (self.update_curves if what == "curves" else self.update_point)()
+            return
+        first = not self._pending
+        self._pending.add(what)
+        if first:
+            doc.add_next_tick_callback(self._flush)
+
+    def _flush(self):
+        pending, self._pending = self._pending, set()
+        if "curves" in pending:
+            self.update_curves()
+        elif "point" in pending:
+            self.update_point()
+
+    def _schedule_trace(self):
+        """Trace, animation and readout follow in their own message, after the curves have gone.
+
+        In a server session the curves (a table lookup) reach the browser first and render while the
+        collision integrates; outside one (tests, notebooks) the trace is computed at once. Several
+        requests before the next tick give one trace.
+        """
+        doc = pn.state.curdoc
+        if doc is None or doc.session_context is None:
+            self.update_trace()
+            return
+        if not self._trace_pending:
+            self._trace_pending = True
+            # Panel writes a callback's messages when the event loop is free again: a next-tick
+            # callback would integrate before the curves leave. One frame later they have gone, and
+            # the browser paints them while the trace is integrated and sent.
+            doc.add_timeout_callback(self._deferred_trace, TRACE_DELAY_MS)
+
+    def _deferred_trace(self):
+        self._trace_pending = False
         self.update_trace()
 
     @_bokeh_edit
     def update_trace(self):
         st = self.state
         if self.trace_card.collapsed if hasattr(self, "trace_card") else False:
-            return  # only visible views compute
+            self._render_readout(None)  # only visible views compute; the readout keeps the table values
+            return
         try:
             tr = store.trace(**st.physical(), criterion=st.criterion, v=st.v)
         except Exception as exc:  # noqa: BLE001
@@ -451,7 +509,8 @@ class Dashboard:
         end_word = "F = 0" if st.criterion == "force" else "\u03b4 = 0"
         self.end_label.text = (f"end of contact ({end_word}) at t/T = {tr.t_end:.3f}\n"
                                f"residual \u03b4/\u03b4max = {tr.delta_end_rel:.3f}")
-        self.trace_fig.x_range.start = 0
+        # a fixed range set here: an auto-range would be computed in the browser and sent back
+        self.trace_fig.x_range.update(start=0.0, end=float(tr.t[-1]))
         try:
             self.animation.update(tr, st.target, d=st.d)
         except ValueError as exc:

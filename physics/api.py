@@ -175,7 +175,8 @@ OVERLAP_DIRECT_MAX = 3e3
 TAU_DIRECT_MAX = {"DOP853": 1e10, "direct": 1e10, "RK45": 1e10, "LSODA": 1e7, "Radau": 1e7, "verlet": 1e7}
 
 
-def _check_direct_regime(flat: np.ndarray, law: str, criterion: str, method: str) -> None:
+def _check_direct_regime(flat: np.ndarray, law: str, criterion: str, method: str, *,
+                         alternative: str = "method = 'table' (exact asymptote eps = 5.158 beta^-5)") -> None:
     if law != "hkk" or flat.size == 0:
         return
     top = float(np.max(flat))
@@ -183,7 +184,7 @@ def _check_direct_regime(flat: np.ndarray, law: str, criterion: str, method: str
         raise ValueError(
             f"beta = {top:.3g} with criterion = 'overlap' and method = {method!r}: direct integration is "
             f"impractically slow above beta = {OVERLAP_DIRECT_MAX:g} (the attractive creep lasts ~beta ln beta); "
-            "valid: method = 'table' (exact asymptote eps = 5.158 beta^-5)"
+            f"valid: {alternative}"
         )
     if criterion == "force" and top > TAU_DIRECT_MAX.get(method, 1e10):
         import warnings
@@ -330,8 +331,15 @@ def trace(
     damping: str = "hkk",
     eps0: float | None = None,
     points: int = 400,
+    rtol: float = 1e-13,
 ) -> Trace:
-    """Integrate one collision at impact velocity ``v`` [m/s] and return its time series (Fig. 1)."""
+    """Integrate one collision at impact velocity ``v`` [m/s] and return its time series (Fig. 1).
+
+    ``rtol`` is the solver's relative tolerance (default: the engine's 1e-13; the dashboard draws
+    with 1e-10, which changes eps, the end time and the residual overlap by < 1e-10 and halves the
+    cost). Direct integration is refused where it is impractically slow (criterion ``'overlap'``
+    above ``beta = OVERLAP_DIRECT_MAX``), as for :func:`collide`.
+    """
     vv = float(V.velocities("v", v).ravel()[0]) if np.ndim(v) else float(V.velocities("v", [v])[0])
     V.choice("criterion", criterion, CRITERIA)
     if not (isinstance(points, (int, np.integer)) and 2 <= points <= 100_000):
@@ -339,9 +347,12 @@ def trace(
     col = _collision(target, E, nu, rho, d, D, damping, eps0)
     _refuse_never_separating(col, criterion)
     group = float(np.asarray(col.group(vv)))
+    if not (isinstance(rtol, (float, int)) and 1e-14 <= rtol <= 1e-3):
+        raise ValueError(f"rtol = {rtol!r} is out of range; valid range: [1e-14, 1e-3]")
+    _check_direct_regime(np.array([group]), damping, criterion, "DOP853", alternative="a smaller v")
     from .integrate import solve_reduced
 
-    r = solve_reduced(group, law=damping, criterion=criterion, trace_points=int(points))
+    r = solve_reduced(group, law=damping, criterion=criterion, rtol=float(rtol), trace_points=int(points))
     geom = col.geometry
     L = float(length_scale(geom, vv))
     T = float(time_scale(geom, vv))

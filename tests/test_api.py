@@ -47,6 +47,27 @@ def test_trace_in_si_units():
     )
 
 
+@pytest.mark.parametrize("v", [1e-4, 1.0, 300.0])
+def test_trace_display_tolerance_changes_nothing_shown(v):
+    """The dashboard's rtol = 1e-10 against the engine's 1e-13: every shown quantity to < 1e-9."""
+    kw = dict(target="free-sphere", d=1e-4, D=12000.0, **MCC)
+    fine, coarse = physics.trace(v, **kw), physics.trace(v, rtol=1e-10, **kw)
+    for name in ("eps", "t_end", "delta_end"):
+        assert getattr(coarse, name) == pytest.approx(getattr(fine, name), rel=1e-9), name
+    np.testing.assert_allclose(coarse.delta, fine.delta, rtol=0, atol=1e-9 * fine.delta.max())
+
+
+def test_trace_refuses_the_slow_overlap_regime_with_a_message():
+    kw = dict(target="plane", d=1e-4, D=1e7, criterion="overlap", **MCC)
+    beta = float(physics.Collision(physics.Material(E=MCC["E"], nu=MCC["nu"], rho=MCC["rho"], D=1e7),
+                                   d=1e-4, target="plane").group(100.0))
+    assert beta > physics.api.OVERLAP_DIRECT_MAX
+    with pytest.raises(ValueError, match=r"beta = .*criterion = 'overlap'.*valid: a smaller v"):
+        physics.trace(100.0, **kw)
+    with pytest.raises(ValueError, match="rtol"):
+        physics.trace(1.0, rtol=0.5, **{**kw, "criterion": "force"})
+
+
 def test_eq6_si_kernel_matches_its_reduced_form():
     from physics.forces import prescribed_damping
     from physics.reduced import prescribed_group

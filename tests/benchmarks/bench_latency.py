@@ -1,12 +1,14 @@
 """Latency of the served dashboard in Chromium: ``python3 tests/benchmarks/bench_latency.py``.
 
-Two numbers, each over 50 changes of the E slider (p50 / p95, milliseconds):
+Each row over 50 changes of the E slider (p50 / p95, milliseconds):
 
 * client-side follow: slider ``value`` set -> CustomJS Table II rescale -> next painted frame
   (what a user sees while dragging; no server round trip);
-* server recompute: slider ``value_throttled`` set (drag end) -> server recomputes eps(v), tau(v),
-  readout and trace (``physics.collide(method="table")``, one ``physics.trace``) -> new data in the
-  browser -> next painted frame. Every change is a new E, so the store's cache does not answer.
+* server recompute: as in a drag, the handle's ``value`` is set first (the browser rescales and
+  paints), then ``value_throttled`` (the release), and the clock starts: the server recomputes eps(v),
+  tau(v) (``physics.collide(method="table")``), sends them, then integrates the trace
+  (``physics.trace``) and sends it with the readout and the animation -> next painted frame after
+  each. Every change is a new E, so the store's cache does not answer.
 
 Writes ``tests/benchmarks/results/latency.md``. Not part of the test run.
 """
@@ -36,30 +38,40 @@ CLIENT = """async ([id, x]) => { const m = Bokeh.documents[0].get_model_by_id(id
   await new Promise(r => requestAnimationFrame(r));
   return [t1 - t0, performance.now() - t0]; }"""
 
-#: Baseline: the cheapest server round trip the page has (gravity checkbox -> note text).
-ROUNDTRIP = """async (val) => { const doc = Bokeh.documents[0];
-  const cb = [...doc.all_models].find(m => m.type === 'Checkbox');
-  const notes = [...doc.all_models].find(m => m.type === 'panel.models.markup.HTML' && String(m.text).includes('Cohesion is'));
-  const old = notes.text; const t0 = performance.now(); cb.setv({active: val});
-  while (notes.text === old) { await new Promise(r => setTimeout(r, 1)); if (performance.now() - t0 > 20000) return -1; }
+#: Baseline: a cheap server round trip (a refused typed entry -> its message under the widget).
+ROUNDTRIP = """async (i) => { const doc = Bokeh.documents[0];
+  const box = [...doc.all_models].find(m => m.type === 'panel.models.widgets.TextInput'
+                                       && m.css_classes.includes('entry-v'));
+  const err = [...doc.all_models].find(m => m.type === 'panel.models.markup.HTML' && m.css_classes.includes('error-v'));
+  const old = err.text; const t0 = performance.now(); box.setv({value: 'x' + i});
+  while (err.text === old) { await new Promise(r => setTimeout(r, 1)); if (performance.now() - t0 > 20000) return -1; }
   await new Promise(r => requestAnimationFrame(r));
   return performance.now() - t0; }"""
+
 
 SERVER = """async ([id, x, E]) => { const doc = Bokeh.documents[0]; const m = doc.get_model_by_id(id);
   const base = doc.get_model_by_name('curve_base'); const tr = doc.get_model_by_name('trace');
   const oldTrace = tr.data.delta;
-  const t0 = performance.now(); m.setv({value: x, value_throttled: x});
-  while (!(Math.abs(base.data.E[0] / E - 1) < 1e-12 && tr.data.delta !== oldTrace)) {
+  // as in a drag: the handle reaches x (the browser rescales), then the release is sent
+  m.setv({value: x}); await new Promise(r => requestAnimationFrame(r)); await new Promise(r => setTimeout(r, 20));
+  const t0 = performance.now(); m.setv({value_throttled: x});
+  while (!(Math.abs(base.data.E[0] / E - 1) < 1e-12)) {
     await new Promise(r => setTimeout(r, 1));
-    if (performance.now() - t0 > 20000) return -1; }
+    if (performance.now() - t0 > 20000) return [-1, -1]; }
   await new Promise(r => requestAnimationFrame(r));
-  return performance.now() - t0; }"""
+  const t1 = performance.now();
+  while (tr.data.delta === oldTrace) {
+    await new Promise(r => setTimeout(r, 1));
+    if (performance.now() - t0 > 20000) return [-1, -1]; }
+  await new Promise(r => requestAnimationFrame(r));
+  return [t1 - t0, performance.now() - t0]; }"""
 
 
 #: The same, waiting only for the exact eps(v), tau(v) curves (the Fig. 1 card collapsed: no trace).
 SERVER_CURVES = """async ([id, x, E]) => { const doc = Bokeh.documents[0]; const m = doc.get_model_by_id(id);
   const base = doc.get_model_by_name('curve_base');
-  const t0 = performance.now(); m.setv({value: x, value_throttled: x});
+  m.setv({value: x}); await new Promise(r => requestAnimationFrame(r)); await new Promise(r => setTimeout(r, 20));
+  const t0 = performance.now(); m.setv({value_throttled: x});
   while (!(Math.abs(base.data.E[0] / E - 1) < 1e-12)) {
     await new Promise(r => setTimeout(r, 1));
     if (performance.now() - t0 > 20000) return -1; }
@@ -94,12 +106,14 @@ def main() -> int:
         pairs = [page.evaluate(CLIENT, [sid, x0 + 0.02 * ((i % 10) - 5)]) for i in range(N)]
         callback, client = [a for a, _ in pairs], [b for _, b in pairs]
         page.evaluate(CLIENT, [sid, x0])
-        roundtrip = [page.evaluate(ROUNDTRIP, i % 2 == 0) for i in range(N)]
-        server = []
+        roundtrip = [page.evaluate(ROUNDTRIP, i) for i in range(N)]
+        server_curves, server = [], []
         for i in range(N):
             x = x0 + 0.013 * (i + 1) * (1 if i % 2 else -1)
             E = float(f"{10 ** x:.3g}")
-            server.append(page.evaluate(SERVER, [sid, x, E]))
+            c, t = page.evaluate(SERVER, [sid, x, E])
+            server_curves.append(c)
+            server.append(t)
         curves_only = []
         if page.evaluate(FIG1_CARD, True):
             page.wait_for_timeout(1000)
@@ -108,14 +122,15 @@ def main() -> int:
                 E = float(f"{10 ** x:.3g}")
                 curves_only.append(page.evaluate(SERVER_CURVES, [sid, x, E]))
         browser.close()
-    if any(t < 0 for t in server + curves_only):
+    if any(t < 0 for t in server + server_curves + curves_only):
         print("server recompute timed out", file=sys.stderr)
         return 1
     rows = [("client-side follow: CustomJS rescale alone (synchronous)", callback),
             ("client-side follow: slider value -> next frame", client),
-            ("server recompute: value_throttled -> exact curves + readout + trace, next frame", server),
+            ("server recompute: value_throttled -> exact eps(v), tau(v) painted (Fig. 1 card open)", server_curves),
+            ("server recompute: value_throttled -> then trace + readout painted (Fig. 1 card open)", server),
             ("server recompute, Fig. 1 card collapsed: exact eps(v), tau(v) + readout, next frame", curves_only),
-            ("baseline: cheapest server round trip (checkbox -> text), next frame", roundtrip)]
+            ("baseline: small server round trip (refused typed entry -> its message), next frame", roundtrip)]
     load = os.getloadavg()
     lines = [
         "# Dashboard latency (Chromium, headless)",
@@ -125,9 +140,9 @@ def main() -> int:
         f"Python {platform.python_version()}, by "
         "`python3 tests/benchmarks/bench_latency.py`: 50 changes of the E slider each; time from the "
         "change to the next animation frame after the new data arrived (headless Chromium's frame clock).",
-        "The server path costs about what the cheapest round trip costs: on this machine the time goes "
-        "to the websocket, Panel's event handling and the shared CPU, not to the physics (the Python "
-        "side of a recompute, `Dashboard.update_curves`, takes ~20 ms including the trace).",
+        "The curves (a master-table lookup) are sent first; the trace integrates after them and follows "
+        "in its own message (`Dashboard._schedule_trace`). The baseline is a small round trip: a "
+        "refused typed entry and the message under its widget.",
         "",
         "| path | p50 [ms] | p95 [ms] | max [ms] |",
         "|---|---|---|---|",

@@ -1,0 +1,48 @@
+"""Low-latency transport between the browser and the server: two fixed delays removed.
+
+Measured on this machine (``tests/benchmarks/bench_latency.py`` and its ``--floor`` probe, minimal apps,
+headless Chromium, slider release -> new data in the page, p50):
+
+* **Nagle's algorithm.** Bokeh writes each protocol message as several websocket frames (header,
+  metadata, content, buffers). Without ``TCP_NODELAY`` the kernel holds the second small write until
+  the first is acknowledged, and the browser delays that ACK by ~40 ms. A raw Bokeh app: 51 ms ->
+  9 ms with ``TCP_NODELAY``.
+* **Panel's change debounce.** Panel waits ``Syncable._debounce`` = 50 ms before it processes a
+  property change from the browser (to coalesce bursts). The dashboard's sliders send their value to
+  Python only on release (``value_throttled``), so there is no burst to coalesce; changes arriving in
+  one message are still processed together. A minimal Panel app: 62 ms -> 25 ms with both fixes.
+
+:func:`configure` applies both; it is idempotent and affects only server sessions of this process
+(the notebook comm path and the static export do not use either).
+"""
+
+from __future__ import annotations
+
+__all__ = ["configure", "configured"]
+
+_STATE = {"done": False}
+
+
+def configure() -> None:
+    """Enable ``TCP_NODELAY`` on every Bokeh websocket and process browser changes without delay."""
+    if _STATE["done"]:
+        return
+    from bokeh.server.views.ws import WSHandler
+    from panel.reactive import Syncable
+
+    original_open = WSHandler.open
+
+    def open(self, *args, **kwargs):  # noqa: A001 - the Tornado handler's method name
+        # set before Bokeh's first write on this connection (the ACK of the pull-doc reply)
+        self.set_nodelay(True)
+        return original_open(self, *args, **kwargs)
+
+    open.__wrapped__ = original_open
+    WSHandler.open = open
+    Syncable._debounce = 0
+    _STATE["done"] = True
+
+
+def configured() -> bool:
+    """Has :func:`configure` run in this process?"""
+    return _STATE["done"]
