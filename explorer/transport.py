@@ -14,11 +14,15 @@ headless Chromium, slider release -> new data in the page, p50):
 
 :func:`configure` applies both; it is idempotent and affects only server sessions of this process
 (the notebook comm path and the static export do not use either).
+
+A third delay is Panel's: a callback that runs while the server is still writing its reply to the
+browser's last message finds the socket's write lock taken and retries 10 ms later. Callbacks that
+edit many models at once (the dashboard's recompute) first ``await`` :func:`wait_writable`.
 """
 
 from __future__ import annotations
 
-__all__ = ["configure", "configured"]
+__all__ = ["configure", "configured", "wait_writable"]
 
 _STATE = {"done": False}
 
@@ -46,3 +50,17 @@ def configure() -> None:
 def configured() -> bool:
     """Has :func:`configure` run in this process?"""
     return _STATE["done"]
+
+
+async def wait_writable(doc) -> None:
+    """Return once no message is being written to the websockets of ``doc``'s session.
+
+    Outside a server session it returns at once. Uses the session's connections and each socket's
+    ``write_lock`` (the lock Bokeh's handler takes per message, and the one Panel checks).
+    """
+    session = getattr(getattr(doc, "session_context", None), "session", None)
+    for conn in list(getattr(session, "_subscribed_connections", ()) or ()):
+        lock = getattr(getattr(conn, "_socket", None), "write_lock", None)
+        if lock is not None:
+            async with lock:
+                pass

@@ -22,7 +22,7 @@ from bokeh.plotting import figure
 
 import physics
 
-from . import clientside, store
+from . import clientside, store, transport
 from .animation import Animation
 from .presets import PRESETS
 from .state import UNITS, DashboardState, format_html, format_si, parse_entry
@@ -43,8 +43,9 @@ LABELS = {
     "nu": ("\u03bd", "Poisson's ratio"),
 }
 
-#: Delay [ms] between sending the curves and integrating the trace (see Dashboard._schedule_trace).
-TRACE_DELAY_MS = 16
+#: Delay [ms] between sending the curves and integrating the trace (see Dashboard._schedule_trace):
+#: about the time the browser needs to receive and paint the curves.
+TRACE_DELAY_MS = 40
 
 #: Visible velocity window [m/s] of the eps(v), tau(v) plots (the curves extend beyond; pan or zoom).
 V_WINDOW = (1e-6, 1e3)
@@ -461,7 +462,8 @@ class Dashboard:
         if first:
             doc.add_next_tick_callback(self._flush)
 
-    def _flush(self):
+    async def _flush(self):
+        await transport.wait_writable(pn.state.curdoc)
         pending, self._pending = self._pending, set()
         if "curves" in pending:
             self.update_curves()
@@ -482,11 +484,13 @@ class Dashboard:
         if not self._trace_pending:
             self._trace_pending = True
             # Panel writes a callback's messages when the event loop is free again: a next-tick
-            # callback would integrate before the curves leave. One frame later they have gone, and
-            # the browser paints them while the trace is integrated and sent.
+            # callback would integrate before the curves leave. TRACE_DELAY_MS later they have
+            # gone and the browser is painting them; on 2 shared cores, integrating the trace while
+            # the browser paints delayed the curves (p95 142 ms at 16 ms delay, 116 ms at 40 ms).
             doc.add_timeout_callback(self._deferred_trace, TRACE_DELAY_MS)
 
-    def _deferred_trace(self):
+    async def _deferred_trace(self):
+        await transport.wait_writable(pn.state.curdoc)
         self._trace_pending = False
         self.update_trace()
 
