@@ -44,7 +44,11 @@ def shift_factors_js(target_factors: dict[str, float]) -> str:
     return f"const GT = {json.dumps(target_factors)};\n{SHIFT_JS}"
 
 
-def rescale_code(target_factors: dict[str, float]) -> str:
+#: Padding factor of the tau axis around the visible curves (log axis).
+TAU_PAD = 3.0
+
+
+def rescale_code(target_factors: dict[str, float], v_window: tuple[float, float]) -> str:
     """Body of the ``CustomJS`` run on every slider ``value`` change.
 
     Arguments expected in the callback's ``args``:
@@ -57,11 +61,13 @@ def rescale_code(target_factors: dict[str, float]) -> str:
     ``arrows_eps``, ``arrows_tau``
         ColumnDataSources of the shift arrows (``x1_0, y1_0, tau_scaled``: 1 if ``y1`` scales with ``u``);
     ``sE, sD, sd, srho``
-        the log10 sliders; ``snu`` the linear nu slider.
+        the log10 sliders; ``snu`` the linear nu slider;
+    ``tau_y``
+        the tau axis' Range1d, fitted to the visible curves (``v_window`` [m/s]) as the server fits it.
 
     The arrays are changed in place and ``change.emit()`` re-renders without a server round trip.
     """
-    return shift_factors_js(target_factors) + """
+    return shift_factors_js(target_factors) + f"const VWIN = {json.dumps(list(v_window))}, TAU_PAD = {TAU_PAD!r};" + """
 const b = base.data;
 const bp = {E: b.E[0], nu: b.nu[0], rho: b.rho[0], d: b.d[0], D: b.D[0], target: b.target[0]};
 const cur = {E: Math.pow(10, sE.value), D: Math.pow(10, sD.value), d: Math.pow(10, sd.value),
@@ -74,6 +80,13 @@ for (let i = 0; i < d.v0.length; i++) {
   d.v[i] = d.v0[i] * s; d.tau[i] = d.tau0[i] * u; d.tau_el[i] = d.tau_el0[i] * u;
 }
 src.change.emit();
+// tau axis (explorer.views.tau_axis_range): the visible current and elastic curves, padded x3
+let lo = Infinity, hi = 0;
+for (let i = 0; i < d.v.length; i++) {
+  if (d.v[i] < VWIN[0] || d.v[i] > VWIN[1]) continue;
+  for (const y of [d.tau[i], d.tau_el[i]]) { if (y > 0 && isFinite(y)) { lo = Math.min(lo, y); hi = Math.max(hi, y); } }
+}
+if (hi > 0) { tau_y.start = lo / TAU_PAD; tau_y.end = hi * TAU_PAD; }
 for (const arrows of [arrows_eps, arrows_tau]) {
   const a = arrows.data;
   for (let i = 0; i < a.x1_0.length; i++) {

@@ -42,6 +42,7 @@ def configure() -> None:
         return original_open(self, *args, **kwargs)
 
     open.__wrapped__ = original_open
+    open._hkk_nodelay = True
     WSHandler.open = open
     Syncable._debounce = 0
     _STATE["done"] = True

@@ -27,7 +27,7 @@ from .animation import Animation
 from .presets import PRESETS
 from .state import UNITS, DashboardState, format_html, format_si, parse_entry
 
-__all__ = ["Dashboard", "COLORS", "target_icon"]
+__all__ = ["Dashboard", "COLORS", "target_icon", "tau_axis_range"]
 
 #: Palette (Okabe-Ito: safe for colour-blind readers); projector mode uses the second entry.
 COLORS = {
@@ -66,6 +66,19 @@ table.hkk-readout td.unit { color: #52606d; }
 
 _CARD = {"background": "#ffffff", "border-radius": "10px", "box-shadow": "0 1px 4px rgba(20,33,61,0.12)",
          "padding": "6px 10px"}
+
+
+def tau_axis_range(v, tau, tau_el, window=V_WINDOW, pad=clientside.TAU_PAD):
+    """(lo, hi) of the tau axis [s]: the current and elastic curves inside the visible ``window``,
+    padded by ``pad`` on the log axis (the browser's in-drag rescale applies the same rule); None if
+    nothing finite is visible."""
+    v = np.asarray(v, float)
+    inside = (v >= window[0]) & (v <= window[1])
+    y = np.concatenate([np.asarray(tau, float)[inside], np.asarray(tau_el, float)[inside]])
+    y = y[np.isfinite(y) & (y > 0)]
+    if y.size == 0:
+        return None
+    return float(y.min() / pad), float(y.max() * pad)
 
 
 def _html(text: str, **kw) -> pn.pane.HTML:
@@ -311,8 +324,10 @@ class Dashboard:
         return f
 
     def _tau_figure(self):
+        # a fixed range fitted by tau_axis_range (server) and the in-drag rescale (browser): an
+        # auto-range would be recomputed in the browser after every change and sent back
         f = self._base_fig(x_axis_type="log", y_axis_type="log", x_range=self.eps_fig.x_range,
-                           title="Collision time \u03c4(v)", x_axis_label="impact velocity v [m/s]",
+                           y_range=Range1d(1e-9, 1e-3), title="Collision time \u03c4(v)", x_axis_label="impact velocity v [m/s]",
                            y_axis_label="\u03c4 [s]")
         ref = f.line("v", "tau", source=self.ref_src, line_color=COLORS["reference"][0], line_width=6,
                      line_alpha=0.45, name="tau_reference")
@@ -362,9 +377,10 @@ class Dashboard:
         return f
 
     def _install_clientside(self):
-        code = clientside.rescale_code(store.target_factors())
+        code = clientside.rescale_code(store.target_factors(), V_WINDOW)
         c = self.controls
         args = {"src": self.src, "base": self.base_src, "arrows_eps": self.arrow_eps, "arrows_tau": self.arrow_tau,
+                "tau_y": self.tau_fig.y_range,
                 "sE": c["E"].slider, "sD": c["D"].slider, "sd": c["d"].slider, "srho": c["rho"].slider,
                 "snu": self.nu}
         for w in (c["E"].slider, c["D"].slider, c["d"].slider, c["rho"].slider, self.nu):
@@ -413,6 +429,9 @@ class Dashboard:
         }
         p = st.physical()
         self.base_src.data = {k: [p[k]] for k in ("E", "nu", "rho", "d", "D", "target")}
+        rng = tau_axis_range(cur.v, cur.tau, cur.tau_el)
+        if rng is not None:
+            self.tau_fig.y_range.update(start=rng[0], end=rng[1])
         if self._last_ref is not ref:  # the reference changes only with preset or criterion
             self.ref_src.data = {"v": ref.v, "eps": ref.eps, "tau": ref.tau}
             self._last_ref = ref

@@ -185,3 +185,34 @@ def test_cli_refuses_bad_arguments_with_exit_code_2(capsys):
     assert main(["serve", "--port", "70000"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert err[-1].startswith("explorer: port = 70000 is out of range")
+
+
+def test_tau_axis_range_fits_the_visible_curves_padded():
+    from explorer.views import tau_axis_range
+
+    v = np.array([1e-9, 1e-3, 1.0, 1e5])
+    tau = np.array([1.0, 2e-6, 1e-6, 9.0])  # outside the window: ignored
+    el = np.array([np.nan, 3e-6, np.inf, 1.0])
+    assert tau_axis_range(v, tau, el) == pytest.approx((1e-6 / 3, 3e-6 * 3))
+    assert tau_axis_range(v[[0, 3]], tau[[0, 3]], el[[0, 3]]) is None
+
+
+def test_transport_configure_sets_nodelay_and_no_debounce():
+    from bokeh.server.views.ws import WSHandler
+    from panel.reactive import Syncable
+
+    from explorer import transport
+
+    transport.configure()
+    transport.configure()  # idempotent: wrapped once
+    assert transport.configured() and Syncable._debounce == 0
+    calls = []
+
+    class Fake:
+        def set_nodelay(self, v):
+            calls.append(v)
+
+    assert WSHandler.open._hkk_nodelay and not getattr(WSHandler.open.__wrapped__, "_hkk_nodelay", False)
+    with pytest.raises(Exception):  # noqa: B017 - the fake is no handler: Bokeh's open() fails after
+        WSHandler.open(Fake())
+    assert calls == [True]  # ... TCP_NODELAY was set first

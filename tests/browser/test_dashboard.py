@@ -17,6 +17,7 @@ from physics import scaling
 from physics.api import Collision, Material
 from explorer.serving import CURVE_JS, wait_for_curves
 from explorer.state import format_si
+from explorer.views import tau_axis_range
 
 pytestmark = pytest.mark.ui
 
@@ -75,6 +76,36 @@ def test_E_x10_moves_eps_curve_right_by_1000_in_browser_then_on_server(app_page,
     np.testing.assert_allclose(np.array(after["v"]) / v0, 1e3, rtol=1e-9)
     np.testing.assert_allclose(after["eps"], before["eps"], rtol=1e-9, atol=1e-12)
     app_page.get_by_text("E x10: eps(v) right by 1000; tau(v) down by 10, right by 1000").wait_for()
+    assert app_page.errors == []
+
+
+TAU_RANGE_JS = """() => { const f = [...Bokeh.documents[0].all_models].find(m => m.type === 'Figure'
+  && m.title && String(m.title.text).startsWith('Collision time')); return [f.y_range.start, f.y_range.end]; }"""
+
+
+def test_tau_axis_follows_the_drag_and_the_server_lands_on_the_same_range(app_page, server_url):
+    """E x10 (Table II: right by 1000, down by 10). The browser refits the tau axis while dragging by the
+    rule the server applies on release (views.tau_axis_range); both must agree, and contain the curve."""
+    _open(app_page, server_url)
+    r0 = app_page.evaluate(TAU_RANGE_JS)
+    sid = app_page.evaluate(FIND_SLIDER, "E [")
+    x0 = app_page.evaluate("(id) => Bokeh.documents[0].get_model_by_id(id).value", sid)
+    app_page.evaluate(SET_SLIDER, [sid, "value", x0 + 1.0])
+    r1 = app_page.evaluate(TAU_RANGE_JS)
+    cur = app_page.evaluate("() => { const d = Bokeh.documents[0].get_model_by_name('curves').data;"
+                            " return [Array.from(d.v), Array.from(d.tau), Array.from(d.tau_el)]; }")
+    np.testing.assert_allclose(r1, tau_axis_range(*cur), rtol=1e-12)  # fitted to the rescaled curve
+    assert abs(math.log10(r1[1] / r0[1])) > 0.1  # ... which moved
+    app_page.evaluate(SET_SLIDER, [sid, "value_throttled", x0 + 1.0])
+    app_page.wait_for_function(
+        "() => Bokeh.documents[0].get_model_by_name('curve_base').data.E[0] === 6e10")
+    app_page.wait_for_timeout(300)
+    r2 = app_page.evaluate(TAU_RANGE_JS)
+    np.testing.assert_allclose(r2, r1, rtol=1e-6)  # the same rule on both sides
+    tau = np.array(app_page.evaluate(CURVE_JS)["tau"])
+    v = np.array(app_page.evaluate(CURVE_JS)["v"])
+    inside = (v >= 1e-6) & (v <= 1e3)
+    assert r2[0] < tau[inside].min() and tau[inside].max() < r2[1]
     assert app_page.errors == []
 
 
