@@ -106,6 +106,37 @@ def target_icon(key: str, size: int = 46, color: str = "#0072B2") -> str:
             f'xmlns="http://www.w3.org/2000/svg" role="img" aria-label="{key}">{arrow}{sph}{tgt}</svg>')
 
 
+class _Batch:
+    """Set while :func:`apply_soon` runs: the dashboard then recomputes at once, inside the same hold."""
+
+    active = False
+
+
+def apply_soon(fn) -> None:
+    """Run ``fn`` (a state change) so that everything it causes reaches the browser as one message.
+
+    Outside a server session ``fn`` runs at once. Inside one it runs on the next tick, once the reply
+    to the browser's message has been written (:func:`explorer.transport.wait_writable`), inside one
+    ``pn.io.hold()``: the URL, the typed entry and the recomputed curves then travel together
+    instead of as three messages the browser handles one by one.
+    """
+    doc = pn.state.curdoc
+    if doc is None or doc.session_context is None:
+        fn()
+        return
+
+    async def run():
+        await transport.wait_writable(doc)
+        with pn.io.hold():
+            _Batch.active = True
+            try:
+                fn()
+            finally:
+                _Batch.active = False
+
+    doc.add_next_tick_callback(run)
+
+
 class LogControl:
     """Log-scale slider + typed entry + unit + tooltip + message for one state parameter.
 
@@ -154,7 +185,7 @@ class LogControl:
         x = min(max(x, lo), hi)
         self.error.visible = False
         if not math.isclose(x, getattr(self.state, self.name), rel_tol=1e-9):
-            setattr(self.state, self.name, x)
+            apply_soon(lambda: setattr(self.state, self.name, x))
 
     def _on_text(self, event):
         if self._syncing:
@@ -430,8 +461,12 @@ class Dashboard:
         p = st.physical()
         self.base_src.data = {k: [p[k]] for k in ("E", "nu", "rho", "d", "D", "target")}
         rng = tau_axis_range(cur.v, cur.tau, cur.tau_el)
-        if rng is not None:
-            self.tau_fig.y_range.update(start=rng[0], end=rng[1])
+        yr = self.tau_fig.y_range
+        # after a drag the browser has fitted the same range already (and told the server): a
+        # float-noise difference would only re-measure the axis there
+        if rng is not None and not (math.isclose(yr.start, rng[0], rel_tol=1e-9)
+                                    and math.isclose(yr.end, rng[1], rel_tol=1e-9)):
+            yr.update(start=rng[0], end=rng[1])
         if self._last_ref is not ref:  # the reference changes only with preset or criterion
             self.ref_src.data = {"v": ref.v, "eps": ref.eps, "tau": ref.tau}
             self._last_ref = ref
@@ -442,7 +477,9 @@ class Dashboard:
                                "x1_0": [cur.v[i]], "y1_0": [cur.eps[i]], "tau_scaled": [0]}
         self.arrow_tau.data = {"x0": [ref.v[i]], "y0": [ref.tau[i]], "x1": [cur.v[i]], "y1": [cur.tau[i]],
                                "x1_0": [cur.v[i]], "y1_0": [cur.tau[i]], "tau_scaled": [1]}
-        self._eps_legend.items[3].label = {"value": f"large v: \u03b5 \u221d v^{cur.slope_large}"}
+        large = f"large v: \u03b5 \u221d v^{cur.slope_large}"
+        if getattr(self._eps_legend.items[3].label, "value", None) != large:  # re-renders the legend
+            self._eps_legend.items[3].label = {"value": large}
         self.rule.object = (f"<b>Table II shift from the preset:</b> {sh.rule} "
                             f"<span class='hkk-note'>(s = {format_si(sh.v_factor, 4)}, "
                             f"u = {format_si(sh.tau_factor, 4)}; backend: {cur.method})</span>")
@@ -473,7 +510,7 @@ class Dashboard:
         changes in one tick (a preset, a link) give one recompute.
         """
         doc = pn.state.curdoc
-        if doc is None or doc.session_context is None:
+        if _Batch.active or doc is None or doc.session_context is None:
             (self.update_curves if what == "curves" else self.update_point)()
             return
         first = not self._pending
