@@ -197,7 +197,7 @@ class LogControl:
             return
         self.error.visible = False
         if x != getattr(self.state, self.name):
-            setattr(self.state, self.name, x)
+            apply_soon(lambda: setattr(self.state, self.name, x))
         else:
             self._on_state(None)
 
@@ -262,8 +262,8 @@ class Dashboard:
         self.controls["v"] = LogControl(st, "v")
         self.nu = pn.widgets.FloatSlider(label="\u03bd [-]", start=0.0, end=0.49, step=0.01, value=st.nu,
                                          width=210, margin=(2, 6))
-        self.nu.param.watch(lambda e: setattr(st, "nu", round(e.new, 4)) if e.new is not None else None,
-                            "value_throttled")
+        self.nu.param.watch(lambda e: apply_soon(lambda: setattr(st, "nu", round(e.new, 4)))
+                            if e.new is not None else None, "value_throttled")
         st.param.watch(lambda e: setattr(self.nu, "value", e.new), "nu")
         tnames = {k: f"{t.letter} \u00b7 {t.label.split(' (')[0]}" for k, t in physics.TARGETS.items()}
         self._tnames = tnames
