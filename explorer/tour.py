@@ -313,11 +313,11 @@ class TourPanel:
         self.select = pn.widgets.Select(options=opts, value=state.tour, width=250, margin=(4, 6))
         self.select.link(state, value="tour", bidirectional=True)
         self.prev = pn.widgets.Button(label="\u25c0 previous (p)", width=130, margin=(4, 4), css_classes=["tour-prev"])
-        self.next = pn.widgets.Button(label="next (n) \u25b6", width=120, margin=(4, 4), button_type="primary",
+        self.next = pn.widgets.Button(label="next (n) \u25b6", width=120, margin=(4, 4), color="primary",
                                       css_classes=["tour-next"])
         self.prev.on_click(lambda _e: self.move(-1))
         self.next.on_click(lambda _e: self.move(+1))
-        self.try_it = pn.widgets.Button(label="Try it", width=90, margin=(4, 8), button_type="success",
+        self.try_it = pn.widgets.Button(label="Try it", width=90, margin=(4, 8), color="success",
                                         css_classes=["tour-try"])
         self.try_it.on_click(lambda _e: self.try_next())
         kw = dict(stylesheets=list(stylesheets) + [TOUR_CSS])

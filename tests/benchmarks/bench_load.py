@@ -1,10 +1,15 @@
-"""Load check: N concurrent browser sessions move sliders for a minute against one dashboard server.
+"""Load check: N concurrent sessions move sliders for a minute against one dashboard server.
 
-``python3 tests/benchmarks/bench_load.py [--sessions 20] [--seconds 60]`` writes
-``tests/benchmarks/results/load.md``: the latency of each server recompute (slider release ->
-exact curves back in that page) under load, and the server's resident memory sampled every second
-(it must stay bounded: the store's caches are LRU-limited). Every request goes to localhost only;
-the loops are bounded in count and time and stop by themselves.
+``python3 tests/benchmarks/bench_load.py [--clients bokeh|browser] [--sessions 20] [--seconds 60]``
+writes ``tests/benchmarks/results/load.md`` (Bokeh client sessions, the default) or
+``load-browsers.md`` (headless Chromium pages): the latency of each server recompute (slider release
+-> exact curves back in that session) under load, and the server's resident memory sampled every
+second (it must stay bounded: the store's caches are LRU-limited).
+
+*Bokeh clients* (``bokeh.client.pull_session``, one thread each) speak the browser's protocol
+without rendering: they measure the server. *Browsers* measure the whole path, but 20 Chromium
+renderers on this machine's 2 cores mostly measure the renderers. Every request goes to localhost
+only; the loops are bounded in count and time and stop by themselves.
 """
 
 from __future__ import annotations
@@ -12,6 +17,7 @@ from __future__ import annotations
 import argparse
 import asyncio
 import datetime
+import math
 import os
 import platform
 import random
@@ -57,14 +63,99 @@ async def session(browser, url, seconds, seed, out, failures):
     t_end = time.monotonic() + seconds
     n = 0
     while time.monotonic() < t_end and n < 1000:
-        x = x0 + rnd.uniform(-1.0, 1.0)
-        E = float(f"{10 ** x:.3g}")
-        x = __import__("math").log10(E)
+        E = last = await page.evaluate("() => Bokeh.documents[0].get_model_by_name('curve_base').data.E[0]")
+        while E == last:  # the same value twice would not change the state
+            E = float(f"{10 ** (x0 + rnd.uniform(-1.0, 1.0)):.3g}")
+        x = math.log10(E)
         ms = await page.evaluate(MOVE, [sid, x, E])
         (out if ms >= 0 else failures).append(ms)
         n += 1
         await asyncio.sleep(rnd.uniform(0.3, 1.0))  # a person moves a slider, looks, moves again
     await page.close()
+
+
+def bokeh_session(url, seconds, seed, out, failures):
+    """One Bokeh client session: what a browser sends, without rendering (runs in its own thread)."""
+    import panel  # noqa: F401 - registers Panel's Bokeh models, which the pulled document holds
+    from bokeh.client import pull_session
+    from bokeh.document.events import MessageSentEvent
+    from bokeh.events import DocumentReady
+
+    rnd = random.Random(seed)
+    time.sleep(0.5 * seed)  # people arrive one after another
+    session = pull_session(url=url)
+    doc = session.document
+    # A browser sends DocumentReady once it has rendered; Panel holds back model updates until then.
+    doc.callbacks.trigger_on_change(MessageSentEvent(doc, "bokeh_event", DocumentReady()))
+    conn = session._connection  # its loop processes the server's messages (public API: only "until closed")
+    slider = next(m for m in doc.models if type(m).__name__ == "Slider" and str(m.title).startswith("E ["))
+    base = doc.get_model_by_name("curve_base")
+
+    chain = {"waiting": False}  # a message-reading coroutine left waiting by a timeout stop
+
+    def run_until(pred, timeout):
+        """Process the server's messages until ``pred()`` or ``timeout`` seconds (ClientConnection's
+        own loop; its ``_loop_until`` has no timeout, and a second reader must not be started)."""
+        fired = []
+
+        def on_timeout():
+            fired.append(1)
+            conn._loop.stop()
+
+        conn._until_predicate = pred
+        stop = conn._loop.call_later(timeout, on_timeout)
+        if not chain["waiting"]:
+            conn._loop.add_callback(conn._next)
+        conn._loop.start()
+        conn._loop.remove_timeout(stop)
+        chain["waiting"] = bool(fired)
+        return pred()
+
+    run_until(lambda: False, 1.0)  # let the server take DocumentReady in (a browser renders meanwhile)
+    arrived = []  # when the server's curves were applied here (the loop may notice later)
+    base.on_change("data", lambda _a, _o, new: arrived.append((time.perf_counter(), new["E"][0])))
+
+    t_end = time.monotonic() + seconds
+    n = 0
+    while time.monotonic() < t_end and n < 1000:
+        E = base.data["E"][0]
+        while E == base.data["E"][0]:  # the same value twice would not change the state
+            E = float(f"{10 ** (math.log10(6e9) + rnd.uniform(-1.0, 1.0)):.3g}")
+        t0 = time.perf_counter()
+        # what Bokeh's slider sends on release (value_throttled is read-only for Python code)
+        slider.set_from_json("value_throttled", math.log10(E))
+        ok = run_until(lambda: abs(base.data["E"][0] / E - 1) < 1e-12, 30.0)
+        t1 = next((t for t, e in arrived if abs(e / E - 1) < 1e-12), time.perf_counter())
+        arrived.clear()
+        (out if ok else failures).append((t1 - t0) * 1e3)
+        n += 1
+        run_until(lambda: False, rnd.uniform(0.3, 1.0))  # looks at the plot, keeps receiving
+    session.close()
+
+
+def run_bokeh(url, proc, sessions, seconds):
+    import threading
+
+    lat, failures, mem = [], [], []
+    done = threading.Event()
+
+    def sample():
+        while not done.is_set():
+            mem.append((time.monotonic(), rss_mb(proc.pid)))
+            done.wait(1.0)
+
+    sampler = threading.Thread(target=sample, daemon=True)
+    sampler.start()
+    t0 = time.monotonic()
+    threads = [threading.Thread(target=bokeh_session, args=(url, seconds, i, lat, failures), daemon=True)
+               for i in range(sessions)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join(seconds + 120)
+    wall = time.monotonic() - t0
+    done.set()
+    return lat, failures, mem, wall
 
 
 async def run(url, proc, sessions, seconds):
@@ -92,10 +183,18 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--sessions", type=int, default=20)
     ap.add_argument("--seconds", type=float, default=60.0)
+    ap.add_argument("--clients", choices=("bokeh", "browser"), default="bokeh")
     a = ap.parse_args()
     with served(with_process=True) as (url, proc):
         idle = rss_mb(proc.pid)
-        lat, failures, mem, wall = asyncio.run(run(url, proc, a.sessions, a.seconds))
+        if a.clients == "bokeh":
+            lat, failures, mem, wall = run_bokeh(url, proc, a.sessions, a.seconds)
+        else:
+            lat, failures, mem, wall = asyncio.run(run(url, proc, a.sessions, a.seconds))
+    who = ("Bokeh client sessions (`bokeh.client`, one thread each, no rendering) in one process"
+           if a.clients == "bokeh" else "headless Chromium pages")
+    where = ("The clients run on the same 2 cores as the server (light: no rendering)." if a.clients == "bokeh"
+             else "The browsers run on the same 2 cores as the server.")
     rss = [m for _, m in mem]
     half = rss[len(rss) // 2:]
     lines = [
@@ -103,10 +202,10 @@ def main() -> int:
         "",
         f"Measured {datetime.datetime.now().isoformat(timespec='minutes')} on {platform.machine()}, "
         f"{os.cpu_count()} cores (load average {os.getloadavg()[0]:.2f} at the end), by "
-        f"`python3 tests/benchmarks/bench_load.py --sessions {a.sessions} --seconds {a.seconds:g}`: "
-        f"{a.sessions} headless Chromium pages on one server, each releasing the E slider at a random value "
-        "every 0.3-1 s; latency from the release to the exact curves arriving in that page. "
-        "The browsers run on the same 2 cores as the server.",
+        f"`python3 tests/benchmarks/bench_load.py --clients {a.clients} --sessions {a.sessions} "
+        f"--seconds {a.seconds:g}`: {a.sessions} {who} on one server, each releasing the E slider at a "
+        "random value every 0.3-1 s; latency from the release to the exact curves arriving in that "
+        f"session. {where}",
         "",
         "| measure | value |",
         "|---|---|",
@@ -117,7 +216,7 @@ def main() -> int:
         f"| server RSS drift over the second half | {half[-1] - half[0]:+.0f} MB |",
     ]
     text = "\n".join(lines) + "\n"
-    out = ROOT / "tests" / "benchmarks" / "results" / "load.md"
+    out = ROOT / "tests" / "benchmarks" / "results" / ("load.md" if a.clients == "bokeh" else "load-browsers.md")
     out.write_text(text)
     print(text)
     return 1 if failures else 0

@@ -1,6 +1,6 @@
 """Where a server recompute's time goes: ``python3 tests/benchmarks/profile_recompute.py [--py-spy]``.
 
-For 30 releases of the E slider it measures, in headless Chromium, the time until the exact curves
+For 30 releases of the E slider (each after the handle reached its value, as in a drag) it measures, in headless Chromium, the time until the exact curves
 arrive and the page's long tasks (PerformanceObserver ``longtask``: layout and re-render work over
 50 ms). With ``--py-spy`` (``pip install py-spy``; not a project dependency) it also samples the
 server process at 200 Hz and reports the active time per release and the share of the callbacks,
@@ -29,8 +29,9 @@ N = 30
 OBSERVE = """() => { window.__lt = []; new PerformanceObserver(l => { for (const e of l.getEntries())
   window.__lt.push([e.startTime, e.duration]); }).observe({type: 'longtask', buffered: true}); }"""
 RELEASE = """async ([id, x, E]) => { const doc = Bokeh.documents[0]; const m = doc.get_model_by_id(id);
-  const base = doc.get_model_by_name('curve_base'); window.__lt = [];
-  const t0 = performance.now(); m.setv({value: x, value_throttled: x});
+  const base = doc.get_model_by_name('curve_base');
+  m.setv({value: x}); await new Promise(r => requestAnimationFrame(r)); await new Promise(r => setTimeout(r, 20));
+  window.__lt = []; const t0 = performance.now(); m.setv({value_throttled: x});
   while (!(Math.abs(base.data.E[0] / E - 1) < 1e-12)) { await new Promise(r => setTimeout(r, 1)); }
   const t1 = performance.now(); await new Promise(r => setTimeout(r, 400));
   return [t1 - t0, window.__lt.filter(e => e[0] >= t0 - 1).map(e => e[1])]; }"""
@@ -40,9 +41,12 @@ def _spy_summary(raw: Path, releases: int) -> list[str]:
     total = 0
     parts = collections.Counter()
     marks = {"callbacks (Dashboard updates)": "views.py", "trace integration": "solve_reduced",
-             "writing Bokeh events": "write_events"}
+             "serialising messages (Bokeh protocol)": "Protocol.create",
+             "handling the browser's messages": "WSHandler.on_message"}
     for line in raw.read_text().splitlines():
         stack, cnt = line.rsplit(" ", 1)
+        if stack.rsplit(";", 1)[-1].startswith(("select ", "EpollSelector.select", "poll ")):
+            continue  # the event loop waiting: idle, not work
         total += int(cnt)
         for name, key in marks.items():
             if key in stack:
