@@ -44,8 +44,9 @@ def shift_factors_js(target_factors: dict[str, float]) -> str:
     return f"const GT = {json.dumps(target_factors)};\n{SHIFT_JS}"
 
 
-#: Padding factor of the tau axis around the visible curves (log axis).
-TAU_PAD = 3.0
+#: Padding factor of the tau axis around the visible curves (log axis), and the least share of the
+#: axis' decades the padded curves must fill for the axis to be kept (``explorer.views.tau_axis_range``).
+TAU_PAD, TAU_FILL = 3.0, 0.5
 
 
 def rescale_code(target_factors: dict[str, float], v_window: tuple[float, float]) -> str:
@@ -67,7 +68,7 @@ def rescale_code(target_factors: dict[str, float], v_window: tuple[float, float]
 
     The arrays are changed in place and ``change.emit()`` re-renders without a server round trip.
     """
-    return shift_factors_js(target_factors) + f"const VWIN = {json.dumps(list(v_window))}, TAU_PAD = {TAU_PAD!r};" + """
+    return shift_factors_js(target_factors) + f"const VWIN = {json.dumps(list(v_window))}, TAU_PAD = {TAU_PAD!r}, TAU_FILL = {TAU_FILL!r};" + """
 const b = base.data;
 const bp = {E: b.E[0], nu: b.nu[0], rho: b.rho[0], d: b.d[0], D: b.D[0], target: b.target[0]};
 const cur = {E: Math.pow(10, sE.value), D: Math.pow(10, sD.value), d: Math.pow(10, sd.value),
@@ -80,13 +81,20 @@ for (let i = 0; i < d.v0.length; i++) {
   d.v[i] = d.v0[i] * s; d.tau[i] = d.tau0[i] * u; d.tau_el[i] = d.tau_el0[i] * u;
 }
 src.change.emit();
-// tau axis (explorer.views.tau_axis_range): the visible current and elastic curves, padded x3
+// tau axis (explorer.views.tau_axis_range): the visible current and elastic curves, padded x3;
+// kept while they stay inside it and fill at least TAU_FILL of its decades (a steady axis to read
+// while dragging, and no axis re-measure in every frame)
 let lo = Infinity, hi = 0;
 for (let i = 0; i < d.v.length; i++) {
   if (d.v[i] < VWIN[0] || d.v[i] > VWIN[1]) continue;
   for (const y of [d.tau[i], d.tau_el[i]]) { if (y > 0 && isFinite(y)) { lo = Math.min(lo, y); hi = Math.max(hi, y); } }
 }
-if (hi > 0) { tau_y.start = lo / TAU_PAD; tau_y.end = hi * TAU_PAD; }
+if (hi > 0) {
+  const fit = [lo / TAU_PAD, hi * TAU_PAD];
+  const keep = lo >= tau_y.start && hi <= tau_y.end
+               && Math.log(fit[1] / fit[0]) >= TAU_FILL * Math.log(tau_y.end / tau_y.start);
+  if (!keep) { tau_y.start = fit[0]; tau_y.end = fit[1]; }
+}
 for (const arrows of [arrows_eps, arrows_tau]) {
   const a = arrows.data;
   for (let i = 0; i < a.x1_0.length; i++) {

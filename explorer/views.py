@@ -68,17 +68,28 @@ _CARD = {"background": "#ffffff", "border-radius": "10px", "box-shadow": "0 1px 
          "padding": "6px 10px"}
 
 
-def tau_axis_range(v, tau, tau_el, window=V_WINDOW, pad=clientside.TAU_PAD):
-    """(lo, hi) of the tau axis [s]: the current and elastic curves inside the visible ``window``,
-    padded by ``pad`` on the log axis (the browser's in-drag rescale applies the same rule); None if
-    nothing finite is visible."""
+def tau_axis_range(v, tau, tau_el, current=None, window=V_WINDOW, pad=clientside.TAU_PAD,
+                   fill=clientside.TAU_FILL):
+    """(lo, hi) of the tau axis [s], or None if nothing finite is visible.
+
+    The current and elastic curves inside the visible ``window`` [m/s], padded by ``pad`` on the log
+    axis; the ``current`` range is kept while the curves lie inside it and the padded fit spans at
+    least ``fill`` of its decades (a steady axis while dragging). The browser's in-drag rescale
+    (:mod:`explorer.clientside`) applies the same rule, so a release lands on the range it shows.
+    """
     v = np.asarray(v, float)
     inside = (v >= window[0]) & (v <= window[1])
     y = np.concatenate([np.asarray(tau, float)[inside], np.asarray(tau_el, float)[inside]])
     y = y[np.isfinite(y) & (y > 0)]
     if y.size == 0:
         return None
-    return float(y.min() / pad), float(y.max() * pad)
+    lo, hi = float(y.min()), float(y.max())
+    fit = (lo / pad, hi * pad)
+    if current is not None:
+        c0, c1 = float(current[0]), float(current[1])
+        if c0 > 0 and c0 <= lo and hi <= c1 and math.log(fit[1] / fit[0]) >= fill * math.log(c1 / c0):
+            return c0, c1
+    return fit
 
 
 def _html(text: str, **kw) -> pn.pane.HTML:
@@ -242,6 +253,7 @@ class Dashboard:
         self._last_ref = None
         self._trace_pending = False
         self._pending: set[str] = set()
+        self._tau_fitted = False  # the tau axis starts as a placeholder: fitted on the first update
         # --- data sources (updated in place) --------------------------------------------------
         empty = {k: [] for k in ("v", "v0", "eps", "tau", "tau0", "tau_el", "tau_el0", "beta",
                                  "eps_small", "eps_large")}
@@ -460,8 +472,10 @@ class Dashboard:
         }
         p = st.physical()
         self.base_src.data = {k: [p[k]] for k in ("E", "nu", "rho", "d", "D", "target")}
-        rng = tau_axis_range(cur.v, cur.tau, cur.tau_el)
         yr = self.tau_fig.y_range
+        rng = tau_axis_range(cur.v, cur.tau, cur.tau_el,
+                             current=(yr.start, yr.end) if self._tau_fitted else None)
+        self._tau_fitted = rng is not None
         # after a drag the browser has fitted the same range already (and told the server): a
         # float-noise difference would only re-measure the axis there
         if rng is not None and not (math.isclose(yr.start, rng[0], rel_tol=1e-9)

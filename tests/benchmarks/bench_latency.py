@@ -92,10 +92,9 @@ def pct(xs, q):
     return xs[lo] + (xs[hi] - xs[lo]) * (k - lo)
 
 
-def main() -> int:
-    from playwright.sync_api import sync_playwright
-
-    with served() as url, sync_playwright() as p:
+def measure(p) -> dict[str, list[float]]:
+    """One run: a fresh server and page, N changes per path. Returns name -> latencies [ms]."""
+    with served() as url:
         browser = launch_chromium(p)
         page = browser.new_page(viewport={"width": 1500, "height": 1100})
         page.goto(url)
@@ -122,15 +121,26 @@ def main() -> int:
                 E = float(f"{10 ** x:.3g}")
                 curves_only.append(page.evaluate(SERVER_CURVES, [sid, x, E]))
         browser.close()
-    if any(t < 0 for t in server + server_curves + curves_only):
+    return dict([
+        ("client-side follow: CustomJS rescale alone (synchronous)", callback),
+        ("client-side follow: slider value -> next frame", client),
+        ("server recompute: value_throttled -> exact eps(v), tau(v) painted (Fig. 1 card open)", server_curves),
+        ("server recompute: value_throttled -> then trace + readout painted (Fig. 1 card open)", server),
+        ("server recompute, Fig. 1 card collapsed: exact eps(v), tau(v) + readout, next frame", curves_only),
+        ("baseline: small server round trip (refused typed entry -> its message), next frame", roundtrip)])
+
+
+def main() -> int:
+    from playwright.sync_api import sync_playwright
+
+    repeat = int(sys.argv[sys.argv.index("--repeat") + 1]) if "--repeat" in sys.argv else 1
+    with sync_playwright() as p:
+        runs = [measure(p) for _ in range(repeat)]
+    if any(t < 0 for r in runs for xs in r.values() for t in xs):
         print("server recompute timed out", file=sys.stderr)
         return 1
-    rows = [("client-side follow: CustomJS rescale alone (synchronous)", callback),
-            ("client-side follow: slider value -> next frame", client),
-            ("server recompute: value_throttled -> exact eps(v), tau(v) painted (Fig. 1 card open)", server_curves),
-            ("server recompute: value_throttled -> then trace + readout painted (Fig. 1 card open)", server),
-            ("server recompute, Fig. 1 card collapsed: exact eps(v), tau(v) + readout, next frame", curves_only),
-            ("baseline: small server round trip (refused typed entry -> its message), next frame", roundtrip)]
+    rows = [(name, [t for r in runs for t in r[name]], [pct(r[name], 0.95) for r in runs if r[name]])
+            for name in runs[0]]
     load = os.getloadavg()
     lines = [
         "# Dashboard latency (Chromium, headless)",
@@ -138,20 +148,23 @@ def main() -> int:
         f"Measured {datetime.datetime.now().isoformat(timespec='minutes')} on {platform.machine()}, "
         f"{os.cpu_count()} cores shared with other jobs (load average {load[0]:.2f} at the end), "
         f"Python {platform.python_version()}, by "
-        "`python3 tests/benchmarks/bench_latency.py`: 50 changes of the E slider each; time from the "
+        f"`python3 tests/benchmarks/bench_latency.py{f' --repeat {repeat}' if repeat > 1 else ''}`: "
+        f"{repeat} run(s), each a fresh server and page, 50 changes of the E slider per path and run "
+        "(pooled below); time from the "
         "change to the next animation frame after the new data arrived (headless Chromium's frame clock).",
         "The curves (a master-table lookup) are sent first; the trace integrates after them and follows "
         "in its own message (`Dashboard._schedule_trace`). The baseline is a small round trip: a "
         "refused typed entry and the message under its widget.",
         "",
-        "| path | p50 [ms] | p95 [ms] | max [ms] |",
-        "|---|---|---|---|",
+        "| path | p50 [ms] | p95 [ms] | max [ms] | p95 of each run [ms] |",
+        "|---|---|---|---|---|",
     ]
-    for name, xs in rows:
+    for name, xs, p95s in rows:
         if not xs:
-            lines.append(f"| {name} | not measured (card not found) | | |")
+            lines.append(f"| {name} | not measured (card not found) | | | |")
             continue
-        lines.append(f"| {name} | {statistics.median(xs):.1f} | {pct(xs, 0.95):.1f} | {max(xs):.1f} |")
+        each = ", ".join(f"{q:.0f}" for q in p95s)
+        lines.append(f"| {name} | {statistics.median(xs):.1f} | {pct(xs, 0.95):.1f} | {max(xs):.1f} | {each} |")
     text = "\n".join(lines) + "\n"
     out = ROOT / "tests" / "benchmarks" / "results" / "latency.md"
     out.parent.mkdir(parents=True, exist_ok=True)

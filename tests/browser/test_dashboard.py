@@ -84,21 +84,23 @@ TAU_RANGE_JS = """() => { const f = [...Bokeh.documents[0].all_models].find(m =>
 
 
 def test_tau_axis_follows_the_drag_and_the_server_lands_on_the_same_range(app_page, server_url):
-    """E x10 (Table II: right by 1000, down by 10). The browser refits the tau axis while dragging by the
+    """E / 1000 (Table II: left by 1e9, up by 1000). The browser refits the tau axis while dragging by the
     rule the server applies on release (views.tau_axis_range); both must agree, and contain the curve."""
     _open(app_page, server_url)
     r0 = app_page.evaluate(TAU_RANGE_JS)
     sid = app_page.evaluate(FIND_SLIDER, "E [")
     x0 = app_page.evaluate("(id) => Bokeh.documents[0].get_model_by_id(id).value", sid)
-    app_page.evaluate(SET_SLIDER, [sid, "value", x0 + 1.0])
+    app_page.evaluate(SET_SLIDER, [sid, "value", x0 + 0.3])
+    assert app_page.evaluate(TAU_RANGE_JS) == r0  # a small move keeps the axis (hysteresis)
+    app_page.evaluate(SET_SLIDER, [sid, "value", x0 - 3.0])
     r1 = app_page.evaluate(TAU_RANGE_JS)
     cur = app_page.evaluate("() => { const d = Bokeh.documents[0].get_model_by_name('curves').data;"
                             " return [Array.from(d.v), Array.from(d.tau), Array.from(d.tau_el)]; }")
-    np.testing.assert_allclose(r1, tau_axis_range(*cur), rtol=1e-12)  # fitted to the rescaled curve
-    assert abs(math.log10(r1[1] / r0[1])) > 0.1  # ... which moved
-    app_page.evaluate(SET_SLIDER, [sid, "value_throttled", x0 + 1.0])
+    np.testing.assert_allclose(r1, tau_axis_range(*cur, current=r0), rtol=1e-12)  # the rule, in the browser
+    assert abs(math.log10(r1[1] / r0[1])) > 0.1  # ... which refitted: the curve left the old axis
+    app_page.evaluate(SET_SLIDER, [sid, "value_throttled", x0 - 3.0])
     app_page.wait_for_function(
-        "() => Bokeh.documents[0].get_model_by_name('curve_base').data.E[0] === 6e10")
+        "() => Bokeh.documents[0].get_model_by_name('curve_base').data.E[0] === 6e6")
     app_page.wait_for_timeout(300)
     r2 = app_page.evaluate(TAU_RANGE_JS)
     np.testing.assert_allclose(r2, r1, rtol=1e-6)  # the same rule on both sides
