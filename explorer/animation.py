@@ -415,8 +415,9 @@ class Animation:
                                   text_color=_COL["ink"], text_baseline="top", name="anim_clock_text")
         # The values that change with every trace live in the canvas: a changed Div re-lays out the
         # whole page in the browser (~30 ms measured), a changed Label only repaints this plot.
-        self.values_label = Label(x=FRAME_W - 8, y=8, x_units="screen", y_units="screen", text="",
-                                  text_align="right", text_font_size="10pt", text_color="#52606d",
+        self.values_label = Label(x=FRAME_W - 8, y=FRAME_H - 8, x_units="screen", y_units="screen", text="",
+                                  text_align="right", text_baseline="top", text_font_size="10pt",
+                                  text_color="#52606d",
                                   background_fill_color="white", background_fill_alpha=0.8, name="anim_values")
         f.add_layout(self.values_label)
         return f
@@ -534,7 +535,7 @@ class Animation:
         values = [f"T = {fr.time_unit:.3g} s" if fr.time_unit else "",
                   f"\u03b5 = {fr.eps:.3f}" if fr.eps is not None else ""]
         self.values_label.text = "   ".join(v for v in values if v)
-        self.caption.text = (f"Reduced time t/T{' (T: the time unit, lower right)' if fr.time_unit else ''}; "
+        self.caption.text = (f"Reduced time t/T{' (T: the time unit, upper right)' if fr.time_unit else ''}; "
                              f"{who}. Overlap and gap drawn {fr.magnification:g}\u00d7 "
                              f"(orange: in contact; hatched: the residual deformation after separation, "
                              f"dashed: outline at separation). Keys: space play/pause, \u2190 \u2192 step.")
