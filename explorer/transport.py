@@ -1,16 +1,17 @@
 """Low-latency transport between the browser and the server: two fixed delays removed.
 
-Measured on this machine (``tests/benchmarks/bench_latency.py`` and its ``--floor`` probe, minimal apps,
-headless Chromium, slider release -> new data in the page, p50):
+Measured on this machine by ``python3 tests/benchmarks/bench_latency.py --floor`` (the smallest app
+with the dashboard's update path, ``tests/benchmarks/floor_app.py``; slider release -> new data in
+the page, p50; ``tests/benchmarks/results/latency-floor.md``):
 
 * **Nagle's algorithm.** Bokeh writes each protocol message as several websocket frames (header,
   metadata, content, buffers). Without ``TCP_NODELAY`` the kernel holds the second small write until
-  the first is acknowledged, and the browser delays that ACK by ~40 ms. A raw Bokeh app: 51 ms ->
-  9 ms with ``TCP_NODELAY``.
+  the first is acknowledged, and the browser delays that ACK by ~40 ms. A plain Bokeh app: 47 ms ->
+  6 ms with ``TCP_NODELAY``.
 * **Panel's change debounce.** Panel waits ``Syncable._debounce`` = 50 ms before it processes a
   property change from the browser (to coalesce bursts). The dashboard's sliders send their value to
   Python only on release (``value_throttled``), so there is no burst to coalesce; changes arriving in
-  one message are still processed together. A minimal Panel app: 62 ms -> 25 ms with both fixes.
+  one message are still processed together. A Panel app: 58 ms -> 18 ms with both fixes.
 
 :func:`configure` applies both; it is idempotent and affects only server sessions of this process
 (the notebook comm path and the static export do not use either).

@@ -130,9 +130,59 @@ def measure(p) -> dict[str, list[float]]:
         ("baseline: small server round trip (refused typed entry -> its message), next frame", roundtrip)])
 
 
+#: --floor: release -> the new data applied in the page (no paint), in the minimal floor_app.
+FLOOR = """async ([id, x, E]) => { const doc = Bokeh.documents[0]; const m = doc.get_model_by_id(id);
+  const base = doc.get_model_by_name('curve_base'); let t1 = null;
+  const h = () => { if (t1 === null) t1 = performance.now(); };
+  base.connect(base.properties.data.change, h);
+  const t0 = performance.now(); m.setv({value: x, value_throttled: x});
+  while (t1 === null) { await new Promise(r => setTimeout(r, 1)); if (performance.now() - t0 > 20000) return -1; }
+  base.disconnect(base.properties.data.change, h); return t1 - t0; }"""
+
+
+def floor(p) -> int:
+    """The transport's fixed delays in the smallest app (``floor_app.py``), without and with the fixes."""
+    app = Path(__file__).with_name("floor_app.py")
+    lines = ["# Latency floor: the smallest app, release -> new data in the page", "",
+             f"Measured {datetime.datetime.now().isoformat(timespec='minutes')} by "
+             "`python3 tests/benchmarks/bench_latency.py --floor`: one slider, one 400-point line "
+             "(`floor_app.py`), 40 releases each, headless Chromium; no paint included.", "",
+             "| app | transport | p50 [ms] | p95 [ms] |", "|---|---|---|---|"]
+    for kind in ("bokeh", "panel"):
+        for fix in ("0", "1"):
+            os.environ.update(HKK_FLOOR_KIND=kind, HKK_FLOOR_FIX=fix)
+
+            def command(port, kind=kind):
+                return [sys.executable, "-m", kind, "serve", str(app), "--port", str(port),
+                        "--allow-websocket-origin", f"127.0.0.1:{port}"]
+
+            with served(command=command, ready_path="floor_app") as url:
+                browser = launch_chromium(p)
+                page = browser.new_page()
+                page.goto(url + "floor_app")
+                page.wait_for_function("() => window.Bokeh && Bokeh.documents[0]"
+                                       " && Bokeh.documents[0].get_model_by_name('curve_base')")
+                page.wait_for_timeout(1000)
+                sid = page.evaluate(FIND)
+                x0 = page.evaluate("(id) => Bokeh.documents[0].get_model_by_id(id).value", sid)
+                xs = [page.evaluate(FLOOR, [sid, x0 + 0.013 * (i + 1) * (1 if i % 2 else -1),
+                                            float(f"{10 ** (x0 + 0.013 * (i + 1) * (1 if i % 2 else -1)):.3g}")])
+                      for i in range(40)]
+                browser.close()
+            what = "TCP_NODELAY, no debounce (`explorer.transport`)" if fix == "1" else "as installed"
+            lines.append(f"| {kind} | {what} | {statistics.median(xs):.1f} | {pct(xs, 0.95):.1f} |")
+    text = "\n".join(lines) + "\n"
+    (ROOT / "tests" / "benchmarks" / "results" / "latency-floor.md").write_text(text)
+    print(text)
+    return 0
+
+
 def main() -> int:
     from playwright.sync_api import sync_playwright
 
+    if "--floor" in sys.argv:
+        with sync_playwright() as p:
+            return floor(p)
     repeat = int(sys.argv[sys.argv.index("--repeat") + 1]) if "--repeat" in sys.argv else 1
     with sync_playwright() as p:
         runs = [measure(p) for _ in range(repeat)]
