@@ -45,7 +45,7 @@ LABELS = {
 
 #: Delay [ms] between sending the curves and integrating the trace (see Dashboard._schedule_trace):
 #: about the time the browser needs to receive and paint the curves.
-TRACE_DELAY_MS = 40
+TRACE_DELAY_MS = 60
 
 #: Visible velocity window [m/s] of the eps(v), tau(v) plots (the curves extend beyond; pan or zoom).
 V_WINDOW = (1e-6, 1e3)
@@ -556,7 +556,8 @@ class Dashboard:
             # Panel writes a callback's messages when the event loop is free again: a next-tick
             # callback would integrate before the curves leave. TRACE_DELAY_MS later they have
             # gone and the browser is painting them; on 2 shared cores, integrating the trace while
-            # the browser paints delayed the curves (p95 142 ms at 16 ms delay, 116 ms at 40 ms).
+            # the browser paints delayed the curves (their p95: 142 ms at 16 ms delay, 121 ms at 40 ms,
+            # 98 ms at 60 ms; the trace's own p95 stayed ~190-200 ms).
             doc.add_timeout_callback(self._deferred_trace, TRACE_DELAY_MS)
 
     async def _deferred_trace(self):
