@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import json
 
-__all__ = ["SHIFT_JS", "rescale_code", "shift_factors_js"]
+__all__ = ["SHIFT_JS", "TAU_AXIS_JS", "TAU_PAD", "TAU_FILL", "rescale_code", "shift_factors_js"]
 
 #: ``hkk_shift(base, cur, gt) -> [s, u]``; ``base``/``cur`` hold ``E, nu, rho, d, D, target``.
 SHIFT_JS = """
@@ -39,14 +39,32 @@ function hkk_shift(base, cur, gt) {
 """
 
 
-def shift_factors_js(target_factors: dict[str, float]) -> str:
-    """JS defining ``GT`` (the target factors) and ``hkk_shift``."""
-    return f"const GT = {json.dumps(target_factors)};\n{SHIFT_JS}"
-
-
 #: Padding factor of the tau axis around the visible curves (log axis), and the least share of the
 #: axis' decades the padded curves must fill for the axis to be kept (``explorer.views.tau_axis_range``).
 TAU_PAD, TAU_FILL = 3.0, 0.5
+
+#: ``hkk_tau_axis(v, tau, tau_el, vwin, range, keep)``: fit the Range1d ``range`` to the curves visible
+#: in ``vwin`` [m/s], padded by TAU_PAD; with ``keep`` the range stays while they lie inside it and fill
+#: TAU_FILL of its decades. The rule of :func:`explorer.views.tau_axis_range`, for the browser.
+TAU_AXIS_JS = f"""
+function hkk_tau_axis(v, tau, tau_el, vwin, range, keep) {{
+  let lo = Infinity, hi = 0;
+  for (let i = 0; i < v.length; i++) {{
+    if (v[i] < vwin[0] || v[i] > vwin[1]) continue;
+    for (const y of [tau[i], tau_el[i]]) {{ if (y > 0 && isFinite(y)) {{ lo = Math.min(lo, y); hi = Math.max(hi, y); }} }}
+  }}
+  if (!(hi > 0)) return;
+  const fit = [lo / {TAU_PAD!r}, hi * {TAU_PAD!r}];
+  if (keep && lo >= range.start && hi <= range.end
+      && Math.log(fit[1] / fit[0]) >= {TAU_FILL!r} * Math.log(range.end / range.start)) return;
+  range.start = fit[0]; range.end = fit[1];
+}}
+"""
+
+
+def shift_factors_js(target_factors: dict[str, float]) -> str:
+    """JS defining ``GT`` (the target factors), ``hkk_shift`` and ``hkk_tau_axis``."""
+    return f"const GT = {json.dumps(target_factors)};\n{SHIFT_JS}{TAU_AXIS_JS}"
 
 
 def rescale_code(target_factors: dict[str, float], v_window: tuple[float, float]) -> str:
@@ -68,7 +86,7 @@ def rescale_code(target_factors: dict[str, float], v_window: tuple[float, float]
 
     The arrays are changed in place and ``change.emit()`` re-renders without a server round trip.
     """
-    return shift_factors_js(target_factors) + f"const VWIN = {json.dumps(list(v_window))}, TAU_PAD = {TAU_PAD!r}, TAU_FILL = {TAU_FILL!r};" + """
+    return shift_factors_js(target_factors) + f"const VWIN = {json.dumps(list(v_window))};" + """
 const b = base.data;
 const bp = {E: b.E[0], nu: b.nu[0], rho: b.rho[0], d: b.d[0], D: b.D[0], target: b.target[0]};
 const cur = {E: Math.pow(10, sE.value), D: Math.pow(10, sD.value), d: Math.pow(10, sd.value),
@@ -81,20 +99,9 @@ for (let i = 0; i < d.v0.length; i++) {
   d.v[i] = d.v0[i] * s; d.tau[i] = d.tau0[i] * u; d.tau_el[i] = d.tau_el0[i] * u;
 }
 src.change.emit();
-// tau axis (explorer.views.tau_axis_range): the visible current and elastic curves, padded x3;
-// kept while they stay inside it and fill at least TAU_FILL of its decades (a steady axis to read
-// while dragging, and no axis re-measure in every frame)
-let lo = Infinity, hi = 0;
-for (let i = 0; i < d.v.length; i++) {
-  if (d.v[i] < VWIN[0] || d.v[i] > VWIN[1]) continue;
-  for (const y of [d.tau[i], d.tau_el[i]]) { if (y > 0 && isFinite(y)) { lo = Math.min(lo, y); hi = Math.max(hi, y); } }
-}
-if (hi > 0) {
-  const fit = [lo / TAU_PAD, hi * TAU_PAD];
-  const keep = lo >= tau_y.start && hi <= tau_y.end
-               && Math.log(fit[1] / fit[0]) >= TAU_FILL * Math.log(tau_y.end / tau_y.start);
-  if (!keep) { tau_y.start = fit[0]; tau_y.end = fit[1]; }
-}
+// tau axis kept while the curves stay inside it (a steady axis to read while dragging, and no axis
+// re-measure in every frame), refitted otherwise
+hkk_tau_axis(d.v, d.tau, d.tau_el, VWIN, tau_y, true);
 for (const arrows of [arrows_eps, arrows_tau]) {
   const a = arrows.data;
   for (let i = 0; i < a.x1_0.length; i++) {

@@ -250,13 +250,8 @@ for (let i = 0; i < n; i++) {
 }
 src.data = {v: v, eps: bank.eps, tau: tau, tau_el: tau_el, v0: bank.v0, tau0: bank.tau0, beta: bank.beta,
             eps_small: bank.eps_small, eps_large: bank.eps_large};
-// tau axis: the visible part of the current and the elastic curve, padded by a factor 3 (log axis)
-let lo = Infinity, hi = 0;
-for (let i = 0; i < n; i++) {
-  if (v[i] < VWIN[0] || v[i] > VWIN[1]) continue;
-  for (const y of [tau[i], tau_el[i]]) { if (y > 0 && isFinite(y)) { lo = Math.min(lo, y); hi = Math.max(hi, y); } }
-}
-if (hi > 0) { tau_y.start = lo / 3; tau_y.end = hi * 3; }
+// tau axis: fitted to the visible part of the current and the elastic curve (explorer.clientside)
+hkk_tau_axis(v, tau, tau_el, VWIN, tau_y, false);
 // the shift arrow joins equal-beta points, reference -> current, near the middle of the window
 let best = 0, bd = Infinity;
 for (let i = 0; i < n; i++) {

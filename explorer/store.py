@@ -42,7 +42,7 @@ CANONICAL_V = (2.2771729071294e-21, 2.2771729071294e4)
 N_TABLE, N_DIRECT = 400, 120
 #: Solver tolerance of the drawn traces: the readout's end time, residual overlap and delta at separation
 #: (4 significant figures at most) change by < 1e-10 against the engine's 1e-13, at half the cost
-#: (``tests/test_explorer_store.py``).
+#: (``tests/test_api.py::test_trace_display_tolerance_changes_nothing_shown``).
 TRACE_RTOL = 1e-10
 #: Slope-guide ranges in beta: small-v guide below, large-v guide above.
 SMALL_BETA, LARGE_BETA = 0.3, 3.0

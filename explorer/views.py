@@ -123,6 +123,12 @@ class _Batch:
     active = False
 
 
+def _served_doc():
+    """The current document if it belongs to a server session, else None (tests, notebooks)."""
+    doc = pn.state.curdoc
+    return doc if doc is not None and doc.session_context is not None else None
+
+
 def apply_soon(fn) -> None:
     """Run ``fn`` (a state change) so that everything it causes reaches the browser as one message.
 
@@ -131,8 +137,8 @@ def apply_soon(fn) -> None:
     ``pn.io.hold()``: the URL, the typed entry and the recomputed curves then travel together
     instead of as three messages the browser handles one by one.
     """
-    doc = pn.state.curdoc
-    if doc is None or doc.session_context is None:
+    doc = _served_doc()
+    if doc is None:
         fn()
         return
 
@@ -523,8 +529,8 @@ class Dashboard:
         on the next tick the lock is free and the new curves are written at once. Several parameter
         changes in one tick (a preset, a link) give one recompute.
         """
-        doc = pn.state.curdoc
-        if _Batch.active or doc is None or doc.session_context is None:
+        doc = _served_doc()
+        if _Batch.active or doc is None:
             (self.update_curves if what == "curves" else self.update_point)()
             return
         first = not self._pending
@@ -547,8 +553,8 @@ class Dashboard:
         collision integrates; outside one (tests, notebooks) the trace is computed at once. Several
         requests before the next tick give one trace.
         """
-        doc = pn.state.curdoc
-        if doc is None or doc.session_context is None:
+        doc = _served_doc()
+        if doc is None:
             self.update_trace()
             return
         if not self._trace_pending:
