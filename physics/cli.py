@@ -3,7 +3,7 @@
 Subcommands
 -----------
 restitution   eps and tau at given impact velocities (HKK, eq. 6, or cohesive with ``--gamma``)
-tables        verify or regenerate the cached master curves (``--rebuild``)
+tables        verify the data tables (rebuilding stale ones into the user's cache) or ``--rebuild`` them
 drop, fit     ball drop with gravity and fitting D to data (see :mod:`physics.cli_experiment`)
 
 Errors in the arguments exit with code 2 and one line on stderr.
@@ -19,6 +19,7 @@ import sys
 
 import numpy as np
 
+from .data import REGISTRY
 from .geometry import TARGETS
 from .reduced import CRITERIA
 
@@ -96,19 +97,18 @@ def _restitution(args) -> int:
 
 
 def _tables(args) -> int:
-    from . import assets, cohesion, master
+    from . import data
 
+    chosen = [data.spec(args.only)] if args.only else data.specs()
     if args.rebuild:
-        if args.only in (None, "master"):
-            path = master.build()
-            print(f"wrote {path} and {assets.sidecar(path).name}")
-        if args.only in (None, "fig6"):
-            cohesion.build_fig6_tables(progress=sys.stderr)
-            print(f"wrote {cohesion.FIG6_ASSET} and {assets.sidecar(cohesion.FIG6_ASSET).name}")
+        for sp in chosen:
+            path = data.build(sp, args.out, progress=sys.stderr)
+            print(f"wrote {path} and {data.sidecar(path).name}")
         return 0
-    out = {"master": master.load(rebuild=False).meta}
-    cols = [f"{dm}_{br}_eps_max" for dm, br in cohesion.FIG6_VARIANTS]
-    out["fig6"] = assets.read(cohesion.FIG6_ASSET, {"format": cohesion.FIG6_FORMAT}, cols)[1]
+    out = {}
+    for sp in chosen:
+        got = data.load(sp, progress=sys.stderr)
+        out[sp.name] = {**got.meta, "source": got.source}
     print(json.dumps(out, indent=2))
     return 0
 
@@ -137,9 +137,12 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--json", action="store_true", help='print {"v": [...], "eps": [...], "tau": [...]} (SI)')
     r.set_defaults(func=_restitution)
 
-    t = sub.add_parser("tables", help="verify the cached tables and show their provenance, or --rebuild them")
-    t.add_argument("--rebuild", action="store_true", help="integrate every knot again (minutes)")
-    t.add_argument("--only", choices=("master", "fig6"), default=None, help="rebuild only one of the tables")
+    t = sub.add_parser("tables", help="verify the data tables and show their provenance, or --rebuild them")
+    t.add_argument("--rebuild", action="store_true",
+                   help="integrate every table again (minutes, every core) into the user's cache directory")
+    t.add_argument("--only", choices=list(REGISTRY), default=None, help="only this table")
+    t.add_argument("--out", default=None, metavar="DIR",
+                   help="with --rebuild: write here instead (physics/data regenerates the shipped copies)")
     t.set_defaults(func=_tables)
 
     for name in _PLUGINS:

@@ -76,7 +76,7 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq, minimize_scalar
 
 from . import _validate as V
-from . import assets
+from . import data
 from . import jkr
 from .geometry import ContactGeometry, target_geometry
 from .reduced import beta as _beta, length_scale, time_scale
@@ -697,29 +697,31 @@ def _build_fig6_table(damping: str, break_at: str, n: int = 22, n_edge: int = 12
     return Fig6Table(lc, em, lb, cc, damping, break_at)
 
 
-FIG6_ASSET = assets.ASSETS / "fig6_tables.npz"
 FIG6_FORMAT = 1
 FIG6_VARIANTS = tuple((dm, br) for dm in ("eq10", "eq16") for br in ("delta-c", "max-tension"))
 
 
-def build_fig6_tables(path=FIG6_ASSET, progress=None) -> dict:
-    """Build every Fig. 6 table variant and store them with provenance (``python -m physics tables --rebuild``)."""
+def _fig6_variant(variant) -> Fig6Table:
+    return _build_fig6_table(*variant)
+
+
+def build_fig6_tables(path, progress=None, *, workers: int | None = None) -> dict:
+    """Build every Fig. 6 table variant (one process each, up to every core) and store them with
+    provenance at ``path`` (``python -m physics tables --rebuild``)."""
     import time
 
     t0 = time.perf_counter()
+    tables = data.run_pool(_fig6_variant, FIG6_VARIANTS, label="Fig. 6 tables, variants", workers=workers,
+                           progress=progress)
     arrays = {}
-    for i, (dm, br) in enumerate(FIG6_VARIANTS, 1):
-        t = _build_fig6_table(dm, br)
+    for (dm, br), t in zip(FIG6_VARIANTS, tables):
         key = f"{dm}_{br}"
         # log_beta_star is nan where eps_max = 0 (capture); store a finite marker and the mask
         arrays[f"{key}_log_chi"] = t.log_chi
         arrays[f"{key}_eps_max"] = t.eps_max
         arrays[f"{key}_log_beta_star"] = np.nan_to_num(t.log_beta_star, nan=0.0)
         arrays[f"{key}_chi_c"] = np.array([t.chi_c])
-        if progress is not None:
-            progress.write(f"  fig6 table {i}/{len(FIG6_VARIANTS)} ({dm}, {br}) {time.perf_counter() - t0:5.0f} s\n")
-            progress.flush()
-    return assets.write(path, arrays, {
+    return data.write(path, arrays, {
         "format": FIG6_FORMAT,
         "what": "Fig. 6 universal curves: max over v of eps, and beta at that max, vs chi = beta^3 kappa",
         "paper": "Antypov, Elliott & Hancock, Phys. Rev. E 84, 021303 (2011), Sec. V, Fig. 6",
@@ -729,27 +731,32 @@ def build_fig6_tables(path=FIG6_ASSET, progress=None) -> dict:
     })
 
 
+#: The data file of the Fig. 6 tables (:mod:`physics.data`).
+FIG6_SPEC = data.Spec(
+    name="fig6_tables", expect={"format": FIG6_FORMAT, "variants": [list(v) for v in FIG6_VARIANTS]},
+    columns=tuple(f"{dm}_{br}_{c}" for dm, br in FIG6_VARIANTS for c in ("log_chi", "eps_max", "log_beta_star",
+                                                                           "chi_c")),
+    build=build_fig6_tables, what="the Fig. 6 tables", cpu_seconds=80.0)
+
+
 @functools.lru_cache(maxsize=8)
 def fig6_table(damping: str = "eq10", break_at: str = "delta-c") -> Fig6Table:
-    """The universal Fig. 6 table: read from ``assets/fig6_tables.npz`` (verified), else integrated.
+    """The universal Fig. 6 table of one variant, from the verified data file ``fig6_tables``.
 
     Measured error against direct maximisation: <= 6e-6 in ``eps_max``, <= 5e-3 relative in the
-    velocity of the maximum (``tests/test_cohesion.py``). Loading costs milliseconds; integrating a
-    missing variant about 15 s (reported on stderr).
+    velocity of the maximum (``tests/test_cohesion.py``). Loading costs milliseconds; a missing or
+    stale file is rebuilt into the user's cache directory (about 40 s on two cores, progress on
+    stderr). A variant that is not tabulated (``damping="critical"``) is integrated (about 15 s).
     """
-    import sys
-
+    V.choice("damping", damping, DAMPINGS)
+    V.choice("break_at", break_at, BREAK_RULES)
+    if (damping, break_at) not in FIG6_VARIANTS:
+        return _build_fig6_table(damping, break_at)
+    arrays = data.load(FIG6_SPEC).arrays
     key = f"{damping}_{break_at}"
-    if (damping, break_at) in FIG6_VARIANTS:
-        try:
-            cols = [f"{key}_{c}" for c in ("log_chi", "eps_max", "log_beta_star", "chi_c")]
-            data, _ = assets.read(FIG6_ASSET, {"format": FIG6_FORMAT}, cols)
-            em = data[f"{key}_eps_max"]
-            lb = np.where(em > 0, data[f"{key}_log_beta_star"], np.nan)
-            return Fig6Table(data[f"{key}_log_chi"], em, lb, float(data[f"{key}_chi_c"][0]), damping, break_at)
-        except assets.StaleAssetError as err:
-            sys.stderr.write(f"hkk-explorer: {err}; integrating the Fig. 6 table ({damping}, {break_at}), ~15 s\n")
-    return _build_fig6_table(damping, break_at)
+    em = arrays[f"{key}_eps_max"]
+    lb = np.where(em > 0, arrays[f"{key}_log_beta_star"], np.nan)
+    return Fig6Table(arrays[f"{key}_log_chi"], em, lb, float(arrays[f"{key}_chi_c"][0]), damping, break_at)
 
 
 def fig6(gamma, *, d, target: str = "free-sphere", E, nu, rho, D,

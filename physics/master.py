@@ -21,9 +21,10 @@ continuous) and each with a measured error (``tests/test_master.py``):
 * overlap criterion, ``beta > 1e3``: ``eps = C beta^(-5)`` (inertia, elasticity and damping balance
   at ``x ~ beta^-4``, ``t ~ beta``), ``tau* = beta ((10/3) ln beta + B)``.
 
-The table lives in ``assets/master_tables.npz`` with a provenance sidecar ``master_tables.json``
-(generator command, tolerances, versions, SHA-256). It is loaded once per process, verified on load
-and rebuilt, with a message and progress on stderr, if missing or stale. Regenerate with::
+The table ships in the package as ``physics/data/master_tables.npz`` with a provenance sidecar
+``master_tables.json`` (generator command, tolerances, versions, SHA-256), read through
+:mod:`physics.data`. It is loaded once per process, verified on load and, if missing or stale,
+rebuilt into the user's cache directory with a message and progress on stderr. Rebuild with::
 
     python -m physics tables --rebuild
 """
@@ -32,7 +33,6 @@ from __future__ import annotations
 
 import functools
 import math
-import os
 import sys
 import time
 from dataclasses import dataclass
@@ -40,14 +40,12 @@ from pathlib import Path
 
 import numpy as np
 
-from . import assets
+from . import data
 from .closed_forms import C1_SMALL_DAMPING, TAU_ELASTIC, X_MAX_ELASTIC
 
-__all__ = ["Table", "lookup", "load", "build", "ASSET", "SIDECAR", "BETA_MIN", "BETA_MAX", "FORMAT"]
+__all__ = ["Table", "lookup", "load", "build", "SPEC", "BETA_MIN", "BETA_MAX", "FORMAT"]
 
 FORMAT = 2
-ASSET = assets.ASSETS / "master_tables.npz"
-SIDECAR = assets.sidecar(ASSET)
 BETA_MIN = 1e-7
 BETA_MAX = {"force": 1e7, "overlap": 1e3}
 KNOTS_PER_DECADE = 100
@@ -76,33 +74,22 @@ def _solve_knot(args):
     return math.log(r.one_minus_eps), math.log(r.eps), math.log(r.tau), math.log(r.x_max)
 
 
-def build(path: Path = ASSET, *, workers: int | None = None, progress=sys.stderr) -> Path:
-    """Integrate every knot of both tables and write the asset and its provenance sidecar.
+def build(path: Path, progress=sys.stderr, *, workers: int | None = None) -> Path:
+    """Integrate every knot of both tables and write the table and its provenance sidecar at ``path``.
 
-    Takes a few minutes on two cores (the overlap criterion is slow near ``beta = 1e3``, where the
-    attractive creep lasts ``~ beta ln beta``). Progress goes to ``progress`` (a text stream).
+    About two CPU-minutes, spread over ``workers`` processes (default: every core); the overlap
+    criterion is slow near ``beta = 1e3``, where the attractive creep lasts ``~ beta ln beta``.
+    Progress goes to ``progress`` (a text stream) from the first second.
     """
-    from concurrent.futures import ProcessPoolExecutor
-
-    import scipy
-
     t0 = time.perf_counter()
     jobs = [(u, c) for c in ("force", "overlap") for u in _grid(c)]
     # Expensive knots first, so the pool stays balanced.
     order = sorted(range(len(jobs)), key=lambda i: -(jobs[i][0] if jobs[i][1] == "overlap" else -99))
+    solved = data.run_pool(_solve_knot, [jobs[i] for i in order], label="master tables, knots",
+                           workers=workers, progress=progress)
     results = [None] * len(jobs)
-    workers = workers or max(1, os.cpu_count() or 1)
-    with ProcessPoolExecutor(max_workers=workers) as ex:
-        futs = {i: ex.submit(_solve_knot, jobs[i]) for i in order}
-        for done, i in enumerate(order, 1):
-            results[i] = futs[i].result()
-            if progress is not None and (done % 25 == 0 or done == len(jobs)):
-                el = time.perf_counter() - t0
-                bar = "#" * int(30 * done / len(jobs))
-                progress.write(f"\r  master tables [{bar:<30}] {done}/{len(jobs)} knots, {el:5.0f} s")
-                progress.flush()
-    if progress is not None:
-        progress.write("\n")
+    for i, r in zip(order, solved):
+        results[i] = r
     values = {}
     k = 0
     for c in ("force", "overlap"):
@@ -113,7 +100,7 @@ def build(path: Path = ASSET, *, workers: int | None = None, progress=sys.stderr
     return path
 
 
-def write(values: dict, path: Path = ASSET, *, seconds: float | None = None) -> dict:
+def write(values: dict, path: Path, *, seconds: float | None = None) -> dict:
     """Fit the quintic splines to the knot values and write the asset (piecewise-polynomial form).
 
     ``values[criterion]`` is an ``(n, 4)`` array of ``ln(1-eps), ln eps, ln tau*, ln x_max*`` at the
@@ -137,7 +124,7 @@ def write(values: dict, path: Path = ASSET, *, seconds: float | None = None) -> 
                     fact *= kk
                 coef[kk] = spl.derivative(kk)(u[:-1]) / fact if kk else spl(u[:-1])
             arrays[f"{c}_{f}_poly"] = coef
-    return assets.write(path, arrays, {
+    return data.write(path, arrays, {
         "format": FORMAT,
         "what": "HKK master curves: ln(1-eps), ln eps, ln tau*, ln x_max* vs u = ln beta",
         "paper": "Antypov, Elliott & Hancock, Phys. Rev. E 84, 021303 (2011), Sec. III",
@@ -163,10 +150,11 @@ class _Curve:
 
 @dataclass(frozen=True)
 class Table:
-    """The loaded master curves of both criteria, with their provenance."""
+    """The loaded master curves of both criteria, with their provenance and where they were read."""
 
     curves: dict
     meta: dict
+    source: str = ""
 
     def lookup(self, beta, criterion: str = "force"):
         """``(eps, one_minus_eps, tau*, x_max*)`` arrays at ``beta`` (any shape, ``beta >= 0``)."""
@@ -256,27 +244,26 @@ def _make_curve(criterion: str, data) -> _Curve:
     return _Curve(criterion, float(u[0]), float(u[-1]), spl, edge_lo, edge_hi)
 
 
-StaleTableError = assets.StaleAssetError
+StaleTableError = data.StaleDataError
+
+_COLUMNS = tuple(f"{c}_{f}" for c in ("force", "overlap")
+                 for f in ("u",) + _FIELDS + tuple(x + "_poly" for x in _FIELDS))
+
+#: The data file: verified against the format and the grid, built by :func:`build`.
+SPEC = data.Spec(name="master_tables", expect={"format": FORMAT, "knots_per_decade": KNOTS_PER_DECADE,
+                                               "beta_max": BETA_MAX},
+                 columns=_COLUMNS, build=build, what="the master tables", cpu_seconds=140.0)
 
 
-def _read(path: Path) -> tuple[dict, dict]:
-    cols = [f"{c}_{f}" for c in ("force", "overlap") for f in ("u",) + _FIELDS + tuple(x + "_poly" for x in _FIELDS)]
-    expect = {"format": FORMAT, "knots_per_decade": KNOTS_PER_DECADE, "beta_max": BETA_MAX}
-    return assets.read(path, expect, cols)
+def load(directory=None, *, rebuild: bool = True) -> Table:
+    """Read and verify the master tables.
 
-
-def load(path: Path = ASSET, *, rebuild: bool = True) -> Table:
-    """Read and verify the master tables; rebuild them (with progress on stderr) if stale."""
-    try:
-        data, meta = _read(path)
-    except StaleTableError as err:
-        if not rebuild:
-            raise
-        sys.stderr.write(f"hkk-explorer: master tables need rebuilding ({err}); this takes a few minutes\n")
-        build(path)
-        data, meta = _read(path)
-    curves = {c: _make_curve(c, data) for c in ("force", "overlap")}
-    return Table(curves=curves, meta=meta)
+    ``directory=None`` looks where :func:`physics.data.load` looks (shipped, then cached) and
+    rebuilds into the cache if ``rebuild``; a ``directory`` reads only that directory.
+    """
+    got = data.read(SPEC, Path(directory)) if directory is not None else data.load(SPEC, rebuild=rebuild)
+    curves = {c: _make_curve(c, got.arrays) for c in ("force", "overlap")}
+    return Table(curves=curves, meta=got.meta, source=got.source)
 
 
 @functools.lru_cache(maxsize=1)

@@ -76,7 +76,10 @@ def test_tables_command_prints_provenance():
     p = run("tables")
     assert p.returncode == 0, p.stderr
     out = json.loads(p.stdout)
-    assert out["master"]["generator"] == out["fig6"]["generator"] == "python -m physics tables --rebuild"
+    assert set(out) == {"master_tables", "fig6_tables"}
+    for meta in out.values():
+        assert meta["generator"] == "python -m physics tables --rebuild"
+        assert "physics/data/" in meta["source"]  # the shipped copies, not a rebuild
 
 
 def test_cohesive_restitution_json_has_captured():

@@ -1,13 +1,12 @@
 """The cached master curves against direct integration (issue: cached universal master curves)."""
 
 import math
-import shutil
 
 import numpy as np
 import pytest
 
 import physics
-from physics import master
+from physics import data, master
 from physics.integrate import solve_reduced
 
 MCC = dict(E=6e9, nu=0.3, rho=1560.0)
@@ -91,18 +90,18 @@ def test_api_table_and_direct_give_the_same_numbers():
 
 
 def test_the_table_verifies_its_checksum(tmp_path):
+    for ext in ("npz", "json"):
+        (tmp_path / f"master_tables.{ext}").write_bytes((data.shipped() / f"master_tables.{ext}").read_bytes())
+    master.load(tmp_path)  # an intact copy loads
     bad = tmp_path / "master_tables.npz"
-    shutil.copy(master.ASSET, bad)
-    shutil.copy(master.SIDECAR, master.assets.sidecar(bad))
-    master.load(bad, rebuild=False)  # an intact copy loads
     raw = bytearray(bad.read_bytes())
     raw[-100] ^= 0xFF
     bad.write_bytes(bytes(raw))
     with pytest.raises(master.StaleTableError, match="SHA-256"):
-        master.load(bad, rebuild=False)
-    master.assets.sidecar(bad).unlink()
+        master.load(tmp_path)
+    data.sidecar(bad).unlink()
     with pytest.raises(master.StaleTableError, match="missing"):
-        master.load(bad, rebuild=False)
+        master.load(tmp_path)
 
 
 def test_provenance_names_the_generator():
