@@ -61,7 +61,14 @@ def _fit(args) -> int:
     pct = round(100 * r.confidence, 6)
     print(f"# {r.v.size} points, target={r.target}, d={r.d:g} m, rho_eff={r.rho_eff:.6g} kg/m^3"
           f"{' (weighted by 1/sigma^2)' if r.weighted else ' (unweighted)'}")
-    print(f"D = {r.D:.6g} Pa s   {pct:g}% interval [{r.D_low:.6g}, {r.D_high:.6g}] Pa s")
+    if r.no_interval:
+        print(f"D = {r.D:.6g} Pa s   no {pct:g}% interval")
+    else:
+        hi = f">= {r.D_high:.6g}" if r.high_at_edge else f"{r.D_high:.6g}"
+        rel = ">=" if r.optimum == "upper-edge" else "="
+        print(f"D {rel} {r.D:.6g} Pa s   {pct:g}% interval [{r.D_low:.6g}, {hi}] Pa s")
+    for note in r.notes():
+        print(f"# {note}")
     print(f"A = D (1 - nu^2) / E = {r.A:.4g} s   chi2 = {r.chi2:.4g} for {r.dof} dof")
     return 0
 

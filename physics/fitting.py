@@ -23,7 +23,11 @@ Data (:func:`read_drop_csv`): a CSV file with a header naming the columns, eithe
 optional ``sigma`` (impact velocity [m/s], restitution coefficient, its standard deviation), or ``H, h``
 (drop and rebound heights [m], ``eps = sqrt(h/H)``, ``v = sqrt(2 g H)``), again with an optional
 ``sigma`` of ``eps``. Blank lines and lines starting with ``#`` are comments. Every other row must be
-valid; invalid rows are all reported by line number (:class:`DataError`), never dropped.
+valid; invalid rows are all reported by line number (:class:`DataError`, whose message names the first
+few and counts the rest), never dropped. The file is UTF-8, with or without the byte-order mark that
+Excel's "CSV UTF-8" writes; other encodings are refused with the line of the first undecodable byte.
+Cells are separated by ``,``, or by ``;`` or a tab (then a decimal comma is accepted), as the
+header line shows.
 """
 
 from __future__ import annotations
@@ -49,8 +53,17 @@ __all__ = ["DataError", "DropData", "read_drop_csv", "FitResult", "fit_damping",
 COLUMNS = {"v": ("v", "velocity", "v_impact"), "eps": ("eps", "epsilon", "e"),
            "sigma": ("sigma", "std", "sd", "eps_std")}
 
-#: The beta range the fit searches (that of the master table for the force criterion).
+#: The beta range the fit scans (that of the master table for the force criterion). Below it the
+#: search continues analytically down to D = 0; above it the optimum or an interval end is reported
+#: as lying on the edge (``FitResult.optimum``, ``FitResult.high_at_edge``).
 _BETA_RANGE = (1e-7, 1e6)
+#: Accuracy of the master curve (tables against direct integration, tests require 1e-9): residuals
+#: below it carry no information about the scatter of the data.
+_MODEL_ACCURACY = 1e-9
+
+
+#: A message names this many invalid rows, then counts the rest (all are in ``DataError.problems``).
+MAX_LISTED = 5
 
 
 class DataError(ValueError):
@@ -59,8 +72,10 @@ class DataError(ValueError):
     def __init__(self, source: str, problems: list[tuple[int, str]]):
         self.source = source
         self.problems = problems
-        lines = "; ".join(f"line {n}: {why}" for n, why in problems)
-        super().__init__(f"{source}: {len(problems)} invalid row(s), none used: {lines}")
+        lines = "; ".join(f"line {n}: {why}" for n, why in problems[:MAX_LISTED])
+        more = len(problems) - MAX_LISTED
+        tail = f"; and {more} more invalid row(s)" if more > 0 else ""
+        super().__init__(f"{source}: {len(problems)} invalid row(s), none used: {lines}{tail}")
 
 
 @dataclass(frozen=True)
@@ -136,10 +151,25 @@ def read_drop_csv(path, *, g: float = STANDARD_GRAVITY) -> DropData:
     path = Path(path)
     source = str(path)
     try:
-        text = path.read_text()
+        raw = path.read_bytes()
     except OSError as err:
         raise ValueError(f"data = {source!r} cannot be read: {err.strerror}") from None
-    rows = list(csv.reader(text.splitlines()))
+    try:
+        # "utf-8-sig" drops the byte-order mark that Excel's "CSV UTF-8" writes before the header
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError as err:
+        line = raw.count(b"\n", 0, err.start) + 1
+        col = err.start - (raw.rfind(b"\n", 0, err.start) + 1) + 1
+        raise DataError(source, [(line, f"not UTF-8 text (byte 0x{raw[err.start]:02x} at column {col}); "
+                                        "save the file as UTF-8 (Excel: 'CSV UTF-8')")]) from None
+    if "\x00" in text:
+        line = text.count("\n", 0, text.index("\x00")) + 1
+        raise DataError(source, [(line, "contains NUL characters (binary or UTF-16 file); save it as UTF-8 CSV")])
+    lines = text.splitlines()
+    first = next((ln for ln in lines if ln.strip() and not ln.lstrip().startswith("#")), "")
+    # Spreadsheets in locales with a decimal comma separate cells by ";" (or a tab)
+    delim = next((c for c in (";", "\t") if c in first and "," not in first), ",")
+    rows = list(csv.reader(lines, delimiter=delim))
     body = [(n, r) for n, r in enumerate(rows, 1) if r and "".join(r).strip() and not r[0].lstrip().startswith("#")]
     if not body:
         raise DataError(source, [(1, "no header and no data")])
@@ -154,7 +184,10 @@ def read_drop_csv(path, *, g: float = STANDARD_GRAVITY) -> DropData:
         if len(r) > len(header):
             why.append(f"{len(r)} cells for {len(header)} columns")
         for key, j in idx.items():
-            x, err = _number(r[j] if j < len(r) else None, key)
+            cell = r[j] if j < len(r) else None
+            if cell is not None and delim != ",":
+                cell = cell.replace(",", ".")
+            x, err = _number(cell, key)
             if err:
                 why.append(err)
             vals[key] = x
@@ -228,11 +261,22 @@ class FitResult:
     sigma : ndarray or None
     curve_v, curve_eps : ndarray
         The fitted ``eps(v)`` curve on a log grid spanning the data (for plotting).
+    optimum : str
+        ``"interior"``; ``"elastic"``: every eps is 1 and ``D = 0`` is the exact best fit;
+        ``"upper-edge"``: ``S`` still decreases at the largest ``D`` searched (``D_edge``), so ``D`` is
+        only a lower bound (e.g. eps = 0 everywhere, reached only as ``D -> inf``).
+    high_at_edge : bool
+        ``D_high`` is the search range's edge ``D_edge``, not a root: the interval extends beyond it.
+    D_edge : float
+        The largest ``D`` searched [Pa s] (``beta = 1e6`` at the largest velocity).
+    no_interval : str or None
+        Why no interval exists (``D_low`` and ``D_high`` are then ``None``): identical rows, or an
+        unweighted fit without scatter.
     """
 
     D: float
-    D_low: float
-    D_high: float
+    D_low: float | None
+    D_high: float | None
     confidence: float
     A: float
     chi2: float
@@ -247,10 +291,31 @@ class FitResult:
     sigma: np.ndarray | None
     curve_v: np.ndarray
     curve_eps: np.ndarray
+    optimum: str = "interior"
+    high_at_edge: bool = False
+    D_edge: float = math.inf
+    no_interval: str | None = None
+
+    def notes(self) -> list[str]:
+        """Plain sentences on where the answer stands against the search range (empty if nowhere)."""
+        out = []
+        if self.optimum == "elastic":
+            out.append("every eps is 1: the best fit is D = 0 (no dissipation), exactly")
+        elif self.optimum == "upper-edge":
+            out.append(f"the optimum lies on the upper edge of the search range (D = {self.D_edge:.6g} Pa s, "
+                       "beta = 1e6 at the largest v): the data ask for at least this much damping; "
+                       "D is a lower bound, not a fit")
+        if self.high_at_edge:
+            out.append(f"the interval's upper end is the search range's edge: D_high >= {self.D_edge:.6g} Pa s")
+        if self.no_interval:
+            out.append(f"no confidence interval: {self.no_interval}")
+        return out
 
     def to_dict(self) -> dict:
         return {
             "D": self.D, "D_low": self.D_low, "D_high": self.D_high, "confidence": self.confidence,
+            "optimum": self.optimum, "high_at_edge": self.high_at_edge, "D_edge": self.D_edge,
+            "no_interval": self.no_interval, "notes": self.notes(),
             "A": self.A, "chi2": self.chi2, "dof": self.dof, "weighted": self.weighted,
             "target": self.target, "d": self.d, "rho_eff": self.rho_eff, "n": int(self.v.size),
             "curve": {"v": self.curve_v.tolist(), "eps": self.curve_eps.tolist()},
@@ -317,39 +382,90 @@ def fit_damping(v, eps, sigma=None, *, E: float, nu: float, rho: float, d: float
 
     u_lo = math.log(_BETA_RANGE[0] / b.min())
     u_hi = math.log(_BETA_RANGE[1] / b.max())
+    D_edge = math.exp(u_hi)  # the largest D searched: beyond it beta leaves the master table
+
+    def S_of_D(D):
+        return float(np.sum(w * (e - eps_of_beta(D * b, criterion=criterion, method=method)) ** 2))
+
     grid = np.linspace(u_lo, u_hi, 121)
     Sg = np.array([S(u) for u in grid])
     k = int(np.argmin(Sg))
-    a_, b_ = grid[max(k - 1, 0)], grid[min(k + 1, grid.size - 1)]
-    res = minimize_scalar(S, bounds=(a_, b_), method="bounded", options={"xatol": 1e-10})
-    u0, S0 = float(res.x), float(res.fun)
-    if S0 > Sg[k]:
-        u0, S0 = float(grid[k]), float(Sg[k])
+    optimum = "interior"
+    if k == 0:
+        # Below the grid the master curve continues analytically (eps = 1 - C1 beta as beta -> 0), so
+        # S is a smooth function of D down to D = 0 (eps = 1 exactly): a physical value, not a search
+        # bound. If every eps_i = 1, S(0) = 0 < S(D) for every D > 0 (eps < 1 whenever beta > 0): the
+        # optimum is D = 0 exactly. Otherwise dS/dD(0) = 2 C1 sum w_i (e_i - 1) b_i < 0 and the
+        # optimum is a positive D, found on [0, first grid point].
+        if np.all(e == 1.0):
+            D0, S0, optimum = 0.0, S_of_D(0.0), "elastic"
+        else:
+            res = minimize_scalar(S_of_D, bounds=(0.0, math.exp(grid[1])), method="bounded",
+                                  options={"xatol": 1e-12 * math.exp(grid[1])})
+            D0, S0 = float(res.x), float(res.fun)
+            if S0 > Sg[0]:
+                D0, S0 = math.exp(grid[0]), float(Sg[0])
+    else:
+        a_, b_ = grid[k - 1], grid[min(k + 1, grid.size - 1)]
+        res = minimize_scalar(S, bounds=(a_, b_), method="bounded", options={"xatol": 1e-10})
+        u0, S0 = float(res.x), float(res.fun)
+        if S0 > Sg[k]:
+            u0, S0 = float(grid[k]), float(Sg[k])
+        D0 = math.exp(u0)
+        if k == grid.size - 1 and u0 >= u_hi - 1e-9:
+            optimum = "upper-edge"  # S still falls at the edge: the data ask for more damping
+
+    no_interval = None
+    rms = math.sqrt(S0 / n)
+    distinct = {(float(x), float(y)) for x, y in zip(v, e)}
+    if sigma is None and len(distinct) < 2:
+        x, y = next(iter(distinct))
+        no_interval = (f"all {n} rows are the same measurement (v = {x:g} m/s, eps = {y:g}): without sigma "
+                       "there is no scatter to estimate the variance from; give sigma or distinct rows")
+    elif sigma is None and rms <= _MODEL_ACCURACY:
+        no_interval = (f"the residuals (rms {rms:.1g}) are below the master curve's accuracy "
+                       f"{_MODEL_ACCURACY:g}: without sigma there is no scatter to estimate the variance from; "
+                       "give sigma")
     if sigma is not None:
         thr = S0 + float(_chi2.ppf(conf, 1))
     else:
-        thr = S0 * (1.0 + float(_fdist.ppf(conf, 1, n - 1)) / (n - 1)) if n > 1 else math.inf
-        if thr == S0:  # a perfect fit: no scatter to estimate the variance from
-            thr = S0 + 1e-300
+        thr = S0 * (1.0 + float(_fdist.ppf(conf, 1, n - 1)) / (n - 1))
 
     def bound(direction):
-        step, u = 0.01, u0
+        """(end of the interval [Pa s], whether it is the search range's edge rather than a root)."""
+        if no_interval:
+            return None, False
+        if D0 == 0.0 and direction < 0:
+            return 0.0, False
+        u = math.log(D0) if D0 > 0.0 else u_lo
+        step = 0.01
         while True:
             u_new = u + direction * step
-            if (direction < 0 and u_new < u_lo) or (direction > 0 and u_new > u_hi):
-                return math.exp(u_lo if direction < 0 else u_hi)  # interval open to the table's edge
+            if direction > 0 and u_new > u_hi:
+                if S(u_hi) <= thr:
+                    return D_edge, True  # interval open beyond the table's edge
+                u_new = u_hi
+            if direction < 0 and u_new < u_lo:
+                # D = 0 is a physical end: the interval reaches it or has a root in (0, e^u)
+                if S_of_D(0.0) <= thr:
+                    return 0.0, False
+                hi_D = math.exp(u)
+                return brentq(lambda x: S_of_D(x) - thr, 0.0, hi_D, xtol=1e-12 * hi_D), False
             if S(u_new) > thr:
                 lo_, hi_ = sorted((u, u_new))
-                return math.exp(brentq(lambda x: S(x) - thr, lo_, hi_, xtol=1e-10))
+                return math.exp(brentq(lambda x: S(x) - thr, lo_, hi_, xtol=1e-10)), False
             u, step = u_new, step * 2.0
 
-    D0 = math.exp(u0)
+    (D_lo, _), (D_hi, hi_edge) = bound(-1), bound(+1)
     cv = np.geomspace(v.min() / 3.0, v.max() * 3.0, int(curve_points))
     ce = eps_of_beta(D0 * np.asarray(_beta(geom, 1.0, cv)), criterion=criterion, method=method)
     return FitResult(
-        D=D0, D_low=bound(-1), D_high=bound(+1), confidence=conf, A=D0 * (1.0 - nu**2) / E, chi2=S0,
-        dof=n - 1, weighted=sigma is not None, residuals=e - model(u0), target=target, d=float(d),
-        rho_eff=rho_eff, v=v, eps=e, sigma=s, curve_v=cv, curve_eps=np.asarray(ce),
+        D=D0, D_low=D_lo, D_high=D_hi, confidence=conf, A=D0 * (1.0 - nu**2) / E, chi2=S0,
+        dof=n - 1, weighted=sigma is not None, residuals=e - eps_of_beta(D0 * b, criterion=criterion,
+                                                                         method=method),
+        target=target, d=float(d), rho_eff=rho_eff, v=v, eps=e, sigma=s, curve_v=cv,
+        curve_eps=np.asarray(ce), optimum=optimum, high_at_edge=bool(hi_edge), D_edge=D_edge,
+        no_interval=no_interval,
     )
 
 
