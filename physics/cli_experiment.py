@@ -16,6 +16,7 @@ from __future__ import annotations
 import json
 
 from .geometry import TARGETS
+from .gravity import DROP_MAX_REBOUNDS, V_SEARCH_MAX
 
 __all__ = ["register"]
 
@@ -31,11 +32,29 @@ def _material(p, *, with_D: bool):
     p.add_argument("--g", type=float, default=None, help="gravitational acceleration [m/s^2] (default 9.80665)")
 
 
+#: Seconds between progress lines on stderr during a long drop.
+PROGRESS_EVERY = 1.0
+
+
 def _drop(args) -> int:
+    import sys
+    import time
+
     from .gravity import STANDARD_GRAVITY, drop
 
     g = STANDARD_GRAVITY if args.g is None else args.g
-    r = drop(E=args.E, nu=args.nu, rho=args.rho, d=args.d, D=args.D, H=args.H, g=g)
+    t0 = time.monotonic()
+    last = [t0]
+
+    def progress(n, v):
+        now = time.monotonic()
+        if now - last[0] >= PROGRESS_EVERY:
+            last[0] = now
+            sys.stderr.write(f"drop: {n} of at most {args.max_rebounds} rebounds, next impact {v:.4g} m/s, "
+                             f"{now - t0:.0f} s\n")
+
+    r = drop(E=args.E, nu=args.nu, rho=args.rho, d=args.d, D=args.D, H=args.H, g=g,
+             max_rebounds=args.max_rebounds, h_min=args.h_min, progress=progress)
     if args.json:
         print(json.dumps(r.to_dict()))
         return 0
@@ -43,8 +62,20 @@ def _drop(args) -> int:
     print(f"{'n':>4} {'v [m/s]':>14} {'eps [-]':>12} {'tau [s]':>12}")
     for i, b in enumerate(r.rebounds, 1):
         print(f"{i:>4} {b.v:>14.6g} {b.eps:>12.6g} {b.tau:>12.4g}")
-    print(f"# {len(r.rebounds)} rebound(s); next impact at {r.v_final:.4g} m/s stays in contact")
-    print(f"# cutoff impact velocity {r.v_cutoff:.6g} m/s; equilibrium overlap delta_0 {r.delta_0:.6g} m")
+    n = len(r.rebounds)
+    if r.stopped == "rest":
+        print(f"# {n} rebound(s); next impact at {r.v_final:.4g} m/s stays in contact")
+    else:
+        why = (f"--max-rebounds {args.max_rebounds}" if r.stopped == "max_rebounds"
+               else f"rebound height below --h-min {args.h_min:g} m")
+        print(f"# {n} rebound(s) integrated, stopped at {why}; next impact at {r.v_final:.4g} m/s")
+        print(f"# remainder (master curve estimate): at most ~{r.remaining:.4g} more rebound(s) in "
+              f"~{r.remaining_time:.4g} s of flight before the sphere rests")
+    if r.v_cutoff == float("inf"):
+        print(f"# no rebound at any impact velocity up to {V_SEARCH_MAX:g} m/s; "
+              f"equilibrium overlap delta_0 {r.delta_0:.6g} m")
+    else:
+        print(f"# cutoff impact velocity {r.v_cutoff:.6g} m/s; equilibrium overlap delta_0 {r.delta_0:.6g} m")
     return 0
 
 
@@ -78,6 +109,11 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("drop", help="ball drop with gravity: rebounds, cutoff, delta_0 (Fig. 5a)")
     _material(p, with_D=True)
     p.add_argument("--H", type=float, default=None, help="drop height [m] (default 100 d)")
+    p.add_argument("--max-rebounds", type=int, default=DROP_MAX_REBOUNDS,
+                   help=f"rebounds integrated at most (default {DROP_MAX_REBOUNDS}); the rest of the series "
+                   "is estimated and reported")
+    p.add_argument("--h-min", type=float, default=None,
+                   help="stop once a rebound rises less than this height [m]")
     p.add_argument("--json", action="store_true",
                    help='print {"rebounds": [{"v", "eps"}, ...], "v_cutoff", "delta_0", ...} (SI)')
     p.set_defaults(func=_drop)

@@ -43,6 +43,7 @@ a 30-point curve is ~0.1 s. A table would have to resolve the rebound/stick boun
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -65,10 +66,23 @@ __all__ = [
     "equilibrium_overlap",
     "solve_contact_gravity",
     "drop",
+    "DropCost",
+    "drop_cost",
+    "bounce_series",
+    "DROP_MAX_REBOUNDS",
+    "V_SEARCH_MAX",
     "cutoff_velocity",
     "restitution_with_gravity",
     "settle",
 ]
+
+#: Default bound on the rebounds :func:`drop` integrates one by one: one contact costs 4-16 ms on
+#: the shared 2-core machine, so at most ~5 s; beyond it the rest of the series is summed on the
+#: master curve (:func:`bounce_series`) and reported as the remainder.
+DROP_MAX_REBOUNDS = 300
+#: The cutoff search gives up above this impact velocity [m/s] (``v_cutoff = inf`` then: no rebound
+#: at any velocity up to it; far beyond it neither a Hertz contact nor Newtonian mechanics apply).
+V_SEARCH_MAX = 1e8
 
 #: Standard gravity [m/s^2] (CGPM 1901, exact). The paper's ``sqrt(2 g H) = 4.43 m/s`` at
 #: ``H = 1 m`` holds for any ``g`` between 9.79 and 9.83.
@@ -302,7 +316,8 @@ class DropResult:
     v_final : float
         The impact velocity [m/s] after which the sphere stayed in contact.
     v_cutoff : float
-        Cutoff impact velocity [m/s]: below it the sphere never leaves the plane.
+        Cutoff impact velocity [m/s]: below it the sphere never leaves the plane (``inf``: no rebound
+        at any impact velocity up to :data:`V_SEARCH_MAX`).
     delta_0 : float
         Equilibrium overlap [m] about which the sphere finally oscillates.
     energy_dissipated : float
@@ -311,6 +326,15 @@ class DropResult:
         accounts for ``g H - v_final^2 / 2``.
     g : float
         Gravitational acceleration used [m/s^2].
+    stopped : str
+        Why the rebound list ends: ``"rest"`` (the impact at ``v_final`` stays in contact: the whole
+        series), ``"max_rebounds"`` or ``"h_min"`` (the stated bound was reached; ``v_final`` is then
+        the next impact velocity and ``remaining`` estimates the rest).
+    remaining : float
+        Rebounds still to come after the list, an upper estimate on the master curve
+        (:func:`bounce_series`; 0 when at rest).
+    remaining_time : float
+        Their total flight time [s] (estimate, as ``remaining``; the series converges).
     """
 
     H: float
@@ -320,17 +344,35 @@ class DropResult:
     delta_0: float
     energy_dissipated: float
     g: float
+    stopped: str = "rest"
+    remaining: float = 0.0
+    remaining_time: float = 0.0
+
+    @property
+    def complete(self) -> bool:
+        """True if every rebound was integrated (the sphere came to rest)."""
+        return self.stopped == "rest"
 
     def to_dict(self) -> dict:
-        """The CLI's JSON object: ``{"rebounds": [{"v", "eps"}, ...], "v_cutoff", "delta_0"}`` (SI)."""
-        return {
+        """The CLI's JSON object: ``{"rebounds": [{"v", "eps"}, ...], "v_cutoff", "delta_0"}`` (SI).
+
+        Strict JSON: a cutoff above :data:`V_SEARCH_MAX` is ``null`` with ``v_cutoff_above``.
+        """
+        out = {
             "rebounds": [{"v": r.v, "eps": r.eps} for r in self.rebounds],
-            "v_cutoff": self.v_cutoff,
+            "n_rebounds": len(self.rebounds),
+            "v_cutoff": self.v_cutoff if math.isfinite(self.v_cutoff) else None,
             "delta_0": self.delta_0,
             "v_final": self.v_final,
             "H": self.H,
             "g": self.g,
+            "stopped": self.stopped,
+            "remaining": self.remaining if math.isfinite(self.remaining) else None,
+            "remaining_time": self.remaining_time if math.isfinite(self.remaining_time) else None,
         }
+        if not math.isfinite(self.v_cutoff):
+            out["v_cutoff_above"] = V_SEARCH_MAX
+        return out
 
 
 def _contact_at(col: Collision, v: float, g: float, rtol: float) -> GravityContact:
@@ -344,7 +386,9 @@ def cutoff_velocity(*, E: float, nu: float, rho: float, d: float, D: float,
     """The impact velocity [m/s] below which a sphere dropped on a plane does not rebound.
 
     Found by bisection in ``ln v`` on "clears the surface" (:class:`GravityContact`), to relative
-    precision ``xtol``. Parameters as :func:`drop`.
+    precision ``xtol``; at most ~100 contact integrations. ``inf`` if the sphere does not rebound at
+    any impact velocity up to :data:`V_SEARCH_MAX` (a tiny or strongly damped sphere).
+    Parameters as :func:`drop`.
     """
     col = _plane_collision(E, nu, rho, d, D)
     g = V.positive("g", g, "m/s^2")
@@ -358,9 +402,9 @@ def cutoff_velocity(*, E: float, nu: float, rho: float, d: float, D: float,
         if lo < 1e-30:
             return 0.0
     while not _contact_at(col, hi, g, rtol).clears:
-        hi *= 4.0
-        if hi > 1e8:
-            raise RuntimeError("no rebound found up to 1e8 m/s")
+        if hi >= V_SEARCH_MAX:
+            return math.inf
+        lo, hi = hi, min(4.0 * hi, V_SEARCH_MAX)
     while hi / lo - 1.0 > xtol:
         mid = math.sqrt(lo * hi)
         if _contact_at(col, mid, g, rtol).clears:
@@ -370,12 +414,143 @@ def cutoff_velocity(*, E: float, nu: float, rho: float, d: float, D: float,
     return math.sqrt(lo * hi)
 
 
+#: Per-bounce loss ``-ln eps`` below which :func:`bounce_series` sums by an integral: the
+#: trapezoidal sum over bounces then differs from the integral by O(rate) relative.
+_CONTINUUM_RATE = 1e-2
+
+
+def bounce_series(*, E: float, nu: float, rho: float, d: float, D: float, v_from: float, v_to: float,
+                  g: float = STANDARD_GRAVITY, points: int = 400) -> tuple[float, float]:
+    """Estimated rebounds and flight time [s] from an impact at ``v_from`` down to ``v_to`` [m/s].
+
+    Between impacts ``v_{n+1} = eps(beta(v_n)) v_n`` with ``eps`` from the master curve without
+    gravity (``-ln eps`` from ``1 - eps`` at full precision); the flight after an impact at ``v``
+    lasts ``2 eps v / g``. While the loss per bounce ``-ln eps`` exceeds 1e-2 the map is iterated
+    bounce by bounce; below it (and it only falls as ``v`` does, since ``eps`` decreases with
+    ``beta ~ v^(1/5)``) the rest is the integral
+
+    .. math:: n = \\int_{\\ln v_\\mathrm{to}}^{\\ln v}
+              \\frac{\\mathrm d\\ln v'}{-\\ln\\varepsilon(\\beta(v'))}, \\qquad
+              t = \\int \\frac{2 v'}{g}\\,\\mathrm dn,
+
+    (trapezoidal rule on ``points`` points in ``ln v``). Gravity inside the contact (group ``G``) is
+    left out. It only lowers the clearing ratio (measured with :func:`solve_contact_gravity` at
+    ``beta = 1e-3 .. 1``, ``G = 1e-8 .. 1e-2``: by ``(1.3 .. 2) beta G``, against a loss
+    ``1 - eps ~ 1.15 beta`` per bounce), so the count is an upper estimate: the rebounds near the
+    cutoff, where ``G`` is no longer small, end sooner than the map says. Against :func:`drop` for
+    a 0.1 mm MCC sphere from 1 cm (tests/test_edge_answers.py): 3, 11, 36, 134 estimated for 3, 10,
+    29, 95 rebounds (D = 12000, 3000, 1000, 300 Pa s); the flight time, dominated by the early
+    bounces, agrees to 0.2 %.
+    ``v_to = 0`` gives ``inf``.
+    """
+    from . import master
+
+    col = _plane_collision(E, nu, rho, d, D)
+    geom, Dm = col.geometry, col.material.D
+
+    def rate(v):
+        ome = master.lookup(np.asarray(_beta(geom, Dm, v), dtype=float), "force")[1]
+        return -np.log1p(-np.minimum(ome, 1.0 - 1e-16))
+
+    n = t = 0.0
+    v = float(v_from)
+    while v > v_to:
+        r = float(rate(v))
+        if r < _CONTINUUM_RATE:
+            break
+        v *= math.exp(-r)
+        n += 1.0
+        t += 2.0 * v / g
+    if not v > v_to:
+        return n, t
+    if v_to <= 0.0:
+        return math.inf, math.inf
+    u = np.linspace(math.log(v_to), math.log(v), int(points))
+    vv = np.exp(u)
+    dn = 1.0 / rate(vv)
+    return n + float(np.trapezoid(dn, u)), t + float(np.trapezoid(2.0 * vv / g * dn, u))
+
+
+@dataclass(frozen=True)
+class DropCost:
+    """What a :func:`drop` will cost, known before it starts.
+
+    Attributes
+    ----------
+    rebounds : float
+        Estimated rebounds until the sphere rests, an upper estimate (:func:`bounce_series`; ``inf``
+        if ``v_cutoff = 0``).
+    contacts : int
+        Upper bound on the contact integrations :func:`drop` does with ``max_rebounds`` (the rebounds
+        it follows, the final contact and the cutoff search, which is bounded by
+        :data:`CUTOFF_MAX_CONTACTS`); ~4 ms each on a 2-core machine.
+    truncated : bool
+        True if ``max_rebounds`` stops the series before the sphere rests.
+    v_cutoff : float
+        Cutoff impact velocity [m/s] (already computed; :func:`drop` reuses it).
+    """
+
+    rebounds: float
+    contacts: int
+    truncated: bool
+    v_cutoff: float
+
+
+#: Bound on the contact integrations of :func:`cutoff_velocity` at its default ``xtol`` (bracketing
+#: down by 4x to 1e-30 m/s, up by 4x to V_SEARCH_MAX, then bisection in ln v).
+CUTOFF_MAX_CONTACTS = 160
+
+
+@functools.lru_cache(maxsize=256)
+def _cutoff_cached(E, nu, rho, d, D, g, rtol):
+    return cutoff_velocity(E=E, nu=nu, rho=rho, d=d, D=D, g=g, rtol=rtol)
+
+
+def drop_cost(*, E: float, nu: float, rho: float, d: float, D: float, H: float | None = None,
+              g: float = STANDARD_GRAVITY, max_rebounds: int = DROP_MAX_REBOUNDS,
+              rtol: float = 1e-10) -> DropCost:
+    """A-priori cost of :func:`drop` with the same arguments (one cutoff search, ~0.1-0.5 s).
+
+    A caller with a time budget calls this first and refuses, or lowers ``max_rebounds``, before
+    starting the drop: the drop's rebound list then ends at that bound and reports the remainder.
+    """
+    col = _plane_collision(E, nu, rho, d, D)
+    V.positive("D", D, "Pa s")
+    H = 100.0 * col.d if H is None else V.positive("H", H, "m")
+    g = V.positive("g", g, "m/s^2")
+    m = _check_max_rebounds(max_rebounds)
+    m_ = col.material
+    vc = _cutoff_cached(m_.E, m_.nu, m_.rho, col.d, m_.D, g, float(rtol))
+    v0 = math.sqrt(2.0 * g * H)
+    n = 0.0 if vc >= v0 else bounce_series(E=E, nu=nu, rho=rho, d=d, D=D, v_from=v0, v_to=vc, g=g)[0]
+    follow = m if not math.isfinite(n) else min(m, int(math.ceil(n)) + 1)
+    return DropCost(rebounds=n, contacts=int(follow + 1 + CUTOFF_MAX_CONTACTS), truncated=bool(n > m),
+                    v_cutoff=vc)
+
+
+#: Largest ``max_rebounds`` accepted (~1 hour of integration).
+MAX_REBOUNDS_LIMIT = 1_000_000
+
+
+def _check_max_rebounds(max_rebounds) -> int:
+    if not (isinstance(max_rebounds, (int, np.integer)) and 0 <= max_rebounds <= MAX_REBOUNDS_LIMIT):
+        raise ValueError(f"max_rebounds = {max_rebounds!r} is out of range; valid range: integers in "
+                         f"[0, {MAX_REBOUNDS_LIMIT}]")
+    return int(max_rebounds)
+
+
 def drop(*, E: float, nu: float, rho: float, d: float, D: float, H: float | None = None,
-         g: float = STANDARD_GRAVITY, max_rebounds: int = 10_000, rtol: float = 1e-10) -> DropResult:
+         g: float = STANDARD_GRAVITY, max_rebounds: int = DROP_MAX_REBOUNDS, h_min: float | None = None,
+         rtol: float = 1e-10, progress=None) -> DropResult:
     """Drop a sphere on a plane of the same material from height ``H`` and follow its rebounds.
 
     Each impact is one :func:`solve_contact_gravity`; between impacts the flight is ballistic, so the
-    next impact velocity is ``v_{n+1} = sqrt(eps_n^2 v_n^2 - 2 g delta_end,n)``.
+    next impact velocity is ``v_{n+1} = sqrt(eps_n^2 v_n^2 - 2 g delta_end,n)``. The cost is bounded
+    before it starts (:func:`drop_cost`): at most ``max_rebounds`` rebounds are integrated; if the
+    sphere still bounces then (a nearly elastic sphere bounces thousands of times), or its rebound
+    height falls below ``h_min``, the list stops there and the result states it
+    (``DropResult.stopped``) with the rest of the series estimated (``remaining``,
+    :func:`bounce_series`). A sphere that does not rebound at all is a result with no rebounds.
 
     Parameters
     ----------
@@ -395,17 +570,27 @@ def drop(*, E: float, nu: float, rho: float, d: float, D: float, H: float | None
     g : float
         Gravitational acceleration [m/s^2].
     max_rebounds : int
-        Safety bound on the number of rebounds.
+        Rebounds integrated at most (default :data:`DROP_MAX_REBOUNDS`).
+    h_min : float, optional
+        Stop once a rebound rises less than this height [m].
+    progress : callable, optional
+        Called as ``progress(n, v)`` after each rebound ``n`` with the next impact velocity ``v``.
     """
     col = _plane_collision(E, nu, rho, d, D)
     V.positive("D", D, "Pa s")
     H = 100.0 * col.d if H is None else V.positive("H", H, "m")
     g = V.positive("g", g, "m/s^2")
+    m = _check_max_rebounds(max_rebounds)
+    h_min = None if h_min is None else V.positive("h_min", h_min, "m")
     geom = col.geometry
     v = math.sqrt(2.0 * g * H)
     out = []
     work = 0.0
-    for _ in range(int(max_rebounds)):
+    stopped = "rest"
+    while True:
+        if len(out) >= m:
+            stopped = "max_rebounds"
+            break
         r = _contact_at(col, v, g, rtol)
         if not r.clears:
             break
@@ -415,11 +600,19 @@ def drop(*, E: float, nu: float, rho: float, d: float, D: float, H: float | None
         out.append(Rebound(v=v, eps=r.eps, eps_clear=r.eps_clear, delta_end=r.x_end * L, tau=r.tau * T,
                            beta=r.beta, G=r.G))
         v = r.eps_clear * v
-    else:
-        raise RuntimeError(f"more than max_rebounds = {max_rebounds} rebounds")
-    return DropResult(H=H, rebounds=tuple(out), v_final=v,
-                      v_cutoff=cutoff_velocity(E=E, nu=nu, rho=rho, d=d, D=D, g=g, rtol=rtol),
-                      delta_0=equilibrium_overlap(geom, g), energy_dissipated=work, g=g)
+        if progress is not None:
+            progress(len(out), v)
+        if h_min is not None and v * v / (2.0 * g) < h_min:
+            stopped = "h_min"
+            break
+    m_ = col.material
+    vc = _cutoff_cached(m_.E, m_.nu, m_.rho, col.d, m_.D, g, float(rtol))
+    rem = rem_t = 0.0
+    if stopped != "rest" and v > vc:
+        rem, rem_t = bounce_series(E=E, nu=nu, rho=rho, d=d, D=D, v_from=v, v_to=vc, g=g)
+    return DropResult(H=H, rebounds=tuple(out), v_final=v, v_cutoff=vc,
+                      delta_0=equilibrium_overlap(geom, g), energy_dissipated=work, g=g, stopped=stopped,
+                      remaining=rem, remaining_time=rem_t)
 
 
 @dataclass(frozen=True)

@@ -121,3 +121,96 @@ def test_many_bad_rows_name_the_first_few_then_count(tmp_path, capsys):
     assert "line 2:" in msg and "line 6:" in msg and "line 7:" not in msg and "495 more" in msg
     rc, out, err = _run(["fit", str(p), *_mat_args()], capsys)
     assert rc == 2 and err.count("\n") == 1 and len(err) < 600
+
+
+# ---- drop ------------------------------------------------------------------------------------------
+
+def test_a_sphere_that_does_not_rebound_is_a_result(capsys):
+    from physics.gravity import drop
+
+    r = drop(d=1e-9, D=12000.0, **MCC)
+    assert r.rebounds == () and r.stopped == "rest" and r.v_cutoff == math.inf
+    rc, out, err = _run(["drop", "--E", "6e9", "--nu", "0.3", "--rho", "1560", "--d", "1e-9", "--D", "12000"],
+                        capsys)
+    assert rc == 0 and "0 rebound(s)" in out and "no rebound at any impact velocity" in out, err
+    rc, out, _ = _run(["drop", "--E", "6e9", "--nu", "0.3", "--rho", "1560", "--d", "1e-9", "--D", "12000",
+                       "--json"], capsys)
+    d = json.loads(out)
+    assert rc == 0 and d["n_rebounds"] == 0 and d["v_cutoff"] is None and d["v_cutoff_above"] == 1e8
+
+
+def _count_contacts(monkeypatch):
+    from physics import gravity
+
+    calls = [0]
+    real = gravity._contact_at
+
+    def counting(*a, **k):
+        calls[0] += 1
+        return real(*a, **k)
+
+    monkeypatch.setattr(gravity, "_contact_at", counting)
+    gravity._cutoff_cached.cache_clear()
+    return calls
+
+
+def test_nearly_elastic_drop_is_bounded_and_reports_the_remainder(monkeypatch, capsys):
+    from physics.gravity import drop, drop_cost
+
+    calls = _count_contacts(monkeypatch)
+    cost = drop_cost(d=1e-4, D=1.0, max_rebounds=40, **MCC)
+    assert cost.truncated and cost.rebounds > 1e4 and cost.contacts <= 40 + 1 + 160
+    assert calls[0] <= 160  # the cutoff search only
+    calls[0] = 0
+    seen = []
+    r = drop(d=1e-4, D=1.0, max_rebounds=40, progress=lambda n, v: seen.append(n), **MCC)
+    assert calls[0] == 40  # the cutoff came from the cost estimate's cache
+    assert r.stopped == "max_rebounds" and len(r.rebounds) == 40 and seen == list(range(1, 41))
+    # the series converges: the estimate of what remains continues the one from the start
+    assert r.remaining == pytest.approx(cost.rebounds - 40, rel=1e-3)
+    assert 0 < r.remaining_time < math.inf
+    rc, out, err = _run(["drop", "--E", "6e9", "--nu", "0.3", "--rho", "1560", "--d", "1e-4", "--D", "1",
+                         "--max-rebounds", "20", "--json"], capsys)
+    d = json.loads(out)
+    assert rc == 0 and d["stopped"] == "max_rebounds" and d["n_rebounds"] == 20 and d["remaining"] > 1e4
+
+
+def test_the_default_drop_bound_holds_for_the_cli_case(monkeypatch):
+    """The issue's case (D = 1 Pa s, ~7.5e4 bounces) integrates at most DROP_MAX_REBOUNDS contacts."""
+    from physics.gravity import CUTOFF_MAX_CONTACTS, DROP_MAX_REBOUNDS, drop_cost
+
+    cost = drop_cost(d=1e-4, D=1.0, **MCC)
+    assert cost.truncated and cost.contacts == DROP_MAX_REBOUNDS + 1 + CUTOFF_MAX_CONTACTS
+
+
+def test_cutoff_search_stays_within_its_stated_bound(monkeypatch):
+    from physics.gravity import CUTOFF_MAX_CONTACTS, cutoff_velocity
+
+    calls = _count_contacts(monkeypatch)
+    for d, D in ((1e-9, 12000.0), (1e-4, 1.0), (1e-2, 1e6)):
+        calls[0] = 0
+        cutoff_velocity(d=d, D=D, **MCC)
+        assert calls[0] <= CUTOFF_MAX_CONTACTS, (d, D, calls[0])
+
+
+@pytest.mark.parametrize("D", [12000.0, 1000.0])
+def test_bounce_series_bounds_the_integrated_count(D):
+    from physics.gravity import bounce_series, drop
+
+    r = drop(d=1e-4, D=D, **MCC)
+    assert r.stopped == "rest"
+    n, t = bounce_series(d=1e-4, D=D, v_from=math.sqrt(2 * r.g * r.H), v_to=r.v_cutoff, **MCC)
+    flight = sum(2.0 * b.eps_clear * b.v / r.g for b in r.rebounds)
+    assert len(r.rebounds) <= n <= 1.3 * len(r.rebounds) + 1
+    assert t == pytest.approx(flight, rel=0.01)
+
+
+def test_drop_stops_below_a_stated_height(capsys):
+    from physics.gravity import drop
+
+    r = drop(d=1e-4, D=300.0, h_min=1e-4, **MCC)
+    assert r.stopped == "h_min" and r.v_final**2 / (2 * r.g) < 1e-4 < r.rebounds[-1].v ** 2 / (2 * r.g)
+    assert r.remaining > 0
+    rc, out, _ = _run(["drop", "--E", "6e9", "--nu", "0.3", "--rho", "1560", "--d", "1e-4", "--D", "300",
+                       "--h-min", "1e-4"], capsys)
+    assert rc == 0 and "--h-min" in out and "remainder" in out
