@@ -268,19 +268,64 @@ def collide(
     )
 
 
-def restitution(v, **params) -> np.ndarray:
+def restitution(
+    v,
+    *,
+    target: str = "plane",
+    E: float,
+    nu: float,
+    rho: float,
+    d: float,
+    D: float = 0.0,
+    criterion: str = "force",
+    method: str = "table",
+    damping: str = "hkk",
+    eps0: float | None = None,
+    dt: float | None = None,
+) -> np.ndarray:
     """Restitution coefficient ``eps(v)`` [-] (eq. 1). Parameters as :func:`collide`."""
-    return collide(v, **params).eps
+    return collide(v, target=target, E=E, nu=nu, rho=rho, d=d, D=D, criterion=criterion, method=method,
+                   damping=damping, eps0=eps0, dt=dt).eps
 
 
-def collision_time(v, **params) -> np.ndarray:
-    """Collision time ``tau(v)`` [s]. Parameters as :func:`collide`."""
-    return collide(v, **params).tau
+def collision_time(
+    v,
+    *,
+    target: str = "plane",
+    E: float,
+    nu: float,
+    rho: float,
+    d: float,
+    D: float = 0.0,
+    criterion: str = "force",
+    method: str = "table",
+    damping: str = "hkk",
+    eps0: float | None = None,
+    dt: float | None = None,
+) -> np.ndarray:
+    """Collision time ``tau(v)`` [s], ending at ``criterion``. Parameters as :func:`collide`."""
+    return collide(v, target=target, E=E, nu=nu, rho=rho, d=d, D=D, criterion=criterion, method=method,
+                   damping=damping, eps0=eps0, dt=dt).tau
 
 
-def max_deformation(v, **params) -> np.ndarray:
+def max_deformation(
+    v,
+    *,
+    target: str = "plane",
+    E: float,
+    nu: float,
+    rho: float,
+    d: float,
+    D: float = 0.0,
+    criterion: str = "force",
+    method: str = "table",
+    damping: str = "hkk",
+    eps0: float | None = None,
+    dt: float | None = None,
+) -> np.ndarray:
     """Maximum overlap ``delta_max(v)`` [m]. Parameters as :func:`collide`."""
-    return collide(v, **params).delta_max
+    return collide(v, target=target, E=E, nu=nu, rho=rho, d=d, D=D, criterion=criterion, method=method,
+                   damping=damping, eps0=eps0, dt=dt).delta_max
 
 
 @dataclass(frozen=True)

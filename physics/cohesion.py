@@ -505,9 +505,9 @@ class CohesiveTrace:
     result: ReducedCohesive
 
 
-def cohesive_trace(v: float, *, points: int = 400, target: str = "free-sphere", E, nu, rho, d, D,
-                   gamma, adhesion_convention="surface-energy", break_at="delta-c",
-                   damping="eq10") -> CohesiveTrace:
+def cohesive_trace(v: float, *, points: int = 400, target: str = "free-sphere", E: float, nu: float,
+                   rho: float, d: float, D: float, gamma: float, adhesion_convention: str = "surface-energy",
+                   break_at: str = "delta-c", damping: str = "eq10") -> CohesiveTrace:
     """One cohesive collision at impact velocity ``v`` [m/s] sampled at ``points`` times (SI)."""
     vv = float(V.velocities("v", v).ravel()[0]) if np.ndim(v) == 0 else None
     if vv is None:
@@ -604,8 +604,9 @@ def capture_chi(*, damping: str = "eq10", break_at: str = "delta-c", beta_asympt
     return b**3 * capture_kappa(b, damping=damping, break_at=break_at)
 
 
-def capture_gamma(d, *, target: str = "free-sphere", E, nu, rho, D,
-                  adhesion_convention: str = "surface-energy", damping="eq10", break_at="delta-c"):
+def capture_gamma(d, *, target: str = "free-sphere", E: float, nu: float, rho: float, D: float,
+                  adhesion_convention: str = "surface-energy", damping: str = "eq10",
+                  break_at: str = "delta-c"):
     """``gamma_c`` [J/m^2] above which spheres of diameter ``d`` [m] are captured at any velocity."""
     d = V.velocities("d", d, "m")
     cc = capture_chi(damping=damping, break_at=break_at)
@@ -619,8 +620,9 @@ def capture_gamma(d, *, target: str = "free-sphere", E, nu, rho, D,
     return out
 
 
-def capture_diameter(gamma, *, target: str = "free-sphere", E, nu, rho, D,
-                     adhesion_convention: str = "surface-energy", damping="eq10", break_at="delta-c"):
+def capture_diameter(gamma, *, target: str = "free-sphere", E: float, nu: float, rho: float, D: float,
+                     adhesion_convention: str = "surface-energy", damping: str = "eq10",
+                     break_at: str = "delta-c"):
     """Diameter [m] below which spheres of surface energy ``gamma`` [J/m^2] are always captured.
 
     Root of ``chi(d) = chi_c`` in ``ln d`` (``chi ~ d^(-7/2)`` for every Table I target).
@@ -759,8 +761,8 @@ def fig6_table(damping: str = "eq10", break_at: str = "delta-c") -> Fig6Table:
     return Fig6Table(arrays[f"{key}_log_chi"], em, lb, float(arrays[f"{key}_chi_c"][0]), damping, break_at)
 
 
-def fig6(gamma, *, d, target: str = "free-sphere", E, nu, rho, D,
-         adhesion_convention: str = "surface-energy", damping="eq10", break_at="delta-c",
+def fig6(gamma, *, d: float, target: str = "free-sphere", E: float, nu: float, rho: float, D: float,
+         adhesion_convention: str = "surface-energy", damping: str = "eq10", break_at: str = "delta-c",
          method: str = "direct"):
     """Maximum restitution over velocity and the velocity of that maximum (Fig. 6), SI.
 

@@ -469,7 +469,12 @@ def fit_damping(v, eps, sigma=None, *, E: float, nu: float, rho: float, d: float
     )
 
 
-def fit_csv(path, *, g: float = STANDARD_GRAVITY, **kwargs) -> FitResult:
-    """:func:`read_drop_csv` then :func:`fit_damping` (keyword arguments as there)."""
+def fit_csv(path, *, E: float, nu: float, rho: float, d: float, target: str = "plane",
+            tablet_mass: float | None = None, confidence: float = 0.95, criterion: str = "force",
+            method: str = "table", curve_points: int = 200, g: float = STANDARD_GRAVITY) -> FitResult:
+    """:func:`read_drop_csv` (``g`` [m/s^2] converts drop heights) then :func:`fit_damping`
+    (parameters as there)."""
     data = read_drop_csv(path, g=g)
-    return fit_damping(data.v, data.eps, data.sigma, **kwargs)
+    return fit_damping(data.v, data.eps, data.sigma, E=E, nu=nu, rho=rho, d=d, target=target,
+                       tablet_mass=tablet_mass, confidence=confidence, criterion=criterion, method=method,
+                       curve_points=curve_points)
