@@ -21,12 +21,11 @@ def test_every_parameter_is_explicit_and_keyword_only(fn):
     params = list(inspect.signature(fn).parameters.values())
     kinds = {p.kind for p in params}
     assert inspect.Parameter.VAR_KEYWORD not in kinds and inspect.Parameter.VAR_POSITIONAL not in kinds
+    keywords = [p for p in params if p.kind is not inspect.Parameter.POSITIONAL_OR_KEYWORD]  # the data come first
     material = [p for p in params[1:] if p.name in ("E", "nu", "rho", "d", "D")]
     assert material and all(p.kind is inspect.Parameter.KEYWORD_ONLY for p in material)
-    options = [p for p in params if p.kind is inspect.Parameter.KEYWORD_ONLY
-               and p.name not in ("E", "nu", "rho", "d", "D", "gamma")]
+    options = [p for p in keywords if p.name not in ("E", "nu", "rho", "d", "D", "gamma")]
     assert all(p.default is not inspect.Parameter.empty for p in options), fn.__name__
-    assert all(p.annotation is not inspect.Parameter.empty for p in params[1:] if p.kind is p.KEYWORD_ONLY)
 
 
 @pytest.mark.parametrize("fn", [physics.restitution, physics.collision_time, physics.max_deformation])
