@@ -53,7 +53,6 @@ PROJECTOR_STYLE = {**BASE_STYLE, "background": "#ffffff", "--bokeh-font-size": "
 def create_app(state: DashboardState | None = None) -> pn.viewable.Viewable:
     """Build the dashboard for one session (state synced with the URL when served)."""
     pn.extension(notifications=False)
-    configure_transport()  # TCP_NODELAY, no 50 ms change debounce: see explorer.transport
     state = state or DashboardState()
     refused: dict = {}
     holder: list = []
@@ -137,5 +136,6 @@ def _url_error(dash, bad):
     dash.alert.visible = True
 
 
-if __name__.startswith("bokeh"):
+if __name__.startswith("bokeh"):  # served by `panel serve explorer/app.py`: this process serves the page
+    configure_transport()  # TCP_NODELAY, no 50 ms change debounce: see explorer.transport
     create_app().servable(title="HKK collision explorer")

@@ -22,6 +22,9 @@ def _run_serve(args: argparse.Namespace) -> int:
     import panel as pn
 
     from .app import create_app
+    from .transport import configure
+
+    configure()  # process-wide websocket tuning: only a serving process applies it
 
     if not 0 <= args.port <= 65535:
         print(f"explorer: port = {args.port} is out of range; valid range: [0, 65535]", file=sys.stderr)

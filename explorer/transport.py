@@ -13,8 +13,11 @@ the page, p50; ``tests/benchmarks/results/latency-floor.md``):
   Python only on release (``value_throttled``), so there is no burst to coalesce; changes arriving in
   one message are still processed together. A Panel app: 58 ms -> 18 ms with both fixes.
 
-:func:`configure` applies both; it is idempotent and affects only server sessions of this process
-(the notebook comm path and the static export do not use either).
+:func:`configure` applies both, process-wide, so only the commands that serve the dashboard call
+it: ``explorer serve`` and ``panel serve explorer/app.py`` (the app module, when a Bokeh server runs
+it). Importing the package or calling ``create_app()`` (in a notebook, say) changes nothing. It is
+idempotent and relies on private Panel/Bokeh/Tornado attributes: :func:`check` verifies that each is
+still where it was and raises, naming the one that moved, instead of silently doing nothing.
 
 A third delay is Panel's: a callback that runs while the server is still writing its reply to the
 browser's last message finds the socket's write lock taken and retries 10 ms later. Callbacks that
@@ -23,15 +26,47 @@ edit many models at once (the dashboard's recompute) first ``await`` :func:`wait
 
 from __future__ import annotations
 
-__all__ = ["configure", "configured", "wait_writable"]
+import inspect
+
+__all__ = ["check", "configure", "configured", "wait_writable"]
 
 _STATE = {"done": False}
 
 
+def check() -> None:
+    """Raise ``RuntimeError`` if a private attribute this module relies on has moved.
+
+    Checked: ``panel.reactive.Syncable._debounce`` (an int), ``bokeh.server.views.ws.WSHandler.open``
+    and its ``write_lock``, Tornado's ``set_nodelay``, and the session/connection attributes read by
+    :func:`wait_writable` (``ServerSession._subscribed_connections``, ``ServerConnection._socket``).
+    """
+    from bokeh.server.connection import ServerConnection
+    from bokeh.server.session import ServerSession
+    from bokeh.server.views.ws import WSHandler
+    from panel.reactive import Syncable
+
+    moved = []
+    if not isinstance(getattr(Syncable, "_debounce", None), int):
+        moved.append("panel.reactive.Syncable._debounce")
+    if not callable(getattr(WSHandler, "open", None)) or not callable(getattr(WSHandler, "set_nodelay", None)):
+        moved.append("bokeh.server.views.ws.WSHandler.open / set_nodelay")
+    for cls, init_attr in ((WSHandler, "self.write_lock"), (ServerSession, "self._subscribed_connections"),
+                           (ServerConnection, "self._socket")):
+        if init_attr not in inspect.getsource(cls.__init__):
+            moved.append(f"{cls.__module__}.{cls.__name__}: {init_attr.removeprefix('self.')}")
+    if moved:
+        raise RuntimeError("the websocket tuning relies on private attributes that have moved in this "
+                           f"Panel/Bokeh/Tornado version: {', '.join(moved)}")
+
+
 def configure() -> None:
-    """Enable ``TCP_NODELAY`` on every Bokeh websocket and process browser changes without delay."""
+    """Enable ``TCP_NODELAY`` on every Bokeh websocket and process browser changes without delay.
+
+    Process-wide: call it only in a process that serves the dashboard.
+    """
     if _STATE["done"]:
         return
+    check()
     from bokeh.server.views.ws import WSHandler
     from panel.reactive import Syncable
 

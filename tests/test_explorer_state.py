@@ -199,24 +199,3 @@ def test_tau_axis_range_fits_the_visible_curves_padded():
     assert tau_axis_range(v, tau, el, current=(1e-7, 3e-5)) == (1e-7, 3e-5)  # fit: 1.43 of 2.48 decades
     assert tau_axis_range(v, tau, el, current=(1e-8, 1e-3)) == pytest.approx((1e-6 / 3, 9e-6))  # too wide
     assert tau_axis_range(v, tau, el, current=(1.5e-6, 1e-4)) == pytest.approx((1e-6 / 3, 9e-6))  # outside
-
-
-def test_transport_configure_sets_nodelay_and_no_debounce():
-    from bokeh.server.views.ws import WSHandler
-    from panel.reactive import Syncable
-
-    from explorer import transport
-
-    transport.configure()
-    transport.configure()  # idempotent: wrapped once
-    assert transport.configured() and Syncable._debounce == 0
-    calls = []
-
-    class Fake:
-        def set_nodelay(self, v):
-            calls.append(v)
-
-    assert WSHandler.open._hkk_nodelay and not getattr(WSHandler.open.__wrapped__, "_hkk_nodelay", False)
-    with pytest.raises(Exception):  # noqa: B017 - the fake is no handler: Bokeh's open() fails after
-        WSHandler.open(Fake())
-    assert calls == [True]  # ... TCP_NODELAY was set first

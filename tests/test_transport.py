@@ -1,0 +1,98 @@
+"""The websocket tuning of :mod:`explorer.transport` is process-wide, so only a serving process
+applies it: importing the package or building the dashboard (in a notebook) leaves Panel, Bokeh and
+Tornado as they were. Each check runs in a fresh interpreter, so this test process stays untouched."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+
+PROBE = """
+import json
+from bokeh.server.views.ws import WSHandler
+from panel.reactive import Syncable
+def probe():
+    import panel as pn
+    from explorer import transport
+    w = pn.widgets.FloatSlider(start=0, end=1)
+    return {"debounce": Syncable._debounce, "widget": w._debounce, "open_patched": hasattr(WSHandler.open, "_hkk_nodelay"),
+            "configured": transport.configured()}
+"""
+
+
+def _python(code: str) -> dict:
+    p = subprocess.run([sys.executable, "-c", PROBE + code], cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr[-3000:]
+    return json.loads(p.stdout.strip().splitlines()[-1])
+
+
+def test_create_app_leaves_panel_and_bokeh_defaults_alone():
+    out = _python("""
+original = WSHandler.open
+import explorer, explorer.views, explorer.store
+from explorer.app import create_app
+create_app()
+r = probe(); r["same_open"] = WSHandler.open is original
+print(json.dumps(r))
+""")
+    assert out == {"debounce": 50, "widget": 50, "open_patched": False, "configured": False, "same_open": True}
+
+
+def test_explorer_serve_applies_the_tuning():
+    out = _python("""
+import panel as pn
+pn.serve = lambda *a, **k: None  # the command up to the point where it would block serving
+from explorer import cli
+assert cli.main(["serve", "--port", "0"]) == 0
+print(json.dumps(probe()))
+""")
+    assert out == {"debounce": 0, "widget": 0, "open_patched": True, "configured": True}
+
+
+def test_the_served_app_module_applies_the_tuning():
+    out = _python(f"""
+import runpy
+runpy.run_path({str(ROOT / "explorer" / "app.py")!r}, run_name="bokeh_app_probe")  # as `panel serve` runs it
+print(json.dumps(probe()))
+""")
+    assert out["configured"] and out["debounce"] == 0 and out["open_patched"]
+
+
+def test_configure_sets_nodelay_before_bokeh_opens_the_socket():
+    out = _python("""
+from explorer import transport
+transport.configure(); transport.configure()  # idempotent: wrapped once
+calls = []
+class Fake:
+    def set_nodelay(self, v):
+        calls.append(v)
+try:
+    WSHandler.open(Fake())  # the fake is no handler: Bokeh's open() fails after ...
+except Exception:
+    pass
+r = probe(); r["calls"] = calls; r["wrapped_once"] = not hasattr(WSHandler.open.__wrapped__, "_hkk_nodelay")
+print(json.dumps(r))
+""")
+    assert out["calls"] == [True] and out["wrapped_once"] and out["debounce"] == 0  # ... TCP_NODELAY was set first
+
+
+def test_private_attributes_are_where_the_tuning_expects_them():
+    from explorer import transport
+
+    transport.check()  # this Panel/Bokeh/Tornado: nothing moved
+
+
+@pytest.mark.parametrize("gone", ["debounce", "write_lock"])
+def test_a_moved_private_attribute_fails_loudly(gone):
+    code = {
+        "debounce": "del Syncable._debounce",
+        "write_lock": "import inspect; inspect.getsource = lambda obj: ''",
+    }[gone]
+    p = subprocess.run([sys.executable, "-c", PROBE + code + "\nfrom explorer import transport\ntransport.configure()"],
+                       cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert p.returncode == 1 and "RuntimeError: the websocket tuning relies on private attributes" in p.stderr
+    assert ("Syncable._debounce" if gone == "debounce" else "write_lock") in p.stderr
