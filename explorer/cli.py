@@ -1,13 +1,16 @@
-"""``explorer`` console script: ``explorer serve [--port 5006] [--address 127.0.0.1] [--show]``.
+"""``explorer`` console script (also ``python -m explorer``): ``serve`` the dashboard, ``export`` a page.
 
-Subcommands are a name -> (configure, run) table (:data:`COMMANDS`); the static ``export`` command
-(another issue) plugs in there. Bad arguments exit with code 2 and one line on stderr.
+Subcommands are a name -> (help, configure, run, example) table (:data:`COMMANDS`). The parser
+convention is the physics command line's (:mod:`physics.cliparse`): ``--version``, a description,
+defaults and an example in each subcommand's help; bad input exits with code 2 and one line on stderr.
 """
 
 from __future__ import annotations
 
 import argparse
 import sys
+
+from physics import cliparse
 
 __all__ = ["main", "COMMANDS"]
 
@@ -27,8 +30,7 @@ def _run_serve(args: argparse.Namespace) -> int:
     configure()  # process-wide websocket tuning: only a serving process applies it
 
     if not 0 <= args.port <= 65535:
-        print(f"explorer: port = {args.port} is out of range; valid range: [0, 65535]", file=sys.stderr)
-        return 2
+        return cliparse.fail("explorer serve", f"port = {args.port} is out of range; valid range: [0, 65535]")
     origins = [f"{h}:{args.port}" for h in {args.address, "localhost", "127.0.0.1"}]
     pn.serve({"/": create_app}, port=args.port, address=args.address, show=args.show,
              websocket_origin=origins, title="HKK collision explorer", print_url=True)
@@ -47,27 +49,27 @@ def _run_export(args: argparse.Namespace) -> int:
     return run_cli(args)
 
 
-#: Subcommands: name -> (help, configure(parser), run(args) -> exit code).
+#: Subcommands: name -> (help, configure(parser), run(args) -> exit code, example).
 COMMANDS = {
-    "serve": ("serve the dashboard at / (localhost by default)", _configure_serve, _run_serve),
+    "serve": ("serve the dashboard at / (localhost by default)", _configure_serve, _run_serve,
+              "explorer serve --port 5006 --show"),
     "export": ("write the dashboard as one self-contained, offline, interactive HTML file", _configure_export,
-               _run_export),
+               _run_export, "explorer export mcc.html --preset mcc --d 3e-4"),
 }
 
 
-class _Parser(argparse.ArgumentParser):
-    def error(self, message):  # one line on stderr, exit code 2
-        print(f"{self.prog}: {message}", file=sys.stderr)
-        sys.exit(2)
+def build_parser() -> argparse.ArgumentParser:
+    parser, sub = cliparse.top("explorer", "HKK collision explorer (Antypov et al., PRE 84, 021303)")
+    for name, (help_, configure, run, _example) in COMMANDS.items():
+        p = sub.add_parser(name, help=help_)
+        configure(p)
+        p.set_defaults(func=run)
+    cliparse.describe(sub, {name: c[3] for name, c in COMMANDS.items()})
+    return parser
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = _Parser(prog="explorer", description="HKK collision explorer (Antypov et al., PRE 84, 021303)")
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    for name, (help_, configure, _run) in COMMANDS.items():
-        configure(sub.add_parser(name, help=help_))
-    args = parser.parse_args(argv)
-    return COMMANDS[args.command][2](args)
+    return cliparse.run(build_parser(), argv)
 
 
 if __name__ == "__main__":

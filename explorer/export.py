@@ -42,6 +42,8 @@ from pathlib import Path
 
 import numpy as np
 
+from physics.cliparse import fail
+
 __all__ = ["export_html", "render_html", "build_document", "resolve_parameters", "ExportResult",
            "TRACE_BETAS", "SAMPLE_PER_DECADE", "add_arguments", "run_cli", "screenshot", "PAGE_JS"]
 
@@ -737,11 +739,16 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     from .state import UNITS
 
     p.add_argument("out", help="output HTML file")
-    p.add_argument("--preset", default=None, help="material preset (default mcc); the reference curve")
+    from .presets import DEFAULT_PRESET, PRESETS
+
+    p.add_argument("--preset", default=None, metavar="NAME",
+                   help=f"material preset, also the grey reference curve: {', '.join(PRESETS)} "
+                        f"(default {DEFAULT_PRESET})")
     for name in _NUMERIC:
         unit = UNITS.get(name) or "-"
-        p.add_argument(f"--{name}", type=float, default=None, metavar="X", help=f"{name} [{unit}]")
-    p.add_argument("--target", default=None, help="Table I target: fixed-sphere, plane, free-sphere, free-cylinder")
+        p.add_argument(f"--{name}", type=float, default=None, metavar="X", help=f"{name} [{unit}] (default: the preset's)")
+    p.add_argument("--target", default=None,
+                   help="Table I target: fixed-sphere, plane, free-sphere, free-cylinder (default: the preset's)")
     p.add_argument("--criterion", default=None, help="end of collision: force (default) or overlap")
 
 
@@ -751,11 +758,9 @@ def run_cli(args: argparse.Namespace) -> int:
     try:
         res = export_html(args.out, preset=args.preset, **params)
     except (ValueError, TypeError) as exc:
-        print(f"explorer export: {exc}", file=sys.stderr)
-        return 2
+        return fail("explorer export", exc)
     except OSError as exc:
-        print(f"explorer export: cannot write {args.out!r}: {exc.strerror or exc}", file=sys.stderr)
-        return 2
+        return fail("explorer export", f"cannot write {args.out!r}: {exc.strerror or exc}")
     print(f"wrote {res.path} ({res.size_bytes / 1e6:.2f} MB, {res.seconds:.1f} s): self-contained, "
           f"no network requests; open it in any browser")
     return 0
@@ -772,6 +777,6 @@ def screenshot(html_path, png_path, *, width: int = 1480, height: int = 1200, sc
 
 
 if __name__ == "__main__":  # python -m explorer.export OUT.html [...]: same as `explorer export`
-    _p = argparse.ArgumentParser(prog="explorer export")
-    add_arguments(_p)
-    sys.exit(run_cli(_p.parse_args()))
+    from .cli import main
+
+    sys.exit(main(["export", *sys.argv[1:]]))

@@ -6,7 +6,7 @@ restitution   eps and tau at given impact velocities (HKK, eq. 6, or cohesive wi
 tables        verify the data tables (rebuilding stale ones into the user's cache) or ``--rebuild`` them
 drop, fit     ball drop with gravity and fitting D to data (see :mod:`physics.cli_experiment`)
 
-Errors in the arguments exit with code 2 and one line on stderr.
+Errors in the arguments exit with code 2 and one line on stderr (:mod:`physics.cliparse`).
 """
 
 from __future__ import annotations
@@ -14,31 +14,31 @@ from __future__ import annotations
 import argparse
 import importlib
 import json
-import re
 import sys
 
 import numpy as np
 
+from . import cliparse
 from .data import REGISTRY
 from .geometry import TARGETS
 from .reduced import CRITERIA
 
 __all__ = ["main", "build_parser"]
 
-#: Modules that add subcommands: each has ``register(subparsers)``. Missing ones are skipped.
+#: Modules that add subcommands: each has ``register(subparsers)``.
 _PLUGINS = ("physics.cli_experiment", "physics.cli_extra", "physics.cli_reproduce")
 
-
-class _Parser(argparse.ArgumentParser):
-    """An ``ArgumentParser`` whose errors are one line on stderr and exit code 2."""
-
-    def __init__(self, *a, **kw):
-        super().__init__(*a, **kw)
-        # Let "--E -6e9" reach validation (and its clear message) instead of looking like an option.
-        self._negative_number_matcher = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-inf$|^-nan$")
-
-    def error(self, message):  # noqa: D401 - argparse API
-        self.exit(2, f"{self.prog}: error: {message}\n")
+#: One example per subcommand, shown at the end of its ``--help`` (a test parses each one).
+EXAMPLES = {
+    "restitution": "python -m physics restitution --target free-sphere --E 6e9 --nu 0.3 --rho 1560 --d 1e-4 "
+                   "--D 12000 --v 0.1 1 10",
+    "tables": "python -m physics tables --rebuild --only fig6_tables",
+    "drop": "python -m physics drop --E 6e9 --nu 0.3 --rho 1560 --d 1e-4 --D 12000 --H 0.01",
+    "fit": "python -m physics fit drops.csv --E 6e9 --nu 0.3 --rho 1560 --d 0.01052 --tablet-mass 5e-4",
+    "advise-step": "python -m physics advise-step --E 6e9 --nu 0.3 --rho 1560 --D 12000 --d-min 1e-4 "
+                   "--d-max 1e-2 --v-min 0.1 --v-max 10",
+    "reproduce": "python -m physics reproduce --claim eps-0.612",
+}
 
 
 def _add_material(p, *, with_D=True):
@@ -114,8 +114,7 @@ def _tables(args) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="python -m physics", description=__doc__.split("\n")[0])
-    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    p, sub = cliparse.top("python -m physics", __doc__.split("\n")[0])
 
     r = sub.add_parser("restitution", help="eps and tau at impact velocities")
     r.add_argument("--target", choices=list(TARGETS), default="plane", help="Table I collision type")
@@ -146,24 +145,10 @@ def build_parser() -> argparse.ArgumentParser:
     t.set_defaults(func=_tables)
 
     for name in _PLUGINS:
-        try:
-            mod = importlib.import_module(name)
-        except ModuleNotFoundError as err:
-            if err.name != name:
-                raise
-            continue
-        mod.register(sub)
+        importlib.import_module(name).register(sub)
+    cliparse.describe(sub, EXAMPLES)
     return p
 
 
 def main(argv=None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    try:
-        return int(args.func(args) or 0)
-    except ValueError as err:
-        sys.stderr.write(f"{parser.prog} {args.command}: error: {err}\n")
-        return 2
-    except Exception as err:  # never a traceback to a user: one line, exit 1
-        sys.stderr.write(f"{parser.prog} {args.command}: internal error: {type(err).__name__}: {err}\n")
-        return 1
+    return cliparse.run(build_parser(), argv)

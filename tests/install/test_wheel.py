@@ -89,6 +89,11 @@ def test_the_wheel_works_from_any_directory_without_rebuilding_or_writing(venv):
         assert Path(meta["source"]).resolve().is_relative_to((site / "physics" / "data").resolve())
     assert p.stderr == ""
 
+    p = _run([str(venv["bin"] / "explorer"), "--version"], cwd=work, env=env)
+    meta = _run([str(py), "-c", "import importlib.metadata as m, physics; print(m.version('hkk-explorer'), "
+                 "physics.__version__)"], cwd=work, env=env).stdout.split()
+    assert p.stdout.strip() == f"hkk-explorer {meta[0]}" and meta[0] == meta[1]
+
     p = _run([str(venv["bin"] / "explorer"), "export", "page.html", "--d", "2e-4"], cwd=work, env=env)
     page = work / "page.html"
     assert page.stat().st_size > 100_000 and "wrote" in p.stdout
