@@ -15,7 +15,8 @@ if not __package__:  # `panel serve explorer/app.py` runs this file as a script,
     sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from explorer.physics_views import CohesionView, GravityView  # noqa: E402
-from explorer.state import URL_ALIASES, URL_PARAMETERS, DashboardState  # noqa: E402
+from explorer.links import bind_location  # noqa: E402
+from explorer.state import DashboardState  # noqa: E402
 from explorer.tour import TourPanel, apply_step  # noqa: E402
 from explorer.transport import configure as configure_transport  # noqa: E402
 from explorer.views import CSS, Dashboard, _CARD, _html  # noqa: E402
@@ -54,27 +55,23 @@ def create_app(state: DashboardState | None = None) -> pn.viewable.Viewable:
     """Build the dashboard for one session (state synced with the URL when served)."""
     pn.extension(notifications=False)
     state = state or DashboardState()
-    refused: dict = {}
     holder: list = []
+    readings: list = []
 
-    def on_error(bad):
-        refused.update(bad)
+    def on_reading(reading):
+        readings[:] = [reading]
         if holder:
-            _url_error(holder[0], refused)
+            _url_error(holder[0], reading)
 
-    query = {}
+    given = set()
     if pn.state.location is not None:
-        query = dict(pn.state.location.query_params or {})
-        for old, new in URL_ALIASES.items():  # ?teaching=true still opens projector mode
-            if old in query and new not in query:
-                state.projector = str(query[old]).lower() in ("true", "1", "yes")
-        pn.state.location.sync(state, dict(URL_PARAMETERS), on_error=on_error)
+        given = set(bind_location(state, pn.state.location, on_reading).values)
     if state.tour:  # ?tour=fig3 opens that step; parameters also in the link win over the step's
-        apply_step(state, state.tour, keep=set(query) - {"tour"})
+        apply_step(state, state.tour, keep=given - {"tour"})
     dash = Dashboard(state)
     holder.append(dash)
-    if refused:
-        _url_error(dash, refused)
+    if readings:
+        _url_error(dash, readings[0])
     c = dash.controls
     header = pn.Row(
         _html("<p class='hkk-title'>Viscoelastic sphere collisions &mdash; the HKK model</p>"
@@ -130,10 +127,9 @@ def create_app(state: DashboardState | None = None) -> pn.viewable.Viewable:
     return root
 
 
-def _url_error(dash, bad):
-    dash.alert.object = (f"**Some link parameters were refused** (out of range or not valid): "
-                         f"{', '.join(f'{k}={v!r}' for k, v in bad.items())}")
-    dash.alert.visible = True
+def _url_error(dash, reading):
+    """The link banner: each refused parameter named with its value (as text) and what is valid."""
+    dash.show_link_reading(reading)
 
 
 if __name__.startswith("bokeh"):  # served by `panel serve explorer/app.py`: this process serves the page

@@ -25,6 +25,7 @@ def _run_serve(args: argparse.Namespace) -> int:
     import panel as pn
 
     from .app import create_app
+    from .csp import ContentSecurityPolicy
     from .transport import configure
 
     configure()  # process-wide websocket tuning: only a serving process applies it
@@ -33,7 +34,8 @@ def _run_serve(args: argparse.Namespace) -> int:
         return cliparse.fail("explorer serve", f"port = {args.port} is out of range; valid range: [0, 65535]")
     origins = [f"{h}:{args.port}" for h in {args.address, "localhost", "127.0.0.1"}]
     pn.serve({"/": create_app}, port=args.port, address=args.address, show=args.show,
-             websocket_origin=origins, title="HKK collision explorer", print_url=True)
+             websocket_origin=origins, title="HKK collision explorer", print_url=True,
+             transforms=[ContentSecurityPolicy])
     return 0
 
 

@@ -11,6 +11,7 @@ keeps the last good data; undefined numbers are shown as an em dash.
 
 from __future__ import annotations
 
+import html
 import math
 
 import numpy as np
@@ -73,8 +74,7 @@ class _PhysicsView:
         self.state = state
         self.stale = True
         self.computed = 0  # number of backend calls made (for tests)
-        self.alert = pn.pane.Alert("", alert_type="danger", visible=False, margin=(0, 6),
-                                   sizing_mode="stretch_width")
+        self.alert = _html("", visible=False, margin=(0, 6), sizing_mode="stretch_width")
         self.readout = _html("", width=360, margin=(4, 8))
         self.caption = _html("", css_classes=["hkk-note"], sizing_mode="stretch_width", margin=(0, 10))
 
@@ -107,8 +107,8 @@ class _PhysicsView:
             self.update()
 
     def _error(self, exc: Exception):
-        self.alert.object = (f"**{self.title} failed; showing the last good view.** "
-                             f"{type(exc).__name__}: {exc}")
+        self.alert.object = (f"<div class='hkk-alert'><b>{self.title} failed; showing the last good view.</b> "
+                             f"{html.escape(type(exc).__name__)}: {html.escape(str(exc))}</div>")
         self.alert.visible = True
 
 

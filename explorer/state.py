@@ -8,6 +8,8 @@ only packs the values into a :class:`physics.Collision`.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from urllib.parse import parse_qsl
 
 import param
 
@@ -17,7 +19,8 @@ from physics.api import Collision, Material
 from .presets import DEFAULT_PRESET, PRESETS
 from .tour import STEP_KEYS as TOUR_KEYS
 
-__all__ = ["DashboardState", "LOG_PARAMETERS", "URL_PARAMETERS", "URL_ALIASES", "UNITS", "parse_entry", "format_si"]
+__all__ = ["DashboardState", "LOG_PARAMETERS", "URL_PARAMETERS", "URL_ALIASES", "UNITS", "parse_entry", "format_si",
+           "shown", "read_link", "LinkReading", "SHOWN_MAX"]
 
 #: Parameters shown as log-scale sliders with typed entry, in display order.
 LOG_PARAMETERS = ("E", "D", "d", "rho", "gamma", "v")
@@ -31,6 +34,24 @@ URL_ALIASES = {"teaching": "projector"}
 UNITS = {"E": "Pa", "D": "Pa s", "d": "m", "rho": "kg/m^3", "gamma": "J/m^2", "v": "m/s", "nu": ""}
 
 _MCC = PRESETS[DEFAULT_PRESET]
+
+#: Longest piece of user text [characters] a message quotes; longer text is cut and ends in an ellipsis.
+SHOWN_MAX = 40
+
+
+def shown(text, *, quote: bool = True) -> str:
+    """User text as a message quotes it: ``'abc'`` (``repr``: control characters escaped), at most
+    :data:`SHOWN_MAX` characters of it, a cut one ending in an ellipsis (``'aaaa\u2026'``).
+
+    Plain text: a page shows it escaped (never as HTML).
+    """
+    s = str(text)
+    cut = len(s) > SHOWN_MAX
+    s = s[:SHOWN_MAX]
+    if not quote:
+        return s + ("\u2026" if cut else "")
+    r = repr(s)
+    return r[:-1] + "\u2026" + r[-1] if cut else r
 
 
 def format_si(x: float, digits: int = 3) -> str:
@@ -67,18 +88,97 @@ def parse_entry(state: "DashboardState", name: str, text: str) -> tuple[float | 
     The message follows :mod:`physics._validate`: it names the parameter, the value and the range.
     Nothing is clipped: a refused value leaves the state as it was.
     """
-    p = state.param[name]
+    return _parse_number(state.param[name], name, text)
+
+
+def _parse_number(p: param.Number, name: str, text) -> tuple[float | None, str]:
     unit = UNITS.get(name, "")
     u = f" {unit}" if unit else ""
     lo, hi = p.bounds
     rng = f"valid range: [{format_si(lo)}, {format_si(hi)}]{u}"
+    text = str(text)
     try:
-        x = float(str(text).strip().replace("\u2212", "-"))
+        x = float(text.strip().replace("\u2212", "-"))
     except ValueError:
-        return None, f"{name} = {text!r} is not a number; {rng}"
+        return None, f"{name} = {shown(text)} is not a number; {rng}"
     if not math.isfinite(x) or not (lo <= x <= hi):
-        return None, f"{name} = {text.strip()}{u} is out of range; {rng}"
+        return None, f"{name} = {shown(text.strip(), quote=False)}{u} is out of range; {rng}"
     return x, ""
+
+
+_TRUE, _FALSE = ("true", "1", "yes", "on"), ("false", "0", "no", "off")
+
+
+def _parse_value(name: str, text: str):
+    """``(value, "")`` for one link parameter's text, or ``(None, message)`` naming it, its value and
+    what is valid."""
+    p = DashboardState.param[name]
+    if isinstance(p, param.Boolean):
+        t = text.strip().lower()
+        if t in _TRUE or t in _FALSE:
+            return t in _TRUE, ""
+        return None, f"{name} = {shown(text)} is not valid; valid values: true, false"
+    if isinstance(p, param.Selector):
+        if text in p.objects:
+            return text, ""
+        opts = ", ".join(o if o else "'' (none)" for o in p.objects)
+        return None, f"{name} = {shown(text)} is not valid; valid values: {opts}"
+    return _parse_number(p, name, text)
+
+
+@dataclass(frozen=True)
+class LinkReading:
+    """What a link's query string asks for, read one parameter at a time (:func:`read_link`).
+
+    Attributes
+    ----------
+    values : dict
+        Parameter name -> value of every accepted parameter (SI units); they apply.
+    refused : tuple of str
+        One message per refused parameter: its name, the value given (quoted, cut to
+        :data:`SHOWN_MAX` characters) and what is valid.
+    notes : tuple of str
+        Keys given more than once, each said once (the last value counts).
+    """
+
+    values: dict
+    refused: tuple = ()
+    notes: tuple = ()
+
+
+def read_link(search: str) -> LinkReading:
+    """Read a URL query string (``"?E=2e10&target=plane"``) one parameter at a time.
+
+    Every valid parameter is accepted even when others are refused; each refused one (out of range,
+    not a number, not an option, not a parameter of the page) gets its own message. A key given
+    several times counts with its last value, and a note says so once. The old name ``teaching``
+    stands for ``projector`` unless ``projector`` is given too. Nothing here raises for any input.
+    """
+    pairs = parse_qsl(str(search or "").lstrip("?"), keep_blank_values=True)
+    last: dict[str, str] = {}
+    count: dict[str, int] = {}
+    for key, value in pairs:
+        last.pop(key, None)  # dict order: where the counting value was given
+        last[key] = value
+        count[key] = count.get(key, 0) + 1
+    values, refused, notes = {}, [], []
+    for key, text in last.items():
+        name = URL_PARAMETERS.get(key) or URL_ALIASES.get(key)
+        if count[key] > 1:
+            notes.append(f"{shown(key, quote=False)} was given {count[key]} times; the last one counts "
+                         f"({shown(key, quote=False)} = {shown(text)})")
+        if name is None:
+            refused.append(f"{shown(key)} is not a link parameter of this page (ignored); valid names: "
+                           f"{', '.join(URL_PARAMETERS)}")
+            continue
+        if key in URL_ALIASES and name in last:
+            continue  # the current name wins over the old one
+        x, msg = _parse_value(name, text)
+        if msg:
+            refused.append(msg)
+        else:
+            values[name] = x
+    return LinkReading(values=values, refused=tuple(refused), notes=tuple(notes))
 
 
 class DashboardState(param.Parameterized):

@@ -9,6 +9,7 @@ ColumnDataSources (never the panes). While a slider is dragged the browser resca
 from __future__ import annotations
 
 import functools
+import html
 import math
 
 import numpy as np
@@ -25,7 +26,7 @@ import physics
 from . import clientside, store, transport
 from .animation import Animation
 from .presets import PRESETS
-from .state import UNITS, DashboardState, format_html, format_si, parse_entry
+from .state import UNITS, DashboardState, LinkReading, format_html, format_si, parse_entry
 
 __all__ = ["Dashboard", "COLORS", "target_icon", "tau_axis_range"]
 
@@ -57,6 +58,9 @@ CSS = """
 .hkk-rule { font-size: 1.02em; color: #14213d; }
 .hkk-rule b { color: #0072B2; }
 .hkk-err { color: #b00020; font-size: 0.85em; min-height: 0; }
+.hkk-alert { background: #fdecea; color: #611a15; border: 1px solid #f1b0ab; border-radius: 6px;
+             padding: 8px 12px; margin: 4px 0; overflow-wrap: anywhere; }
+.hkk-alert ul { margin: 4px 0 0 0; padding-left: 20px; }
 .hkk-note { color: #52606d; font-size: 0.88em; }
 table.hkk-readout { border-collapse: collapse; width: 100%; font-variant-numeric: tabular-nums; }
 table.hkk-readout td { padding: 5px 8px; border-bottom: 1px solid #e4e7eb; white-space: nowrap; }
@@ -209,7 +213,7 @@ class LogControl:
             return
         x, msg = parse_entry(self.state, self.name, event.new)
         if x is None:
-            self.error.object = msg
+            self.error.object = html.escape(msg)  # the typed text, shown as text
             self.error.visible = True
             return
         self.error.visible = False
@@ -306,8 +310,10 @@ class Dashboard:
                                            css_classes=["projector-switch"])
         self.projector.link(st, value="projector", bidirectional=True)
         # --- texts ---------------------------------------------------------------------------
-        self.alert = pn.pane.Alert("", alert_type="danger", visible=False, margin=(0, 10),
-                                   sizing_mode="stretch_width")
+        # Messages quote what a user typed or linked: every piece of text is escaped (shown as
+        # text, never as HTML); one pane, one notice per kind ("link", "compute")
+        self.alert = _html("", visible=False, margin=(0, 10), sizing_mode="stretch_width", name="alert")
+        self._notices: dict[str, str] = {}
         self.rule = _html("", css_classes=["hkk-rule"], sizing_mode="stretch_width", margin=(0, 12))
         self.readout = _html("", width=340, margin=(4, 8))
         self.source_note = _html("", css_classes=["hkk-note"], width=330, margin=(0, 8))
@@ -452,9 +458,31 @@ class Dashboard:
         lo, hi = self.state.param["v"].bounds
         self.state.v = float(f"{min(max(x, lo), hi):.3g}")
 
+    def _notice(self, kind: str, markup: str) -> None:
+        """Set (or clear, with ``""``) the notice of ``kind``; ``markup`` holds only escaped text."""
+        if markup:
+            self._notices[kind] = markup
+        else:
+            self._notices.pop(kind, None)
+        self.alert.object = "".join(f"<div class='hkk-alert'>{m}</div>" for m in self._notices.values())
+        self.alert.visible = bool(self._notices)
+
+    def show_link_reading(self, reading: LinkReading) -> None:
+        """The link banner: each refused parameter with its value and what is valid, and the keys given
+        more than once; nothing when the link was read whole."""
+        parts = []
+        if reading.refused:
+            items = "".join(f"<li>{html.escape(m)}</li>" for m in reading.refused)
+            parts.append("<b>Some link parameters were refused</b> (the others apply; the page keeps its "
+                         f"values for these):<ul>{items}</ul>")
+        if reading.notes:
+            items = "".join(f"<li>{html.escape(m)}</li>" for m in reading.notes)
+            parts.append(f"<b>Repeated link parameters</b>:<ul>{items}</ul>")
+        self._notice("link", "".join(parts))
+
     def _error(self, where: str, exc: Exception):
-        self.alert.object = f"**{where} failed; showing the last good state.** {type(exc).__name__}: {exc}"
-        self.alert.visible = True
+        self._notice("compute", f"<b>{html.escape(where)} failed; showing the last good state.</b> "
+                                f"{html.escape(type(exc).__name__)}: {html.escape(str(exc))}")
 
     # ------------------------------------------------------------------ updates
     @_bokeh_edit
@@ -470,7 +498,7 @@ class Dashboard:
         except Exception as exc:  # noqa: BLE001 - any backend failure: keep the last good view
             self._error("Recomputing the curves", exc)
             return
-        self.alert.visible = False
+        self._notice("compute", "")
         self.src.data = {
             "v": cur.v, "v0": cur.v.copy(), "eps": cur.eps, "tau": cur.tau, "tau0": cur.tau.copy(),
             "tau_el": cur.tau_el, "tau_el0": cur.tau_el.copy(), "beta": cur.beta, "eps_small": cur.eps_small,

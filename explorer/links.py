@@ -1,0 +1,61 @@
+"""The address bar and the dashboard state, both ways: a link opens its view, the view writes its link.
+
+A link is read one parameter at a time (:func:`explorer.state.read_link`): the valid parameters
+apply, each refused one is reported, and the address bar then holds the state shown. Panel's
+``Location.sync`` is not used for reading: it applies a query as a whole, so one bad value
+dropped the good ones with it.
+"""
+
+from __future__ import annotations
+
+from urllib.parse import urlencode
+
+from .state import URL_PARAMETERS, DashboardState, LinkReading, read_link
+
+__all__ = ["bind_location", "state_query"]
+
+
+def state_query(state: DashboardState) -> str:
+    """The query string (``?preset=mcc&E=6000000000.0&...``) that reopens ``state`` exactly."""
+    out = {}
+    for key, name in URL_PARAMETERS.items():
+        val = getattr(state, name)
+        out[key] = str(val).lower() if isinstance(val, bool) else repr(val) if isinstance(val, float) else str(val)
+    return "?" + urlencode(out)
+
+
+def bind_location(state: DashboardState, location, on_reading) -> LinkReading:
+    """Apply ``location.search`` to ``state`` now, then keep the address bar equal to the state.
+
+    ``on_reading(reading)`` receives the :class:`~explorer.state.LinkReading` of the link the page
+    opened with (and of any other query the browser reports later). The browser echoes the address
+    it opened with once the page connects: the query read first and the one written last are not
+    read again, so the echo cannot undo a change the user made meanwhile. Returns the first reading.
+    """
+    seen = ["", ""]  # [first query read, last query written]
+
+    def apply(search: str) -> LinkReading:
+        reading = read_link(search)
+        changed = {k: v for k, v in reading.values.items() if getattr(state, k) != v}
+        if changed:
+            state.param.update(**changed)
+        on_reading(reading)
+        return reading
+
+    def write(*_events):
+        q = state_query(state)
+        seen[1] = q
+        if location.search != q:
+            location.search = q
+
+    def read(event):
+        if event.new not in seen:
+            apply(event.new)
+        write()  # the address bar shows the state (also after the echo)
+
+    seen[0] = location.search or ""
+    first = apply(seen[0])
+    location.param.watch(read, "search")
+    state.param.watch(write, list(URL_PARAMETERS.values()))
+    write()
+    return first
