@@ -35,6 +35,8 @@ import datetime as _dt
 import html
 import json
 import math
+import os
+import secrets
 import sys
 import time
 from dataclasses import dataclass, field
@@ -45,7 +47,7 @@ import numpy as np
 from physics.cliparse import fail
 
 __all__ = ["export_html", "render_html", "build_document", "resolve_parameters", "ExportResult",
-           "TRACE_BETAS", "SAMPLE_PER_DECADE", "add_arguments", "run_cli", "screenshot", "PAGE_JS"]
+           "TRACE_BETAS", "SAMPLE_PER_DECADE", "add_arguments", "run_cli", "screenshot", "PAGE_JS", "SUFFIXES"]
 
 #: Reduced groups beta of the embedded Fig. 1 traces (4 per decade, 1e-3 .. 1e2; both criteria).
 TRACE_BETAS = tuple(float(f"{10.0 ** (k / 4.0):.12g}") for k in range(-12, 9))
@@ -56,6 +58,8 @@ SAMPLE_PER_DECADE = 40
 #: The physical parameters a page can be exported with, in display order.
 PARAMETERS = ("E", "D", "d", "rho", "nu", "target", "criterion", "v")
 _NUMERIC = ("E", "D", "d", "rho", "nu", "v")
+#: File name endings an export writes without ``any_suffix`` (compared in lower case).
+SUFFIXES = (".html", ".htm")
 
 
 # --------------------------------------------------------------------------------------- parameters
@@ -698,13 +702,19 @@ class ExportResult:
     parameters: dict
 
 
-def export_html(path, *, preset: str | None = None, now: _dt.datetime | None = None, **params) -> ExportResult:
+def export_html(path, *, preset: str | None = None, now: _dt.datetime | None = None, force: bool = False,
+                any_suffix: bool = False, **params) -> ExportResult:
     """Write the dashboard as one self-contained, offline, interactive HTML file.
+
+    Every check on the file comes before the render: the name ends in ``.html`` or ``.htm``, no
+    file of that name exists (unless ``force``), and its directory exists and takes a new file
+    (created there at once). The page is written to that new file and then renamed over ``path``:
+    an export that fails leaves no half-written page and no lost file.
 
     Parameters
     ----------
     path : str or Path
-        Output file; its directory must exist.
+        Output file; its directory must exist and be writable.
     preset : str, optional
         A key of :data:`explorer.presets.PRESETS` (default ``"mcc"``): sets every parameter and is the
         reference (grey) curve.
@@ -717,20 +727,52 @@ def export_html(path, *, preset: str | None = None, now: _dt.datetime | None = N
         End of the collision (Sec. III C).
     now : datetime, optional
         Creation time printed on the page (default: now, UTC).
+    force : bool, optional
+        Replace an existing file of that name (default: refuse).
+    any_suffix : bool, optional
+        Accept a name not ending in ``.html``/``.htm`` (default: refuse).
 
     Raises
     ------
     ValueError
-        A parameter out of range (named, with its value and the valid range), or a missing directory.
+        A parameter out of range (named, with its value and the valid range), a name without an
+        HTML suffix, an existing file, a missing or unwritable directory.
     """
     t0 = time.perf_counter()
     path = Path(path)
-    if not path.parent.exists():
-        raise ValueError(f"path = {str(path)!r}: directory {str(path.parent)!r} does not exist")
-    text, page = _render(now=now, preset=preset, **params)
-    path.write_text(text, encoding="utf-8")
+    resolve_parameters(preset, **params)  # bad parameters first: they need no file check
+    tmp = _claim(path, force=force, any_suffix=any_suffix)
+    try:
+        text, page = _render(now=now, preset=preset, **params)
+        tmp.write_text(text, encoding="utf-8")
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
     return ExportResult(path=path, size_bytes=path.stat().st_size, seconds=time.perf_counter() - t0,
                         parameters=page.parameters)
+
+
+def _claim(path: Path, *, force: bool, any_suffix: bool) -> Path:
+    """Check ``path`` can be written as asked; an empty new file beside it, to write the page into."""
+    name = repr(str(path))
+    if not any_suffix and path.suffix.lower() not in SUFFIXES:
+        raise ValueError(f"path = {name} does not end in {' or '.join(SUFFIXES)}; "
+                         "pass --any-suffix (any_suffix=True) to write it anyway")
+    if path.is_dir():
+        raise ValueError(f"path = {name} is a directory; give a file name")
+    if path.exists() and not force:
+        raise ValueError(f"path = {name} exists; pass --force (force=True) to replace it")
+    parent = path.parent
+    if not parent.is_dir():
+        what = "is not a directory" if parent.exists() else "does not exist"
+        raise ValueError(f"path = {name}: directory {str(parent)!r} {what}")
+    tmp = parent / f".{path.name}.{secrets.token_hex(4)}.part"
+    try:  # mode 0o666 less the umask: the page gets a new file's usual permissions
+        os.close(os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
+    except OSError as exc:
+        raise ValueError(f"path = {name}: directory {str(parent)!r} is not writable "
+                         f"({exc.strerror or exc})") from None
+    return tmp
 
 
 # --------------------------------------------------------------------------------------- CLI
@@ -738,7 +780,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     """Arguments of ``explorer export`` (the query-string names of the dashboard)."""
     from .state import UNITS
 
-    p.add_argument("out", help="output HTML file")
+    p.add_argument("out", help="output HTML file (.html or .htm)")
+    p.add_argument("--force", action="store_true", help="replace an existing file of that name")
+    p.add_argument("--any-suffix", action="store_true", help="accept a file name not ending in .html or .htm")
     from .presets import DEFAULT_PRESET, PRESETS
 
     p.add_argument("--preset", default=None, metavar="NAME",
@@ -756,7 +800,7 @@ def run_cli(args: argparse.Namespace) -> int:
     """``explorer export``: write the page, print its path, size and time; exit 2 on bad input."""
     params = {k: getattr(args, k) for k in PARAMETERS}
     try:
-        res = export_html(args.out, preset=args.preset, **params)
+        res = export_html(args.out, preset=args.preset, force=args.force, any_suffix=args.any_suffix, **params)
     except (ValueError, TypeError) as exc:
         return fail("explorer export", exc)
     except OSError as exc:
