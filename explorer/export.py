@@ -562,7 +562,8 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
 
     sym = {"rho": "\u03c1", "nu": "\u03bd (Poisson)", "v": "v (traced)"}
     prows = "".join(f"<tr><td>{sym.get(k, k)}</td><td><b>{fmt(k)}</b></td></tr>" for k in _NUMERIC)
-    prows += f"<tr><td>target</td><td><b>{p['target']}</b></td></tr><tr><td>end</td><td><b>{p['criterion']}</b></td></tr>"
+    prows += (f"<tr><td>target</td><td><b>{html.escape(p['target'])}</b></td></tr>"
+              f"<tr><td>end</td><td><b>{html.escape(p['criterion'])}</b></td></tr>")
     header = _div(
         "<p class='hkk-title'>Viscoelastic sphere collisions &mdash; the HKK model "
         "<span class='hkk-badge'>static export</span></p>"
