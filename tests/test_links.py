@@ -13,6 +13,7 @@ import math
 import re
 from urllib.parse import urlencode
 
+import param
 import pytest
 from hypothesis import HealthCheck, given, settings, strategies as st
 from panel.io.location import Location
@@ -38,7 +39,7 @@ PAYLOADS = (
     "<a href=javascript:alert(11)>link</a>",
 )
 
-NUMERIC = [n for n in URL_PARAMETERS if isinstance(DashboardState.param[n], __import__("param").Number)]
+NUMERIC = [n for n in URL_PARAMETERS if isinstance(DashboardState.param[n], param.Number)]
 BOOLEAN = ("gravity", "projector")
 CHOICE = ("preset", "target", "criterion", "tour")
 TRUE_WORDS, FALSE_WORDS = ("true", "1", "yes", "on"), ("false", "0", "no", "off")

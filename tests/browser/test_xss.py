@@ -97,6 +97,11 @@ def test_payloads_typed_into_every_entry_run_nothing_and_are_shown_as_text(guard
             _banner_text(guarded, f"{name} = {shown(payload)} is not a number")
     _assert_clean(guarded)
     assert guarded.evaluate(CURVE_JS)["v"] == before["v"]  # nothing applied
+    box = guarded.locator(".entry-E input")  # a valid entry applies and the address bar follows
+    box.fill("2e10")
+    box.press("Enter")
+    guarded.wait_for_function("() => location.search.includes('E=20000000000.0')")
+    assert read_link(guarded.evaluate("() => location.search")).values["E"] == 2e10
 
 
 def test_served_page_has_a_policy_that_blocks_inline_handlers_and_still_renders(guarded, server_url):
