@@ -1,6 +1,6 @@
 """hkk-explorer's dashboard: a served Panel app over the :mod:`physics` backend.
 
-Layers, each reading only the one before (STYLE.md pattern 10):
+Layers, each reading only the one before:
 
 * :mod:`explorer.state`  -- one ``param.Parameterized`` class holding every control (bounds, docs);
 * :mod:`explorer.store`  -- cached calls into the physics backend, nothing else;

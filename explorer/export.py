@@ -3,8 +3,8 @@
 ``explorer export OUT.html [--preset NAME] [--E 6e10 --d 1e-3 --target plane ...]`` or, from Python,
 :func:`export_html`. No browser and no display are needed: the page is a pure Bokeh document
 (``bokeh.embed.file_html`` with ``bokeh.resources.INLINE``), so every script and style is inside the
-file and opening it makes no network request (``/work/shared/PANEL-NOTES.md``: Panel's own static
-export either bloats or still points at a CDN).
+file and opening it makes no network request (Panel's own static export either bloats the file or
+still points at a CDN).
 
 Why the page can stay live without Python
 -----------------------------------------
@@ -601,8 +601,7 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
                           styles=_CARD, margin=(6, 6), width=380)
     main = column(row(rule, styles=_CARD, margin=(8, 6), width=1150), row(eps_fig, tau_fig, styles=_CARD, margin=(6, 6)),
                   row(column(trace_fig, styles=_CARD, margin=(6, 6)), readout_card))
-    extra = _animation_section(p)
-    body = [header, row(sidebar, main)] + ([extra] if extra is not None else [])
+    body = [header, row(sidebar, main), _animation_section(p)]
     root = column(*body, name="root", styles={"background": "#eef1f4"})
     doc = Document()
     doc.add_root(root)
@@ -614,25 +613,17 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
 def _animation_section(p: dict):
     """The teaching animation (:func:`explorer.animation.build_animation`) of the exported traced collision.
 
-    Optional (another issue writes :mod:`explorer.animation`): ``None`` if it is missing or fails. It
-    animates the collision at the exported parameters and ``v`` and does not follow the sliders
+    It animates the collision at the exported parameters and ``v`` and does not follow the sliders
     (its frames are computed in Python); the caption says so.
     """
-    import importlib.util
+    from bokeh.layouts import column
 
-    if importlib.util.find_spec("explorer.animation") is None:
-        return None
-    try:
-        from bokeh.layouts import column
-
-        from . import animation, store  # noqa: PLC0415 - optional module of another issue
-
-        tr = store.trace(E=p["E"], nu=p["nu"], rho=p["rho"], D=p["D"], d=p["d"], target=p["target"],
-                         criterion=p["criterion"], v=p["v"])
-        anim = animation.build_animation(tr, p["target"], d=p["d"])
-    except Exception:  # noqa: BLE001 - a missing or broken optional view must not break the export
-        return None
+    from . import animation, store
     from .state import format_si
+
+    tr = store.trace(E=p["E"], nu=p["nu"], rho=p["rho"], D=p["D"], d=p["d"], target=p["target"],
+                     criterion=p["criterion"], v=p["v"])
+    anim = animation.build_animation(tr, p["target"], d=p["d"])
 
     note = _div(f"<div class='hkk-sec'>Animation of the exported collision</div><div class='hkk-note'>"
                 f"Computed in Python for the exported parameters at v = {format_si(p['v'])} m/s "

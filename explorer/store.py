@@ -17,7 +17,6 @@ browser's in-drag rescaling (:mod:`explorer.clientside`) lands on the server's e
 
 from __future__ import annotations
 
-import importlib.util
 import math
 from dataclasses import dataclass
 
@@ -32,14 +31,14 @@ from .presets import DEFAULT_PRESET, PRESETS
 
 __all__ = [
     "CurveData", "PointData", "TraceData", "CANONICAL_V", "curves", "point", "trace", "curve_shift",
-    "table_method", "optional_physics", "quantise", "gravity_view", "cohesion_curve", "fig6_curve", "fig6_point",
+    "quantise", "gravity_view", "cohesion_curve", "fig6_curve", "fig6_point",
 ]
 
 #: Canonical impact velocities [m/s] of the MCC preset (free sphere, d = 100 um): beta from 1e-3 to 100
 #: (``tests/test_explorer_state.py`` checks the range through the backend).
 CANONICAL_V = (2.2771729071294e-21, 2.2771729071294e4)
-#: Points per curve with the master-table backend and with direct integration (fallback).
-N_TABLE, N_DIRECT = 400, 120
+#: Points per curve (master-table lookups).
+N_TABLE = 400
 #: Solver tolerance of the drawn traces: the readout's end time, residual overlap and delta at separation
 #: (4 significant figures at most) change by < 1e-10 against the engine's 1e-13, at half the cost
 #: (``tests/test_api.py::test_trace_display_tolerance_changes_nothing_shown``).
@@ -47,7 +46,6 @@ TRACE_RTOL = 1e-10
 #: Slope-guide ranges in beta: small-v guide below, large-v guide above.
 SMALL_BETA, LARGE_BETA = 0.3, 3.0
 
-_method_cache: dict[str, str] = {}
 
 
 def quantise(x: float) -> float:
@@ -62,27 +60,6 @@ def _collision(E, nu, rho, D, d, target) -> Collision:
 def canonical_collision() -> Collision:
     p = PRESETS[DEFAULT_PRESET]
     return _collision(p.E, p.nu, p.rho, p.D, p.d, p.target)
-
-
-def table_method() -> str:
-    """``"table"`` if the master-table backend answers, else ``"direct"`` (decided once per process)."""
-    if "m" not in _method_cache:
-        p = PRESETS[DEFAULT_PRESET]
-        try:
-            physics.collide(np.array([1.0]), target=p.target, E=p.E, nu=p.nu, rho=p.rho, d=p.d, D=p.D,
-                            method="table")
-            _method_cache["m"] = "table"
-        except Exception:  # noqa: BLE001 - master tables not there (yet): integrate instead
-            _method_cache["m"] = "direct"
-    return _method_cache["m"]
-
-
-def optional_physics(name: str) -> bool:
-    """Is ``physics.<name>`` (e.g. ``gravity``, ``cohesion``) installed? Never imports it."""
-    try:
-        return importlib.util.find_spec(f"physics.{name}") is not None
-    except (ImportError, ValueError):
-        return False
 
 
 @dataclass(frozen=True)
@@ -119,8 +96,7 @@ class CurveData:
 
 @pn.cache(max_items=64, policy="LRU")
 def _curves(E, nu, rho, D, d, target, criterion) -> CurveData:
-    method = table_method()
-    n = N_TABLE if method == "table" else N_DIRECT
+    method, n = "table", N_TABLE
     col = _collision(E, nu, rho, D, d, target)
     s = scaling.shift(canonical_collision(), col).v_factor
     v = np.geomspace(*CANONICAL_V, n) * s
@@ -155,7 +131,7 @@ class PointData:
 @pn.cache(max_items=256, policy="LRU")
 def _point(E, nu, rho, D, d, target, criterion, v) -> PointData:
     r = physics.collide(np.array([v]), target=target, E=E, nu=nu, rho=rho, d=d, D=D, criterion=criterion,
-                        method=table_method())
+                        method="table")
     return PointData(v=v, beta=float(r.group[0]), eps=float(r.eps[0]), tau=float(r.tau[0]),
                      delta_max=float(r.delta_max[0]))
 
@@ -241,8 +217,7 @@ def target_factors() -> dict[str, float]:
 
 
 # --- gravity (Fig. 5a) and cohesion (Fig. 6) views -------------------------------------------------
-# The two modules are imported lazily (inside the functions): nothing is imported at import time and
-# the dashboard still starts without them (:func:`optional_physics`).
+# The two modules are imported lazily (inside the functions): nothing is imported at import time.
 
 #: Points of the Fig. 5a eps(v) curve with gravity (~3 ms each, physics.gravity).
 N_GRAVITY = 40
@@ -303,7 +278,7 @@ def _gravity_view(E, nu, rho, D, d) -> GravityViewData:
     ok = np.asarray(gc.rebounds, bool) & np.isfinite(gc.eps)
     v0 = np.geomspace(lo, hi, 200)
     r0 = physics.collide(v0, target="plane", E=E, nu=nu, rho=rho, d=d, D=D, criterion="force",
-                         method=table_method())
+                         method="table")
     return GravityViewData(
         v=v[ok], eps=np.asarray(gc.eps, float)[ok], v0=v0, eps0=np.asarray(r0.eps, float),
         drop_v=np.array([r.v for r in dr.rebounds], float), drop_eps=np.array([r.eps for r in dr.rebounds], float),

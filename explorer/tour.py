@@ -5,8 +5,7 @@ figure shows, puts the paper's printed values next to the explorer's, and sugges
 (with a button that makes that change). Steps are addressable by URL: ``?tour=fig3``.
 
 The printed-vs-explorer rows come from the reproduction report, :func:`physics.reproduce.run`
-(its rows carry ``claim, source, paper, project, status``); without that module the step shows the
-live readout at its settings instead (:func:`comparison`). Settings that are not typed into the paper
+(its rows carry ``claim, source, paper, project, status``; :func:`comparison`). Settings that are not typed into the paper
 but follow from it (the impact velocity of Fig. 1's ``eps = 0.5`` collision, the diameter whose
 100 d drop gives Table III's ``eps = 0.7``) are computed from the physics API when first asked for.
 """
@@ -15,7 +14,6 @@ from __future__ import annotations
 
 import functools
 import html
-import importlib
 import math
 from dataclasses import dataclass, field
 
@@ -229,43 +227,19 @@ def _fmt(x, unit: str = "") -> str:
 def comparison(key: str) -> tuple[dict, ...]:
     """Printed vs explorer rows of step ``key``: dicts with ``claim, source, paper, project, status``.
 
-    From :func:`physics.reproduce.run` when that module exists (``paper`` as printed, ``project``
-    with its unit); otherwise live numbers at the step's settings from the physics API with
-    ``status = "live"`` and no printed value.
+    From :func:`physics.reproduce.run` (``paper`` as printed, ``project`` with its unit).
     """
+    from physics import reproduce
+
     s = step(key)
-    try:
-        reproduce = importlib.import_module("physics.reproduce")
-    except ImportError:
-        reproduce = None
-    if reproduce is not None:
-        known = set(reproduce.claim_names())
-        rows = reproduce.run([n for n in s.claims if n in known])
-        out = []
-        for r in rows:
-            d = r.to_dict() if hasattr(r, "to_dict") else dict(r)
-            unit = getattr(r, "unit", "")
-            paper = getattr(r, "paper_text", d["paper"])
-            out.append({"claim": d["claim"], "source": d["source"],
-                        "paper": _fmt(paper) + (f" {unit}" if unit and not isinstance(d["paper"], str) else ""),
-                        "project": _fmt(d["project"], unit), "status": d["status"]})
-        return tuple(out)
-    return _live_rows(s)
-
-
-def _live_rows(s: TourStep) -> tuple[dict, ...]:
-    import numpy as np
-
-    import physics
-
-    p = s.settings
-    kw = {k: p[k] for k in ("E", "nu", "rho", "d", "D", "target")}
-    r = physics.collide(np.array([p["v"]]), criterion=p["criterion"], method="direct", **kw)
-    src = "explorer (live)"
-    return ({"claim": f"\u03b5 at v = {p['v']:g} m/s", "source": src, "paper": "\u2014",
-             "project": _fmt(float(r.eps[0])), "status": "live"},
-            {"claim": f"\u03c4 at v = {p['v']:g} m/s", "source": src, "paper": "\u2014",
-             "project": _fmt(float(r.tau[0]), "s"), "status": "live"})
+    known = set(reproduce.claim_names())
+    out = []
+    for r in reproduce.run([n for n in s.claims if n in known]):
+        d = r.to_dict()
+        paper = _fmt(r.paper_text) + (f" {r.unit}" if r.unit and not isinstance(d["paper"], str) else "")
+        out.append({"claim": d["claim"], "source": d["source"], "paper": paper,
+                    "project": _fmt(d["project"], r.unit), "status": d["status"]})
+    return tuple(out)
 
 
 #: The comparison table wraps its text (the readout table it borrows from does not).
@@ -278,7 +252,7 @@ table.hkk-tour-table td:first-child { width: 46%; }
 """
 
 _STATUS_STYLE = {"reproduced": ("#006b4d", "\u2713 reproduced"), "differs-explained": ("#a86f00", "\u2248 explained"),
-                 "differs-unexplained": ("#b00020", "\u2717 differs"), "live": ("#52606d", "live")}
+                 "differs-unexplained": ("#b00020", "\u2717 differs")}
 
 
 def comparison_html(rows) -> str:

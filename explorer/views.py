@@ -648,20 +648,12 @@ class Dashboard:
         notes = []
         if st.gamma == 0:
             notes.append("Cohesion is <b>not active</b> (\u03b3 = 0).")
-        elif not store.optional_physics("cohesion"):
-            notes.append(f"Cohesion is <b>not active</b>: \u03b3 = {format_si(st.gamma)} J/m\u00b2 is set, "
-                         "but the cohesion physics (<code>physics.cohesion</code>) is not installed yet; "
-                         "curves are without cohesion.")
         else:
             notes.append(f"Cohesion is <b>on</b> (\u03b3 = {format_si(st.gamma)} J/m\u00b2): see the cohesion view "
                          "(Fig. 6) below; the curves above are without cohesion.")
         if st.gravity:
-            if store.optional_physics("gravity"):
-                notes.append("Gravity is <b>on</b>: see the ball-drop view (Fig. 5a, sphere on a plane) below; "
-                             "the curves above are without gravity.")
-            else:
-                notes.append("Gravity is <b>not active</b>: <code>physics.gravity</code> is not installed yet; "
-                             "curves are without gravity.")
+            notes.append("Gravity is <b>on</b>: see the ball-drop view (Fig. 5a, sphere on a plane) below; "
+                         "the curves above are without gravity.")
         self.physics_notes.object = "<br>".join(notes)
 
     @_bokeh_edit

@@ -1,17 +1,18 @@
-"""The ``reproduce`` subcommand of ``python -m physics``: the paper, number by number (issue 8).
+"""The ``reproduce`` subcommand of ``python -m physics``: the paper, number by number.
 
 ``python -m physics reproduce``
     prints the report of :mod:`physics.reproduce` (a Markdown table: claim, source, paper,
     project, difference, status; then one note per claim).
 ``--json``
     prints the rows as a list of objects with keys ``claim, source, paper, project, status, note``.
-``--figures``
-    also regenerates ``assets/fig1.png`` ... ``assets/fig6.png`` (:mod:`physics.figures`), with
-    progress on stderr.
+``--figures [DIR]``
+    also regenerates ``DIR/fig1.png`` ... ``DIR/fig6.png`` (default ``assets``, relative to the current
+    directory: the checkout's pictures; :mod:`physics.figures`), with progress on stderr.
 ``--claim NAME``
     only the named claims (repeatable).
-``--write``
-    also writes the table to ``assets/reproduction.md``.
+``--write [PATH]``
+    also writes the report to ``PATH`` (default ``assets/reproduction.md``, relative to the current
+    directory: the document the README links to).
 
 :func:`register` adds the subcommand to an ``argparse`` subparsers object.
 """
@@ -22,10 +23,11 @@ import json
 import sys
 from pathlib import Path
 
-__all__ = ["register", "REPORT"]
+__all__ = ["register", "REPORT", "FIGURES_DIR"]
 
-#: Where ``--write`` puts the Markdown report.
-REPORT = Path(__file__).resolve().parent.parent / "assets" / "reproduction.md"
+#: Where ``--write`` puts the Markdown report (relative to the current directory), and ``--figures`` the PNGs.
+REPORT = Path("assets") / "reproduction.md"
+FIGURES_DIR = Path("assets")
 
 
 def _reproduce(args) -> int:
@@ -37,12 +39,17 @@ def _reproduce(args) -> int:
     else:
         print(reproduce.to_markdown(rows), end="")
     if args.write:
-        REPORT.write_text(reproduce.to_markdown(rows), encoding="utf-8")
-        sys.stderr.write(f"wrote {REPORT}\n")
+        out = Path(args.write)
+        if not out.parent.is_dir():
+            raise ValueError(f"write = {str(out)!r}: directory {str(out.parent)!r} does not exist")
+        out.write_text(reproduce.to_markdown(rows), encoding="utf-8")
+        sys.stderr.write(f"wrote {out}\n")
     if args.figures:
         from . import figures
 
-        figures.build_all(progress=sys.stderr)
+        if not Path(args.figures).is_dir():
+            raise ValueError(f"figures = {args.figures!r} is not a directory")
+        figures.build_all(out=Path(args.figures), progress=sys.stderr)
     return 0
 
 
@@ -51,9 +58,11 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("reproduce", help="recompute every quantitative claim of the paper")
     p.add_argument("--json", action="store_true",
                    help="print a list of {claim, source, paper, project, status, note} objects")
-    p.add_argument("--figures", action="store_true", help="also regenerate assets/fig1.png ... fig6.png")
+    p.add_argument("--figures", nargs="?", const=str(FIGURES_DIR), default=None, metavar="DIR",
+                   help="also regenerate DIR/fig1.png ... fig6.png (DIR: assets)")
     p.add_argument("--claim", action="append", default=None, metavar="NAME",
                    help="only this claim (repeatable; names as in the notes, e.g. eps-0.612)")
-    p.add_argument("--write", action="store_true", help="also write the table to assets/reproduction.md")
+    p.add_argument("--write", nargs="?", const=str(REPORT), default=None, metavar="PATH",
+                   help="also write the report to PATH (PATH: assets/reproduction.md)")
     p.add_argument("--verbose", action="store_true", help="time each claim on stderr")
     p.set_defaults(func=_reproduce)

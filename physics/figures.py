@@ -1,4 +1,4 @@
-"""The paper's Figs. 1-6 regenerated as PNGs (``assets/fig1.png`` ... ``assets/fig6.png``).
+"""The paper's Figs. 1-6 regenerated as PNGs (``fig1.png`` ... ``fig6.png``; the checkout keeps them in ``assets/``).
 
 Each ``figN()`` returns a Bokeh layout computed from the project's modules; :func:`build_all` renders
 them with headless Chromium (:func:`explorer.render.save_png`). The paper's printed values are
@@ -21,9 +21,7 @@ import numpy as np
 
 from .reproduce import D_EQ9, MCC, PAPER_D, TABLET_MASS, TABLET_R, V_DROP
 
-__all__ = ["FIGURES", "ASSETS", "fig1", "fig2", "fig3", "fig4", "fig5", "fig6", "build_all"]
-
-ASSETS = Path(__file__).resolve().parent.parent / "assets"
+__all__ = ["FIGURES", "fig1", "fig2", "fig3", "fig4", "fig5", "fig6", "build_all"]
 
 # Okabe-Ito, colour-blind safe
 BLUE, ORANGE, GREEN, RED, PURPLE, SKY, YELLOW, GREY = (
@@ -345,7 +343,7 @@ FIGURES = {
 }
 
 
-def build_all(names=None, *, out=ASSETS, progress=sys.stderr) -> list[Path]:
+def build_all(names=None, *, out, progress=sys.stderr) -> list[Path]:
     """Compute and render the figures (all, or ``names``) to ``out/figN.png``; progress on ``progress``."""
     from explorer.render import save_png
 

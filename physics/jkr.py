@@ -38,7 +38,7 @@ Landmarks (``t = a/a0``; all derived here, recomputed in ``tests/test_jkr.py``):
   ``t^(3/2) = 1/6``, ``t = 36^(-1/3) = 0.3029`` (paper: 0.30), ``F = (5/9) F_pull-off``,
   ``delta_c = -3 (a0 t)^2 / r = -3 * 6^(-4/3) a0^2 / r = -0.2752 a0^2 / r``.
 
-Adhesion convention (issue item 5). The paper's pull-off force ``-3 pi gamma r_eff`` is
+Adhesion convention. The paper's pull-off force ``-3 pi gamma r_eff`` is
 ``-(3/2) pi w r_eff`` with ``w = 2 gamma`` (surface energy ``gamma`` of two like surfaces), while its
 eqs. 11-13 are Johnson's with ``w`` written as ``gamma``. :data:`ADHESION_CONVENTIONS` makes the choice
 explicit: ``surface-energy`` (``w = 2 gamma``, consistent with the printed pull-off force) or

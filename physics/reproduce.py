@@ -1,4 +1,4 @@
-"""The paper, number by number: every quantitative claim recomputed by the project (issue 8).
+"""The paper, number by number: every quantitative claim recomputed by the project.
 
 Each claim is a small function that computes the project's value **with the parameters the paper
 states** (MCC: ``E = 6 GPa``, ``nu = 0.3``, ``rho = 1560 kg/m^3``, ``D = 12000 Pa s``; Secs. II, IV A),
@@ -20,7 +20,8 @@ term, while eq. 7 divided by ``m g / d`` has one, so a code built on eq. 9 damps
 than eq. 5 with the printed ``D`` (``assets/findings-sec4.md``).
 
 Run time is kept small (cached master curves, :mod:`physics.master`; a few gravity drops and one
-cohesive threshold): ``python -m physics reproduce`` takes a few seconds.
+cohesive threshold): ``python -m physics reproduce`` takes a few seconds. The report for people is
+``assets/reproduction.md``, written by ``python -m physics reproduce --write``.
 """
 
 from __future__ import annotations
@@ -29,7 +30,6 @@ import math
 import re
 import time
 from dataclasses import asdict, dataclass
-from pathlib import Path
 from typing import Callable
 
 import numpy as np
@@ -45,9 +45,6 @@ __all__ = [
     "run",
     "to_markdown",
     "to_json_rows",
-    "update_readme",
-    "README_START",
-    "README_END",
     "printed_tolerance",
 ]
 
@@ -64,8 +61,6 @@ TABLET_MASS = 500e-6
 #: Impact velocity of the 1 m drop as printed (Sec. IV A, Fig. 4) [m/s].
 V_DROP = 4.43
 
-README_START = "<!-- reproduce:start -->"
-README_END = "<!-- reproduce:end -->"
 
 
 def printed_tolerance(text: str) -> float:
@@ -736,36 +731,20 @@ def eq16_forty():
                 unit="%")
 
 
-def _cohesion():
-    try:
-        from . import cohesion
-    except ImportError:
-        return None
-    needed = ("capture_chi", "chi")
-    return cohesion if all(hasattr(cohesion, n) for n in needed) else None
-
-
-
-
 def _capture_gamma(d, D, convention="surface-energy", *, target="free-sphere", damping="eq10"):
     from . import jkr
     from .geometry import target_geometry
 
-    co = _cohesion()
+    from . import cohesion as co
     cc = co.capture_chi(damping=damping)
     c1 = co.chi(target_geometry(target, d=d, **MCC), D, 1.0)
     return (cc / c1) ** 2 / jkr.ADHESION_CONVENTIONS[convention]
 
 
-def _no_cohesion(name, claim, source, text, unit):
-    return _row(name, claim, source, text, float("nan"), "cohesion module not available.", unit=unit,
-                status="differs-unexplained")
-
-
 def fig6_gamma():
     claim = "300 um MCC spheres are captured at every velocity above gamma = 0.71 mJ/m^2"
-    if _cohesion() is None:
-        return _no_cohesion("fig6-gamma", claim, "Sec. V, Fig. 6", "0.71", "mJ/m^2")
+    from . import cohesion
+
     g = _capture_gamma(3e-4, PAPER_D) * 1e3
     alts = [(_capture_gamma(3e-4, PAPER_D, "work-of-adhesion") * 1e3, "w = gamma (eq. 11 as printed)"),
             (_capture_gamma(3e-4, PAPER_D, target="free-cylinder") * 1e3, "a free-cylinder target (D)"),
@@ -774,11 +753,11 @@ def fig6_gamma():
     D_need = PAPER_D * (g / 0.71) ** (1 / 6)
     from .geometry import target_geometry
 
-    chi071 = _cohesion().chi(target_geometry("free-sphere", d=3e-4, **MCC), PAPER_D, 2 * 0.71e-3)
-    e071 = _cohesion().max_restitution(chi071)[0]
+    chi071 = cohesion.chi(target_geometry("free-sphere", d=3e-4, **MCC), PAPER_D, 2 * 0.71e-3)
+    e071 = cohesion.max_restitution(chi071)[0]
     return _row("fig6-gamma", claim, "Sec. V, Fig. 6", "0.71", g,
                 f"Free spheres, eq. 10 damping, break at the end of the stable JKR branch, w = 2 gamma "
-                f"(physics.cohesion: capture for chi >= chi_c = {_cohesion().capture_chi():.6f}, "
+                f"(physics.cohesion: capture for chi >= chi_c = {cohesion.capture_chi():.6f}, "
                 f"chi ~ D^3 d^(-7/2) gamma^(1/2), so gamma_c ~ D^(-6) d^7): {g:.3f} mJ/m^2 with D = 12000. "
                 f"0.71 would need D = {D_need:.0f} Pa s. At 0.71 mJ/m^2 the maximum eps of 300 um spheres is "
                 f"{e071:.3f} (chi = {chi071:.3f}): small but not zero; on a linear plot it may look like "
@@ -787,8 +766,6 @@ def fig6_gamma():
 
 def fig6_diameter():
     claim = "With gamma = 70 mJ/m^2, MCC spheres smaller than about 650 um are always captured"
-    if _cohesion() is None:
-        return _no_cohesion("fig6-diameter", claim, "Sec. V, Fig. 6", "650", "um")
     g300 = _capture_gamma(3e-4, PAPER_D)
 
     def d_c(D, conv="surface-energy"):  # gamma_c ~ d^7 exactly (chi ~ d^(-7/2))
@@ -938,29 +915,3 @@ def to_json_rows(rows) -> list[dict]:
                 d[k] = None
         out.append(d)
     return out
-
-
-def readme_block(text: str) -> str | None:
-    """The text between the reproduce markers of a README, or ``None`` if it has none."""
-    i, j = text.find(README_START), text.find(README_END)
-    if i < 0 or j < i:
-        return None
-    return text[i + len(README_START): j].strip("\n")
-
-
-def update_readme(path, rows=None) -> bool:
-    """Rewrite the block between ``<!-- reproduce:start -->`` and ``<!-- reproduce:end -->`` of ``path``.
-
-    Returns ``True`` if the file changed. A README without both markers raises ``ValueError``.
-    """
-    path = Path(path)
-    text = path.read_text(encoding="utf-8")
-    if readme_block(text) is None:
-        raise ValueError(f"path = {str(path)!r} has no {README_START} ... {README_END} block; add both markers")
-    table = to_markdown(run() if rows is None else rows).strip("\n")
-    i, j = text.find(README_START), text.find(README_END)
-    new = text[: i + len(README_START)] + "\n" + table + "\n" + text[j:]
-    if new != text:
-        path.write_text(new, encoding="utf-8")
-        return True
-    return False

@@ -1,4 +1,4 @@
-"""Time-step advisor (issue 7): the advised fixed leap-frog step really keeps eps within tol.
+"""Time-step advisor: the advised fixed leap-frog step really keeps eps within tol.
 
 The check is independent of the advisor's own machinery: random (d, v) points of the user's box are
 turned into beta and T with physics.reduced directly, the fixed-step scheme is run at dt / T, and its

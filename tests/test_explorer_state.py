@@ -40,7 +40,7 @@ def test_every_log_parameter_has_bounds_and_doc():
     assert set(st.param.criterion.objects) == set(physics.CRITERIA)
 
 
-def test_url_names_are_the_issue_names():
+def test_url_names_are_the_documented_names():
     assert {"E", "D", "d", "rho", "nu", "gamma", "target", "criterion", "v"} <= set(URL_PARAMETERS)
 
 
@@ -152,17 +152,16 @@ def test_backend_error_keeps_last_good_view_and_shows_message(monkeypatch):
     assert not dash.alert.visible
 
 
-def test_cohesion_and_gravity_say_when_not_active():
+def test_cohesion_and_gravity_say_when_they_are_on():
     from explorer.app import create_app
 
     dash = create_app().dashboard
-    assert "not active" in dash.physics_notes.object  # gamma = 0
+    assert "Cohesion is <b>not active</b>" in dash.physics_notes.object  # gamma = 0
+    assert "Gravity" not in dash.physics_notes.object
     dash.state.gamma = 0.05
-    if not store.optional_physics("cohesion"):
-        assert "not active" in dash.physics_notes.object
+    assert "Cohesion is <b>on</b> (\u03b3 = 0.05 J/m\u00b2)" in dash.physics_notes.object
     dash.state.gravity = True
-    if not store.optional_physics("gravity"):
-        assert "physics.gravity" in dash.physics_notes.object
+    assert "Gravity is <b>on</b>" in dash.physics_notes.object
 
 
 def test_typed_entry_widget_refuses_and_keeps_state():

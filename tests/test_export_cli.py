@@ -106,7 +106,7 @@ def test_cli_writes_one_small_file_and_says_so(tmp_path):
                         "--D", "5000", "--criterion", "overlap"], cwd=ROOT, capture_output=True, text=True,
                        timeout=120)
     assert r.returncode == 0, r.stderr
-    assert out.exists() and out.stat().st_size < 3e6  # the target
+    assert out.exists() and out.stat().st_size < 3e6  # a page small enough to mail
     assert f"{out.stat().st_size / 1e6:.2f} MB" in r.stdout
     assert list(tmp_path.iterdir()) == [out]  # one file, nothing beside it
 

@@ -5,7 +5,6 @@ code with the reduced solver, the static force balance for delta_0, energy bookk
 """
 
 import math
-import time
 
 import numpy as np
 import pytest
@@ -152,12 +151,22 @@ def test_fig5a_one_rebound_of_the_01mm_sphere_needs_the_pi_convention():
     assert len(gr.drop(d=1e-3, D=12000.0 * math.pi, **MCC).rebounds) > 1
 
 
-def test_one_contact_is_fast_enough_to_integrate_directly():
-    gr.solve_contact_gravity(0.15, 3e-5)
-    t = time.perf_counter()
+def test_one_contact_is_cheap_enough_to_integrate_directly(monkeypatch):
+    """A work budget, not a clock: each contact costs at most 2000 right-hand-side evaluations (about
+    600 measured; ~30 ms on this machine), so a drop of many rebounds stays interactive."""
+    nfev = []
+    real = gr.solve_ivp
+
+    def counting(*a, **kw):
+        sol = real(*a, **kw)
+        nfev.append(sol.nfev)
+        return sol
+
+    monkeypatch.setattr(gr, "solve_ivp", counting)
     for b in (0.01, 0.15, 1.0, 10.0):
+        nfev.clear()
         gr.solve_contact_gravity(b, 1e-4)
-    assert (time.perf_counter() - t) / 4 < 0.05
+        assert 0 < sum(nfev) <= 2000, (b, nfev)
 
 
 def test_bad_input_names_the_parameter():

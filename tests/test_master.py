@@ -1,4 +1,4 @@
-"""The cached master curves against direct integration (issue: cached universal master curves)."""
+"""The cached master curves against direct integration."""
 
 import math
 

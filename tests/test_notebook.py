@@ -47,7 +47,7 @@ def test_notebook_displays_the_app_without_errors(tmp_path):
 
 
 def test_panel_serve_runs_the_app_file():
-    """``panel serve explorer/app.py`` (the issue's second way of running it) answers with the page."""
+    """``panel serve explorer/app.py`` (the second way of running it) answers with the page."""
     def command(port):
         return [sys.executable, "-m", "panel", "serve", str(ROOT / "explorer" / "app.py"), "--port", str(port),
                 "--address", "127.0.0.1", "--allow-websocket-origin", f"127.0.0.1:{port}"]

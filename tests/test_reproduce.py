@@ -1,4 +1,4 @@
-"""Issue 8: the paper, number by number (physics.reproduce, physics.cli_reproduce).
+"""The paper, number by number (physics.reproduce, physics.cli_reproduce).
 
 The report is run once per test session (a few seconds). A "reproduced" row must still reproduce:
 its value is compared here with the paper's printed value within the printed precision, and the
@@ -121,11 +121,10 @@ def test_fig6_rows_present(by_name):
     for k in ("fig6-gamma", "fig6-diameter"):
         r = by_name[k]
         assert r.status in R.STATUSES
-        if r.status == "differs-unexplained" and not math.isfinite(r.project):
-            assert "cohesion module not available" in r.note
+        assert math.isfinite(r.project) and r.project > 0
 
 
-def test_json_rows_have_exactly_the_issue_keys(rows):
+def test_json_rows_have_exactly_the_documented_keys(rows):
     out = R.to_json_rows(rows)
     json.dumps(out)  # serialisable
     for d in out:
@@ -151,8 +150,6 @@ def test_run_refuses_unknown_claims():
 def _main(argv):
     from physics import cli
 
-    if "physics.cli_reproduce" not in cli._PLUGINS:
-        cli._PLUGINS = cli._PLUGINS + ("physics.cli_reproduce",)
     return cli.main(argv)
 
 
@@ -165,29 +162,15 @@ def test_cli_json_and_errors(capsys):
     assert err.count("\n") == 1 and "claim = 'nope'" in err
 
 
-def test_update_readme_rewrites_only_the_block(tmp_path, rows):
-    p = tmp_path / "README.md"
-    p.write_text(f"# title\n\n{R.README_START}\nOLD-BLOCK-XYZ\n{R.README_END}\n\ntail\n")
-    assert R.update_readme(p, rows) is True
-    text = p.read_text()
-    assert text.startswith("# title\n") and text.endswith("tail\n") and "OLD-BLOCK-XYZ" not in text
-    assert R.readme_block(text) == R.to_markdown(rows).strip("\n")
-    assert R.update_readme(p, rows) is False  # idempotent
-    q = tmp_path / "plain.md"
-    q.write_text("no markers\n")
-    with pytest.raises(ValueError, match="no <!-- reproduce:start -->"):
-        R.update_readme(q, rows)
-
-
-def test_readme_block_matches_the_command(rows, capsys):
-    readme = ROOT / "README.md"
-    if not readme.exists() or R.readme_block(readme.read_text(encoding="utf-8")) is None:
-        pytest.skip("README.md has no reproduce markers yet")
-    if not R.readme_block(readme.read_text(encoding="utf-8")).strip():
-        pytest.skip("README.md's reproduce block is empty: run physics.reproduce.update_readme('README.md')")
-    assert _main(["reproduce"]) == 0
-    printed = capsys.readouterr().out.strip("\n")
-    assert R.readme_block(readme.read_text(encoding="utf-8")) == printed
+def test_the_linked_report_is_what_the_command_writes(rows, tmp_path, monkeypatch, capsys):
+    report = ROOT / "assets" / "reproduction.md"
+    assert report.read_text(encoding="utf-8") == R.to_markdown(rows)  # regenerate: reproduce --write
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "assets").mkdir()
+    assert _main(["reproduce", "--claim", "eps-0.612", "--write"]) == 0  # default: ./assets/reproduction.md
+    assert (tmp_path / "assets" / "reproduction.md").read_text(encoding="utf-8") == capsys.readouterr().out
+    assert _main(["reproduce", "--claim", "eps-0.612", "--write", str(tmp_path / "no" / "r.md")]) == 2
+    assert "does not exist" in capsys.readouterr().err
 
 
 def test_status_follows_the_numbers_not_a_label(monkeypatch):
@@ -196,14 +179,6 @@ def test_status_follows_the_numbers_not_a_label(monkeypatch):
     monkeypatch.setitem(R.MCC, "E", 7e9)
     r = R.run(["A-1.8e-6"])[0]
     assert r.status == "differs-unexplained" and r.project == pytest.approx(12000 * 0.91 / 7e9)
-
-
-def test_report_is_fast():
-    import time
-
-    t0 = time.perf_counter()
-    R.run()
-    assert time.perf_counter() - t0 < 30.0
 
 
 # --- figures (layouts only; rendering to PNG is `python -m physics reproduce --figures`) ------

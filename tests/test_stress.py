@@ -1,11 +1,11 @@
-"""Numerical stability stress test over extreme valid inputs (issue 7).
+"""Numerical stability stress test over extreme valid inputs.
 
 Domain (SI): E 1 kPa .. 1 TPa, D 0 .. 1e9 Pa s, d 1 nm .. 1 m, rho 1 .. 2e4 kg/m^3,
 v 1e-9 .. 1e4 m/s, nu 0 .. 0.49, every Table I target, both end criteria (Sec. III C). This spans
 beta = 0 and 2e-17 .. 2e17, far beyond the master tables' knots (1e-7 .. 1e7 force, 1e-7 .. 1e3
 overlap), so the asymptotic branches of :mod:`physics.master` are exercised too.
 
-Invariants (STYLE.md pattern 12):
+Invariants:
 
 * every output finite; ``0 <= eps <= 1``; ``tau > 0``; ``delta_max > 0``;
 * ``eps(v)`` non-increasing without gravity or cohesion (``beta ~ v^(1/5)`` and ``eps(beta)`` decreases);

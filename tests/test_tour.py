@@ -8,7 +8,6 @@ References: Fig. 1's eps = 0.5 and Table III's input eps = 0.7 are checked with
 from __future__ import annotations
 
 import math
-import sys
 
 import numpy as np
 import pytest
@@ -70,17 +69,6 @@ def test_comparison_rows_come_from_the_reproduction_report():
     assert rows[2]["paper"] == "down by 10, right by 1000" and rows[2]["status"] == "reproduced"
     html = tour.comparison_html(rows)
     assert html.count("<tr>") == 4 and "reproduced" in html
-
-
-def test_comparison_falls_back_to_live_numbers_without_the_report(monkeypatch):
-    tour.comparison.cache_clear()
-    monkeypatch.setitem(sys.modules, "physics.reproduce", None)  # import fails
-    try:
-        rows = tour.comparison("fig2")
-        assert [r["status"] for r in rows] == ["live", "live"]
-        assert float(rows[0]["project"]) == pytest.approx(_eps(tour.step("fig2")), rel=1e-3)
-    finally:
-        tour.comparison.cache_clear()
 
 
 def test_bad_step_is_refused():

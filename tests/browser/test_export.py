@@ -22,7 +22,7 @@ from explorer.presets import PRESETS
 
 pytestmark = pytest.mark.ui
 
-#: The issue's example: MCC preset (the reference) with E, d and the target changed.
+#: The example: MCC preset (the reference) with E, d and the target changed.
 EXPORTED = dict(E=6e10, d=1e-3, target="plane")
 
 STATE_JS = """() => { const s = Bokeh.documents[0].get_model_by_name('state').data; const o = {};
