@@ -183,7 +183,7 @@ def test_cli_refuses_bad_arguments_with_exit_code_2(capsys):
     assert e.value.code == 2
     assert main(["serve", "--port", "70000"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert err[-1].startswith("explorer: port = 70000 is out of range")
+    assert err[-1].startswith("explorer serve: error: port = 70000 is out of range")
 
 
 def test_tau_axis_range_fits_the_visible_curves_padded():
