@@ -224,12 +224,12 @@ def advise_step(
     -------
     StepAdvice
     """
-    E = V.positive("E", E, "Pa")
+    E = V.material("E", E)
     nu = V.poisson("nu", nu)
-    rho = V.positive("rho", rho, "kg/m^3")
-    D = V.nonnegative("D", D, "Pa s")
-    d_min = V.positive("d_min", d_min, "m")
-    d_max = V.positive("d_max", d_max, "m")
+    rho = V.material("rho", rho)
+    D = V.material("D", D)
+    d_min = V.material("d_min", d_min, "d")
+    d_max = V.material("d_max", d_max, "d")
     if d_max < d_min:
         raise ValueError(f"d_max = {d_max!r} m is out of range; valid range: d_min = {d_min!r} <= d_max < inf m")
     v_min = V.positive("v_min", v_min, "m/s")

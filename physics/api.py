@@ -64,10 +64,10 @@ class Material:
     D: float = 0.0
 
     def __post_init__(self):
-        object.__setattr__(self, "E", V.positive("E", self.E, "Pa"))
+        object.__setattr__(self, "E", V.material("E", self.E))
         object.__setattr__(self, "nu", V.poisson("nu", self.nu))
-        object.__setattr__(self, "rho", V.positive("rho", self.rho, "kg/m^3"))
-        object.__setattr__(self, "D", V.nonnegative("D", self.D, "Pa s"))
+        object.__setattr__(self, "rho", V.material("rho", self.rho))
+        object.__setattr__(self, "D", V.material("D", self.D))
 
 
 @dataclass(frozen=True)
@@ -85,7 +85,7 @@ class Collision:
     eps0: float | None = None
 
     def __post_init__(self):
-        object.__setattr__(self, "d", V.positive("d", self.d, "m"))
+        object.__setattr__(self, "d", V.material("d", self.d))
         V.choice("target", self.target, TARGETS)
         V.choice("damping", self.damping, LAWS)
         if self.damping == "prescribed":
@@ -385,7 +385,7 @@ def trace(
     cost). Direct integration is refused where it is impractically slow (criterion ``'overlap'``
     above ``beta = OVERLAP_DIRECT_MAX``), as for :func:`collide`.
     """
-    vv = float(V.velocities("v", v).ravel()[0]) if np.ndim(v) else float(V.velocities("v", [v])[0])
+    vv = V.velocity("v", v)
     V.choice("criterion", criterion, CRITERIA)
     if not (isinstance(points, (int, np.integer)) and 2 <= points <= 100_000):
         raise ValueError(f"points = {points!r} is out of range; valid range: integers in [2, 100000]")

@@ -399,7 +399,7 @@ class CohesiveResult:
 def _setup(target, E, nu, rho, d, D, gamma, adhesion_convention, break_at, damping):
     V.choice("damping", damping, DAMPINGS)
     V.choice("break_at", break_at, BREAK_RULES)
-    D = V.nonnegative("D", D, "Pa s")
+    D = V.material("D", D)
     w = jkr.work_of_adhesion(gamma, adhesion_convention)
     geom = target_geometry(target, E=E, nu=nu, rho=rho, d=d)
     return geom, D, w
@@ -628,7 +628,7 @@ def capture_diameter(gamma, *, target: str = "free-sphere", E: float, nu: float,
     Root of ``chi(d) = chi_c`` in ``ln d`` (``chi ~ d^(-7/2)`` for every Table I target).
     """
     w = jkr.work_of_adhesion(gamma, adhesion_convention)
-    D = V.nonnegative("D", D, "Pa s")
+    D = V.material("D", D)
     if w == 0.0 or D == 0.0:
         return 0.0
     cc = capture_chi(damping=damping, break_at=break_at)
@@ -784,7 +784,7 @@ def fig6(gamma, *, d: float, target: str = "free-sphere", E: float, nu: float, r
     for x in g.ravel():
         jkr.work_of_adhesion(x, adhesion_convention)
     geom = target_geometry(target, E=E, nu=nu, rho=rho, d=d)
-    D = V.nonnegative("D", D, "Pa s")
+    D = V.material("D", D)
     factor = jkr.ADHESION_CONVENTIONS[adhesion_convention]
     chis = np.vectorize(lambda gg: chi(geom, D, factor * gg))(g)
     if method == "table":

@@ -367,7 +367,7 @@ def fit_damping(v, eps, sigma=None, *, E: float, nu: float, rho: float, d: float
         raise ValueError(f"v has {n} value(s); valid: at least 2 data points for a fit with an interval")
     conf = V.in_range("confidence", confidence, 0.0, 1.0, lo_open=True, hi_open=True)
     V.choice("target", target, TARGETS)
-    rho_eff = V.positive("rho", rho, "kg/m^3")
+    rho_eff = V.material("rho", rho)
     if tablet_mass is not None:
         rho_eff = tablet_correction(R=d / 2.0, m_tablet=tablet_mass, rho=rho).rho_eff
     geom = target_geometry(target, E=E, nu=nu, rho=rho_eff, d=d)

@@ -82,8 +82,9 @@ class Body:
 
 def sphere(d: float, rho: float, E: float, nu: float) -> Body:
     """A free sphere of diameter ``d`` [m] and density ``rho`` [kg/m^3]."""
-    d = V.positive("d", d, "m")
-    rho = V.positive("rho", rho, "kg/m^3")
+    d = V.material("d", d)
+    rho = V.material("rho", rho)
+    V.material("E", E)
     return Body(radius=d / 2.0, mass=sphere_mass(d, rho), E=E, nu=nu)
 
 
@@ -222,7 +223,7 @@ def reduced_coefficients(target: str, *, E: float, nu: float, rho: float, d: flo
     (E_star, D_star) : tuple of float
     """
     g = target_geometry(target, E=E, nu=nu, rho=rho, d=d)
-    D = V.nonnegative("D", D, "Pa s")
+    D = V.material("D", D)
     m = sphere_mass(d, rho)
     root = math.sqrt(g.r_eff / d) * (m / g.m_eff)
     return 8.0 * g.E_eff * (1.0 - nu**2) * root, 6.0 * D * root

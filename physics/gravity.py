@@ -688,7 +688,7 @@ def settle(v: float, *, E: float, nu: float, rho: float, d: float, D: float, g: 
     The duration is ``periods`` small-oscillation periods ``2 pi / sqrt((3/2) k sqrt(delta_0))``.
     If the sphere separates (``v`` above the cutoff) a ``ValueError`` names ``v``.
     """
-    vv = float(V.velocities("v", [v])[0])
+    vv = V.velocity("v", v)
     col = _plane_collision(E, nu, rho, d, D)
     g = V.positive("g", g, "m/s^2")
     geom = col.geometry

@@ -266,6 +266,12 @@ def solve_reduced(
         raise RuntimeError("no turning point found")
     if eps > 0.5:
         one_minus = (2.0 * w_end + 0.8 * a * x_end**2.5) / (1.0 + eps)
+        # eps from the same energy balance, not from the integrated velocity: the dissipated work
+        # W >= 0 (its integrand b sqrt(x) x'^2 is never negative) and x_end >= 0, so 1 - eps >= 0
+        # and eps <= 1 by construction; without damping W is identically 0 (the integrand is
+        # multiplied by b = 0) and x_end = 0, so eps = 1 exactly, where the solver's velocity would
+        # carry its own truncation error (1 + 2e-13 for DOP853). The two agree to that error.
+        eps = 1.0 - one_minus
     else:
         one_minus = 1.0 - eps
     tr = None

@@ -79,7 +79,7 @@ LAWS: dict[str, ReducedLaw] = {
 def length_scale(geom: ContactGeometry, v):
     """Reduced length unit ``L = (v^2/k)^(2/5)`` [m]; eq. 3 is ``delta_max = (5/4)^(2/5) L``."""
     v = np.asarray(v, dtype=float)
-    return (v * v / geom.k) ** 0.4
+    return v**0.8 * geom.k**-0.4  # not (v^2/k)^(2/5): v^2 would overflow above 1e154 m/s
 
 
 def time_scale(geom: ContactGeometry, v):
