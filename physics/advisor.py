@@ -35,7 +35,9 @@ its measured conservatism: the factor by which the step can grow before the erro
 at the worst ``beta`` (at most ``2`` by construction unless the error oscillates; tested).
 
 Exact ``eps`` comes from the master tables (:func:`physics.master.lookup`, accuracy ~1e-10), which
-bounds ``tol`` below at 1e-7.
+bounds ``tol`` below at 1e-7. Every advice has a cost bound known before it starts: at most
+``2^18`` steps per collision and :data:`ADVICE_MAX_STEPS` steps in all; a ``tol`` that needs more
+(small ``tol`` over wide ranges) is refused with a ``ValueError`` that says which bound was hit.
 
 Caveat: a DEM contact starts at an arbitrary phase of the step, not on a step as here; the error
 envelope is the same, the oscillation is phase-averaged.
@@ -43,7 +45,6 @@ envelope is the same, the oscillation is phase-averaged.
 
 from __future__ import annotations
 
-import functools
 import math
 from dataclasses import dataclass
 
@@ -63,7 +64,12 @@ TOL_RANGE = (1e-7, 0.1)
 OVERLAP_BETA_MAX = 1e3
 _LADDER_BASE = 2.0
 _LADDER_PER_OCTAVE = 8
-_J_MAX = 8 * 21  # n up to 2^23 steps per collision
+_J_MAX = 8 * 16  # n up to 2^18 steps per collision (~0.3 s per run)
+#: Cost bound of one advice, known before it starts: leap-frog steps over all runs (0.5-1.2 us each
+#: in Python on the shared 2-core machine, so 8-18 s at most). Beyond it the advice is refused with
+#: the reason. Measured for MCC, D = 12000 Pa s, d 0.1-10 mm, v 0.1-10 m/s (16 beta): tol = 1e-4
+#: takes 2.5e6 steps, 1e-5 1.2e7, 1e-6 5.2e7 (refused); one beta reaches 1e-6 with ~1e6.
+ADVICE_MAX_STEPS = 15_000_000
 _WINDOW = _LADDER_PER_OCTAVE  # accept a step only if the finer steps down to half of it pass
 
 
@@ -126,11 +132,29 @@ def _exact(beta: float, criterion: str) -> tuple[float, float]:
     return float(eps), float(tau)
 
 
-def fixed_step_error(beta: float, dt: float, criterion: str = "force") -> float:
+class _Budget:
+    """Steps left for one advice; running out raises the refusal that names ``tol``."""
+
+    def __init__(self, steps: int, tol: float):
+        self.left = steps
+        self.tol = tol
+
+    def spend(self, steps: int, beta: float) -> None:
+        self.left -= steps
+        if self.left < 0:
+            raise ValueError(
+                f"tol = {self.tol:g} is out of reach within the cost bound: the advice needs more than "
+                f"{ADVICE_MAX_STEPS:g} leap-frog steps (reached at beta = {beta:.3g}); valid: a larger tol "
+                "or narrower d and v ranges (fewer beta to check)")
+
+
+def fixed_step_error(beta: float, dt: float, criterion: str = "force", *, _budget: _Budget | None = None) -> float:
     """``|eps_dt / eps - 1|`` of the fixed-step scheme at reduced step ``dt`` (unit ``T``) [-]."""
     from .integrate import solve_fixed_step
 
-    eps, _ = _exact(beta, criterion)
+    eps, tau = _exact(beta, criterion)
+    if _budget is not None:
+        _budget.spend(int(tau / dt) + 1, beta)
     try:
         r = solve_fixed_step(beta, dt=dt, criterion=criterion)
     except RuntimeError:
@@ -139,29 +163,43 @@ def fixed_step_error(beta: float, dt: float, criterion: str = "force") -> float:
     return e if math.isfinite(e) else math.inf
 
 
-@functools.lru_cache(maxsize=4096)
-def _err_j(beta: float, criterion: str, j: int) -> float:
-    _, tau = _exact(beta, criterion)
-    return fixed_step_error(beta, tau / _n(j), criterion)
+#: Errors of ladder steps already run, ``(beta, criterion, j) -> error`` (cleared when full).
+_ERR_CACHE: dict = {}
+_ERR_CACHE_MAX = 4096
+
+
+def _err_j(beta: float, criterion: str, j: int, budget: _Budget | None = None) -> float:
+    key = (beta, criterion, j)
+    if key not in _ERR_CACHE:
+        if budget is not None:
+            budget.spend(int(_n(j)) + 1, beta)
+        if len(_ERR_CACHE) >= _ERR_CACHE_MAX:
+            _ERR_CACHE.clear()
+        _, tau = _exact(beta, criterion)
+        _ERR_CACHE[key] = fixed_step_error(beta, tau / _n(j), criterion)
+    return _ERR_CACHE[key]
 
 
 def _n(j: int) -> float:
     return _LADDER_BASE ** (2.0 + j / _LADDER_PER_OCTAVE)
 
 
-def allowed_reduced_step(beta: float, tol: float, criterion: str = "force") -> float:
+def allowed_reduced_step(beta: float, tol: float, criterion: str = "force", *,
+                         _budget: _Budget | None = None) -> float:
     """Largest ladder step (reduced, unit ``T``) whose window of finer steps keeps eps within ``tol``.
 
-    Raises ``RuntimeError`` if even ``2^23`` steps per collision do not reach ``tol``.
+    Raises ``ValueError`` naming ``tol`` if even ``2^18`` steps per collision do not reach it.
     """
-    ok = lambda j: _err_j(beta, criterion, j) <= tol  # noqa: E731
+    ok = lambda j: _err_j(beta, criterion, j, _budget) <= tol  # noqa: E731
     # Coarse search by octaves for a passing pair (j, j + 8).
     j = 0
     while not (ok(j) and ok(j + _WINDOW)):
         j += _WINDOW
-        if j > _J_MAX:
-            raise RuntimeError(f"fixed-step eps does not reach tol = {tol:g} at beta = {beta:g} "
-                               f"with up to {_n(_J_MAX):.3g} steps per collision")
+        if j + _WINDOW > _J_MAX:
+            best = min(e for (b, c, _), e in _ERR_CACHE.items() if b == beta and c == criterion)
+            raise ValueError(f"tol = {tol:g} is out of reach: at beta = {beta:.3g} the leap-frog's eps error is "
+                             f"still {best:.2g} with {_n(_J_MAX):.3g} steps per collision; valid: tol >= "
+                             f"{2.0 * best:.2g} here")
     # Fill the window above j, then walk to coarser steps while they pass.
     while not all(ok(i) for i in range(j, j + _WINDOW + 1)):
         j += 1
@@ -262,13 +300,14 @@ def advise_step(
         grid = np.array([0.0])
         T = np.array([min(float(time_scale(g, v)) for g, v in corners)])
 
-    h = np.array([allowed_reduced_step(float(b), tol, criterion) for b in grid])
+    budget = _Budget(ADVICE_MAX_STEPS, tol)
+    h = np.array([allowed_reduced_step(float(b), tol, criterion, _budget=budget) for b in grid])
     dt_each = T * h
     k = int(np.argmin(dt_each))
     dt = float(dt_each[k])
 
     def errors(step):
-        return np.array([fixed_step_error(float(b), step / t, criterion) for b, t in zip(grid, T)])
+        return np.array([fixed_step_error(float(b), step / t, criterion, _budget=budget) for b, t in zip(grid, T)])
 
     err = errors(dt)
     for _ in range(16):
@@ -283,7 +322,7 @@ def advise_step(
     conserv = math.inf
     for i in range(1, 2 * _LADDER_PER_OCTAVE + 1):
         f = 2.0 ** (i / _LADDER_PER_OCTAVE)
-        if fixed_step_error(worst_b, dt * f / worst_T, criterion) > tol:
+        if fixed_step_error(worst_b, dt * f / worst_T, criterion, _budget=budget) > tol:
             conserv = f
             break
 

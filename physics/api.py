@@ -160,11 +160,46 @@ def _reduced_arrays(group: np.ndarray, law: str, criterion: str, method: str, dt
         method = "direct"
     flat = group.ravel()
     _check_direct_regime(flat, law, criterion, method)
+    exact = _verlet_precheck(flat, law, criterion, dt) if method == "verlet" else None
     out = np.empty((4, flat.size))
     for i, b in enumerate(flat):
         r = _solve_cached(float(b), law, criterion, method, dt)
         out[:, i] = (r.eps, r.one_minus_eps, r.tau, r.x_max)
+    if exact is not None:
+        _verlet_warn(out[0], exact, dt)
     return tuple(o.reshape(group.shape) for o in out)
+
+
+#: A fixed-step eps further than this (relative) from the converged one is returned with a warning.
+VERLET_WARN_ERROR = 1e-3
+
+
+def _verlet_precheck(flat, law, criterion, dt):
+    """Converged eps for the groups (to measure the scheme's error), after refusing a bad ``dt``."""
+    from .integrate import check_fixed_step
+
+    if law == "hkk":
+        from . import master
+
+        eps, _, tau, _ = master.lookup(flat, criterion)
+    else:  # eq. 6: one group for every velocity
+        r = _solve_cached(float(flat[0]), law, criterion, "direct", None) if flat.size else None
+        eps = np.full(flat.size, r.eps if r else 1.0)
+        tau = np.full(flat.size, r.tau if r else 1.0)
+    check_fixed_step(dt, tau)
+    return np.asarray(eps, dtype=float)
+
+
+def _verlet_warn(eps, exact, dt) -> None:
+    err = np.abs(eps / exact - 1.0)
+    if err.size and float(err.max()) > VERLET_WARN_ERROR:
+        import warnings
+
+        i = int(np.argmax(err))
+        warnings.warn(
+            f"method = 'verlet' with dt = {dt:g} T: eps = {eps[i]:.6g} is off by {err[i]:.2g} (relative) from the "
+            f"converged {exact[i]:.6g}; a smaller dt (physics.advisor.advise_step) or method = 'table' is exact",
+            RuntimeWarning, stacklevel=5)
 
 
 #: Above these groups direct integration is refused or flagged (measured in tests/test_stress.py):
@@ -255,7 +290,10 @@ def collide(
     V.choice("criterion", criterion, CRITERIA)
     V.choice("method", method, METHODS)
     if method == "verlet":
-        dt = V.positive("dt", dt if dt is not None else float("nan"))
+        if dt is None:
+            raise ValueError("dt = None with method = 'verlet'; valid range: 0 < dt <= 1.597 (reduced "
+                             "step, unit T = k^(-2/5) v^(-1/5))")
+        dt = V.positive("dt", dt)
     col = _collision(target, E, nu, rho, d, D, damping, eps0)
     _refuse_never_separating(col, criterion)
     group = np.asarray(col.group(v), dtype=float)

@@ -71,8 +71,10 @@ def _restitution(args) -> int:
                "tau": [None if c or not np.isfinite(t) else float(t) for t, c in zip(res.tau, res.captured)],
                "captured": [bool(c) for c in res.captured]}
     else:
+        if args.dt is not None and args.method != "verlet":
+            raise ValueError(f"dt = {args.dt:g} applies only with --method verlet (method = {args.method!r})")
         res = api.collide(args.v, method=args.method, damping=args.damping, eps0=args.eps0,
-                          criterion=args.criterion or "force", **common)
+                          criterion=args.criterion or "force", dt=args.dt, **common)
         out = {"v": list(map(float, res.v)), "eps": list(map(float, res.eps)), "tau": list(map(float, res.tau))}
     if args.json:
         print(json.dumps(out))
@@ -123,6 +125,9 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--criterion", choices=CRITERIA, default=None,
                    help="end of contact (Sec. III C): force (default) or overlap")
     r.add_argument("--method", default="table", help="table (default), direct, DOP853, RK45, LSODA, Radau")
+    r.add_argument("--dt", type=float, default=None,
+                   help="fixed step of --method verlet, reduced (unit T = k^-2/5 v^-1/5; 3.218/dt steps per "
+                   "elastic collision), 0 < dt <= 1.597")
     r.add_argument("--damping", choices=("hkk", "prescribed"), default="hkk", help="eq. 5 (hkk) or eq. 6")
     r.add_argument("--eps0", type=float, default=None, help="eps that eq. 6 is built for (--damping prescribed)")
     r.add_argument("--gamma", type=float, default=None, help="surface energy [J/m^2]: JKR cohesion (Sec. V)")

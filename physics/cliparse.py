@@ -78,10 +78,19 @@ def describe(sub: argparse._SubParsersAction, examples: dict) -> None:
 
 def run(parser: argparse.ArgumentParser, argv=None) -> int:
     """Parse ``argv``, call ``args.func(args)``; bad input (``ValueError``) -> exit 2, one line."""
+    import warnings
+
     args = parser.parse_args(argv)
     prog = f"{parser.prog} {args.command}"
+
+    def one_line(message, *_a, **_k):  # a warning is one line too, never a source excerpt
+        sys.stderr.write(f"{prog}: warning: {' '.join(str(message).split())}\n")
+
     try:
-        return int(args.func(args) or 0)
+        with warnings.catch_warnings():
+            warnings.simplefilter("always")
+            warnings.showwarning = one_line
+            return int(args.func(args) or 0)
     except ValueError as err:
         return fail(prog, err)
     except KeyboardInterrupt:

@@ -41,7 +41,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from . import _validate as V
-from .closed_forms import TAU_ELASTIC
+from .closed_forms import TAU_ELASTIC, X_MAX_ELASTIC
 from .reduced import ADAPTIVE_METHODS, CRITERIA, LAWS
 
 __all__ = [
@@ -51,8 +51,23 @@ __all__ = [
     "ReducedCollision",
     "solve_reduced",
     "solve_fixed_step",
+    "check_fixed_step",
+    "DT_STABLE",
+    "MIN_STEPS_PER_COLLISION",
+    "MAX_FIXED_STEPS",
     "TAU_ELASTIC",
 ]
+
+#: Leap-frog is stable for ``dt omega < 2``. The stiffest point of a collision is the largest
+#: overlap, where ``omega^2 = d(x^(3/2))/dx = (3/2) sqrt(x_max)``, and damping only lowers ``x_max``
+#: below the elastic ``(5/4)^(2/5)`` (eq. 3), so every collision of either law is stable below
+#: ``2 / sqrt((3/2) (5/4)^(1/5)) = 1.597`` (the damping half-kick is solved implicitly: no bound).
+DT_STABLE = 2.0 / math.sqrt(1.5 * math.sqrt(X_MAX_ELASTIC))
+#: Fewer steps per collision do not resolve it at all (the step advisor's coarsest step,
+#: :mod:`physics.advisor`): at 4 steps the error of eps is already 1-20 %.
+MIN_STEPS_PER_COLLISION = 4
+#: Cost bound of one fixed-step call (all velocities together): ~1 s per 1e6 steps in Python.
+MAX_FIXED_STEPS = 2_000_000
 
 
 
@@ -291,6 +306,30 @@ def solve_reduced(
         one_minus_eps=float(one_minus), tau=float(s_end**m / q), x_max=float(x_max),
         t_max=float(t_max), x_end=float(x_end / q), nfev=int(sol.nfev), trace=tr,
     )
+
+
+def check_fixed_step(dt: float, tau: np.ndarray) -> None:
+    """Refuse a reduced step ``dt`` the scheme cannot take for collisions of reduced length ``tau``.
+
+    Raises ``ValueError`` naming ``dt`` if it exceeds the stability bound :data:`DT_STABLE`, if it
+    gives fewer than :data:`MIN_STEPS_PER_COLLISION` steps in the shortest collision, or if all
+    collisions together need more than :data:`MAX_FIXED_STEPS` steps (the cost bound).
+    """
+    tau = np.asarray(tau, dtype=float).ravel()
+    if tau.size == 0:
+        return
+    hi = min(DT_STABLE, float(tau.min()) / MIN_STEPS_PER_COLLISION)
+    lo = float(tau.sum()) / MAX_FIXED_STEPS
+    if dt > hi:
+        why = ("the leap-frog stability bound 2/omega_max" if hi == DT_STABLE else
+               f"{MIN_STEPS_PER_COLLISION} steps in the shortest collision (tau* = {tau.min():.4g} T)")
+        raise ValueError(f"dt = {dt:g} T is too coarse for method = 'verlet'; valid range: dt <= {hi:.4g} T "
+                         f"({why})")
+    if dt < lo:
+        raise ValueError(f"dt = {dt:g} T needs {tau.sum() / dt:.3g} fixed steps; valid range: dt >= {lo:.3g} T "
+                         f"(at most {MAX_FIXED_STEPS:g} steps per call); use method = 'table' or 'direct' "
+                         "for accuracy")
+    return
 
 
 def solve_fixed_step(

@@ -94,7 +94,7 @@ def test_eq6_si_kernel_matches_its_reduced_form():
         (dict(damping="prescribed"), r"eps0 = None"),
         (dict(damping="prescribed", eps0=1.5), r"eps0 = 1.5"),
         (dict(damping="prescribed", eps0=0.0, criterion="overlap"), r"eps0 = 0.0 with criterion"),
-        (dict(method="verlet"), r"dt = nan"),
+        (dict(method="verlet"), r"dt = None with method = 'verlet'"),
     ],
 )
 def test_bad_inputs_name_parameter_value_and_range(kw, match):
