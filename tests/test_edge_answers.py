@@ -214,3 +214,135 @@ def test_drop_stops_below_a_stated_height(capsys):
     rc, out, _ = _run(["drop", "--E", "6e9", "--nu", "0.3", "--rho", "1560", "--d", "1e-4", "--D", "300",
                        "--h-min", "1e-4"], capsys)
     assert rc == 0 and "--h-min" in out and "remainder" in out
+
+
+# ---- fixed step (verlet) ---------------------------------------------------------------------------
+
+KW1 = dict(target="plane", d=1e-3, **MCC)
+
+
+@pytest.mark.parametrize("dt, D", [(3.0, 0.0), (1.5, 12000.0), (0.8, 12000.0)])
+def test_verlet_refuses_a_step_beyond_its_bounds(dt, D):
+    from physics.integrate import DT_STABLE
+
+    assert DT_STABLE == pytest.approx(2.0 / math.sqrt(1.5 * 1.25**0.2), rel=1e-15)
+    with pytest.raises(ValueError, match=rf"dt = {dt:g} T is too coarse .*valid range: dt <= "):
+        physics.restitution([1.0], method="verlet", dt=dt, D=D, **KW1)
+
+
+def test_verlet_refuses_a_step_beyond_the_cost_bound():
+    with pytest.raises(ValueError, match=r"dt = 1e-09 T needs .* fixed steps"):
+        physics.restitution([1.0, 2.0], method="verlet", dt=1e-9, D=12000.0, **KW1)
+
+
+def test_verlet_warns_with_its_error_and_is_silent_when_accurate():
+    exact = physics.restitution([1.0], D=12000.0, **KW1)[0]
+    with pytest.warns(RuntimeWarning, match=r"off by 0\.0\d+ \(relative\)") as rec:
+        e = physics.restitution([1.0], method="verlet", dt=0.3, D=12000.0, **KW1)[0]
+    err = abs(e / exact - 1.0)
+    assert 1e-3 < err < 0.1 and f"{err:.2g}" in str(rec[0].message)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        e = physics.restitution([1.0], method="verlet", dt=0.005, D=12000.0, **KW1)[0]
+    assert e == pytest.approx(exact, rel=1e-3)
+
+
+def test_cli_verlet_with_dt(capsys):
+    base = ["restitution", "--target", "plane", *_mat_args(d=1e-3), "--D", "12000", "--v", "1", "--method",
+            "verlet"]
+    rc, out, err = _run(base + ["--dt", "0.005", "--json"], capsys)
+    exact = physics.restitution([1.0], D=12000.0, **KW1)[0]
+    assert rc == 0 and json.loads(out)["eps"][0] == pytest.approx(exact, rel=1e-3), err
+    rc, out, err = _run(base + ["--dt", "0.3"], capsys)
+    assert rc == 0 and err.count("\n") == 1 and "warning: method = 'verlet'" in err
+    rc, out, err = _run(base + ["--dt", "2"], capsys)
+    assert rc == 2 and err.count("\n") == 1 and "dt = 2 T is too coarse" in err
+    rc, out, err = _run(base, capsys)
+    assert rc == 2 and "dt = None" in err
+
+
+# ---- the step advisor ------------------------------------------------------------------------------
+
+ADV = dict(E=6e9, nu=0.3, rho=1560.0, D=12000.0, d_min=1e-4, d_max=1e-2, v_min=0.1, v_max=10.0)
+
+
+def test_advisor_refuses_beyond_its_cost_bound_with_the_reason(monkeypatch):
+    from physics import advisor, integrate
+
+    steps = [0]
+    real = integrate.solve_fixed_step
+
+    def counting(beta, *, dt, **k):
+        r = real(beta, dt=dt, **k)
+        steps[0] += r.nfev
+        return r
+
+    monkeypatch.setattr(integrate, "solve_fixed_step", counting)
+    monkeypatch.setattr(advisor, "ADVICE_MAX_STEPS", 200_000)
+    advisor._ERR_CACHE.clear()
+    with pytest.raises(ValueError, match=r"tol = 1e-07 is out of reach within the cost bound"):
+        advisor.advise_step(tol=1e-7, **ADV)
+    # the bound is spent before each run starts: the runs done stay within it
+    assert steps[0] <= 200_000
+
+
+def test_cli_advise_step_at_the_bottom_of_its_range_is_one_line(monkeypatch, capsys):
+    from physics import advisor
+
+    monkeypatch.setattr(advisor, "ADVICE_MAX_STEPS", 100_000)
+    advisor._ERR_CACHE.clear()
+    argv = ["advise-step", *[a for k, v in ADV.items() for a in (f"--{k.replace('_', '-')}", repr(v))], "--tol",
+            "1e-7"]
+    rc, out, err = _run(argv, capsys)
+    assert rc == 2 and err.count("\n") == 1 and "tol = 1e-07" in err and "internal error" not in err
+
+
+# ---- messages name what was typed; empty and elastic inputs -----------------------------------------
+
+@pytest.mark.parametrize("args, word", [
+    (dict(d=1e-300), "d = 1e-300 m is out of range"), (dict(rho=1e-300), "rho = 1e-300 kg/m^3 is out of range"),
+    (dict(E=1e-200, rho=1e200), "E = 1e-200 Pa is out of range"), (dict(D=1e300), "D = 1e+300 Pa s is out"),
+])
+def test_cli_names_the_parameter_typed(args, word, capsys):
+    m = dict(SPHERE, **args)
+    argv = ["restitution", *[a for k, v in m.items() for a in (f"--{k}", repr(v))], "--D",
+            repr(args.get("D", 12000.0)), "--v", "1"]
+    rc, out, err = _run(argv, capsys)
+    assert rc == 2 and err.count("\n") == 1 and word in err, err
+    assert "valid range" in err and "internal error" not in err
+
+
+@pytest.mark.parametrize("kw", [dict(E=np.float64(-1.0)), dict(d=np.float64(1e-300)), dict(rho=np.float32(0.0)),
+                                dict(D=np.float64(np.nan)), dict(nu=np.float64(0.7))])
+def test_api_messages_show_numbers_plainly(kw):
+    m = dict(SPHERE, D=10.0) | kw
+    with pytest.raises(ValueError) as ex:
+        physics.restitution(np.array([1.0]), **m)
+    msg = str(ex.value)
+    assert "np." not in msg and "float64" not in msg and f"{next(iter(kw))} = " in msg
+
+
+def test_empty_velocities_give_empty_results_or_a_clear_error():
+    from physics import gravity
+
+    r = physics.collide([], D=10.0, **KW1)
+    assert r.eps.shape == (0,) and r.tau.shape == (0,)
+    assert physics.restitution([], method="verlet", dt=0.01, D=10.0, **KW1).shape == (0,)
+    assert physics.restitution([], method="direct", D=10.0, **KW1).shape == (0,)
+    assert gravity.restitution_with_gravity([], D=10.0, d=1e-3, **MCC).eps.shape == (0,)
+    for f in (lambda: physics.trace([], D=10.0, **KW1), lambda: gravity.settle([], D=10.0, d=1e-3, **MCC)):
+        with pytest.raises(ValueError, match=r"^v is empty; expected one impact velocity"):
+            f()
+    with pytest.raises(ValueError, match=r"^v has 2 values"):
+        physics.trace([1.0, 2.0], D=10.0, **KW1)
+
+
+@pytest.mark.parametrize("method", ["direct", "RK45", "LSODA", "Radau"])
+def test_undamped_direct_integration_is_exactly_elastic(method):
+    eps = physics.restitution([1e-3, 1.0, 100.0], method=method, D=0.0, **KW1)
+    assert eps.tolist() == [1.0, 1.0, 1.0]
+    from physics.integrate import solve_reduced
+
+    for b in (1e-12, 1e-6, 1e-3):
+        r = solve_reduced(b, method="DOP853" if method == "direct" else method)
+        assert r.eps <= 1.0 and r.eps == 1.0 - r.one_minus_eps
