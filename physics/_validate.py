@@ -98,12 +98,21 @@ def choice(name: str, value, options) -> str:
     return value
 
 
+def _is_number(x) -> bool:
+    try:
+        float(x)
+    except (TypeError, ValueError):
+        return False
+    return True
+
+
 def velocities(name: str, value, unit: str = "m/s") -> np.ndarray:
     """Impact velocities as a float array (any shape), each finite and > 0."""
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} = {value!r:.80} is not numeric; expected finite values > 0 {unit}") from None
+        bad = next((x for x in np.ravel(np.asarray(value, dtype=object)) if not _is_number(x)), value)
+        raise ValueError(f"{name} contains {num(bad)[:40]}, not a number; expected finite values > 0 {unit}") from None
     bad = ~np.isfinite(arr) | (arr <= 0.0)
     if np.any(bad):
         first = float(arr[bad].flat[0])
