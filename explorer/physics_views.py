@@ -29,7 +29,10 @@ GRAVITY_CAPTION = (
     "<b>Fig. 5a &mdash; ball drop with gravity.</b> Always a sphere dropped on a <i>plane</i> of its own "
     "material (Table I, B), whatever target is selected above; force end criterion. Line: &epsilon;(v) of "
     "single impacts with gravity; grey dashed: the same sphere on a plane without gravity (master table). "
-    "Circles: the rebound sequence of a drop from H = 100 d. Below the cutoff velocity (vertical line) the "
+    "Circles: the rebound sequence of a drop from H = 100 d, each bounce's &epsilon; <i>at separation</i> "
+    "(contact force zero, the sphere still deformed); squares: the same bounces' &epsilon;<sub>rebound</sub>, "
+    "the speed back at &delta; = 0 after the climb against gravity over the impact speed, "
+    "&radic;(h/H): what a drop test measures. Below the cutoff velocity (vertical line) the "
     "sphere never leaves the plane and settles at the overlap &delta;<sub>0</sub>. Gravity adds a second "
     "dimensionless group, G = g k<sup>&minus;2/5</sup> v<sup>&minus;6/5</sup>, next to &beta; &prop; "
     "v<sup>1/5</sup>: the two cannot be folded into one rescaling of v, so the Table II scaling no longer "
@@ -122,7 +125,8 @@ class GravityView(_PhysicsView):
         super().__init__(state)
         self.src = ColumnDataSource(data={"v": [], "eps": []}, name="gravity_curve")
         self.src0 = ColumnDataSource(data={"v": [], "eps": []}, name="gravity_nograv")
-        self.drop_src = ColumnDataSource(data={"v": [], "eps": [], "n": []}, name="gravity_drop")
+        self.drop_src = ColumnDataSource(data={"v": [], "eps": [], "eps_rebound": [], "n": []},
+                                         name="gravity_drop")
         f = _figure(x_axis_type="log", y_range=DataRange1d(start=0.0),
                     title="Ball drop: \u03b5(v) with gravity, sphere on a plane (Fig. 5a)",
                     x_axis_label="impact velocity v [m/s]", y_axis_label="\u03b5 [-]")
@@ -132,12 +136,16 @@ class GravityView(_PhysicsView):
                     name="gravity_line")
         r2 = f.scatter("v", "eps", source=self.drop_src, size=11, fill_color=COLORS["marker"][0],
                        line_color="white", line_width=1.5, name="gravity_drop_markers")
+        r3 = f.scatter("v", "eps_rebound", source=self.drop_src, marker="square", size=8,
+                       fill_color="white", line_color=COLORS["marker"][0], line_width=2,
+                       name="gravity_drop_rebound_markers")
         self.cutoff = Span(location=1.0, dimension="height", line_color=COLORS["guide"][0], line_dash="dotdash",
                            line_width=2, visible=False)
         f.add_layout(self.cutoff)
         rc = f.line([], [], line_color=COLORS["guide"][0], line_dash="dotdash", line_width=2)  # legend entry
         f.add_layout(Legend(items=[("with gravity", [r1]), ("without gravity (plane)", [r0]),
-                                   ("drop from H = 100 d", [r2]), ("cutoff velocity", [rc])],
+                                   ("drop from H = 100 d: \u03b5 at separation", [r2]),
+                                   ("\u03b5 rebound, \u221a(h/H)", [r3]), ("cutoff velocity", [rc])],
                             location="top_right", background_fill_alpha=0.85, label_text_font_size="9.5pt",
                             spacing=0, padding=6))
         self.fig = f
@@ -166,19 +174,23 @@ class GravityView(_PhysicsView):
         self.src.data = {"v": _finite(g.v), "eps": _finite(g.eps)}
         self.src0.data = {"v": _finite(g.v0), "eps": _finite(g.eps0)}
         self.drop_src.data = {"v": _finite(g.drop_v), "eps": _finite(g.drop_eps),
-                              "n": np.arange(1, len(g.drop_v) + 1)}
+                              "eps_rebound": _finite(g.drop_eps_rebound), "n": np.arange(1, len(g.drop_v) + 1)}
         ok = math.isfinite(g.v_cutoff) and g.v_cutoff > 0
         self.cutoff.visible = ok
         if ok:
             self.cutoff.location = g.v_cutoff
         self.data = g
         first = g.drop_v[0] if len(g.drop_v) else float("nan")
+        e1 = g.drop_eps[0] if len(g.drop_v) else float("nan")
+        r1 = g.drop_eps_rebound[0] if len(g.drop_v) else float("nan")
         self.readout.object = _table([
             ("cutoff velocity", g.v_cutoff, "m/s", "no rebound below"),
             ("\u03b4\u2080 (rest)", g.delta_0, "m", "m g = (4/3) E r^1/2 \u03b4\u2080^3/2"),
             ("drop height H", g.H, "m", "100 d"),
             ("first impact", first, "m/s", "\u221a(2 g H)"),
             ("rebounds", float(len(g.drop_v)), "", ""),
+            ("1st bounce \u03b5 at separation", e1, "", "force zero, still deformed"),
+            ("1st bounce \u03b5 rebound", r1, "", "\u221a(h/H), what a drop test measures"),
         ])
 
 

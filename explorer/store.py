@@ -246,8 +246,9 @@ class GravityViewData:
         :func:`physics.gravity.restitution_with_gravity`).
     v0, eps0 : ndarray
         The same range, denser, without gravity (master table, sphere on a plane) [m/s], [-].
-    drop_v, drop_eps : ndarray
-        Rebound sequence of a drop from ``H`` (:func:`physics.gravity.drop`) [m/s], [-].
+    drop_v, drop_eps, drop_eps_rebound : ndarray
+        Rebound sequence of a drop from ``H`` (:func:`physics.gravity.drop`) [m/s], [-]: each bounce's
+        eps at separation and from the rebound (``sqrt(h/H)``).
     H, v_cutoff, delta_0 : float
         Drop height [m], cutoff velocity [m/s], equilibrium overlap [m].
     """
@@ -258,6 +259,7 @@ class GravityViewData:
     eps0: np.ndarray
     drop_v: np.ndarray
     drop_eps: np.ndarray
+    drop_eps_rebound: np.ndarray
     H: float
     v_cutoff: float
     delta_0: float
@@ -282,6 +284,7 @@ def _gravity_view(E, nu, rho, D, d) -> GravityViewData:
     return GravityViewData(
         v=v[ok], eps=np.asarray(gc.eps, float)[ok], v0=v0, eps0=np.asarray(r0.eps, float),
         drop_v=np.array([r.v for r in dr.rebounds], float), drop_eps=np.array([r.eps for r in dr.rebounds], float),
+        drop_eps_rebound=np.array([r.eps_rebound for r in dr.rebounds], float),
         H=H, v_cutoff=float(vc), delta_0=float(dr.delta_0))
 
 

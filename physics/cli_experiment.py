@@ -59,9 +59,11 @@ def _drop(args) -> int:
         print(json.dumps(r.to_dict()))
         return 0
     print(f"# sphere d={args.d:g} m dropped from H={r.H:g} m onto a plane, g={g:g} m/s^2")
-    print(f"{'n':>4} {'v [m/s]':>14} {'eps [-]':>12} {'tau [s]':>12}")
+    print("# eps: at separation (contact force zero, sphere still deformed); eps_rebound: speed back at "
+          "delta = 0 over the impact speed, sqrt(h/H), what a drop test measures")
+    print(f"{'n':>4} {'v [m/s]':>14} {'eps [-]':>12} {'eps_rebound [-]':>16} {'tau [s]':>12}")
     for i, b in enumerate(r.rebounds, 1):
-        print(f"{i:>4} {b.v:>14.6g} {b.eps:>12.6g} {b.tau:>12.4g}")
+        print(f"{i:>4} {b.v:>14.6g} {b.eps:>12.6g} {b.eps_rebound:>16.6g} {b.tau:>12.4g}")
     n = len(r.rebounds)
     if r.stopped == "rest":
         print(f"# {n} rebound(s); next impact at {r.v_final:.4g} m/s stays in contact")
@@ -115,7 +117,8 @@ def register(subparsers) -> None:
     p.add_argument("--h-min", type=float, default=None,
                    help="stop once a rebound rises less than this height [m]")
     p.add_argument("--json", action="store_true",
-                   help='print {"rebounds": [{"v", "eps"}, ...], "v_cutoff", "delta_0", ...} (SI)')
+                   help='print {"rebounds": [{"v", "eps", "eps_rebound"}, ...], "v_cutoff", "delta_0", ...} (SI); '
+                   'eps at separation, eps_rebound from the rebound (sqrt(h/H))')
     p.set_defaults(func=_drop)
 
     f = subparsers.add_parser("fit", help="fit the damping constant D to ball-drop data (Sec. IV A)")

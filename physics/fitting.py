@@ -17,7 +17,13 @@ Confidence interval (profile likelihood in ``u``): with given ``sigma`` (taken a
 interval is reported in ``D`` (asymmetric, since it is symmetric-ish in ``ln D``).
 
 Gravity is neglected in the fit (its group ``G`` is ~1e-5 for centimetre drops,
-:mod:`physics.gravity`), as in the paper.
+:mod:`physics.gravity`), as in the paper. Which restitution coefficient the data are: heights
+``H, h`` give ``eps_rebound = sqrt(h/H)``, the speed back at ``delta = 0`` over the impact speed
+(:class:`physics.gravity.Rebound`); without gravity it equals ``eps`` at separation, so the fit's
+model is both. With gravity they differ (``eps_rebound^2 = eps^2 - 2 g delta_end / v^2``), negligibly
+for centimetre drops and by tens of per cent on the slow bounces of sub-millimetre spheres, where
+the fit does not apply. A ``v, eps`` file should hold ``eps_rebound`` too (``v_next / v`` of a drop
+test); the result says which one its input is (:attr:`FitResult.eps_input`).
 
 Data (:func:`read_drop_csv`): a CSV file with a header naming the columns, either ``v, eps`` with an
 optional ``sigma`` (impact velocity [m/s], restitution coefficient, its standard deviation), or ``H, h``
@@ -33,6 +39,7 @@ header line shows.
 from __future__ import annotations
 
 import csv
+import dataclasses
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -272,6 +279,9 @@ class FitResult:
     no_interval : str or None
         Why no interval exists (``D_low`` and ``D_high`` are then ``None``): identical rows, or an
         unweighted fit without scatter.
+    eps_input : str
+        What the input eps is: ``"eps_rebound"`` (from drop and rebound heights, ``sqrt(h/H)``) or
+        ``"eps as given"`` (a ``v, eps`` table; a drop test's ``v_next / v`` is ``eps_rebound``).
     """
 
     D: float
@@ -295,10 +305,16 @@ class FitResult:
     high_at_edge: bool = False
     D_edge: float = math.inf
     no_interval: str | None = None
+    eps_input: str = "eps as given"
 
     def notes(self) -> list[str]:
-        """Plain sentences on where the answer stands against the search range (empty if nowhere)."""
-        out = []
+        """Plain sentences: which eps the input is, and where the answer stands against the search range."""
+        if self.eps_input == "eps_rebound":
+            out = ["input eps = sqrt(h/H) is eps_rebound (speed back at delta = 0 over the impact speed); "
+                   "the model neglects gravity, where it equals eps at separation"]
+        else:
+            out = ["input eps taken as given; the model neglects gravity, where eps at separation and "
+                   "eps_rebound (v_next/v of a drop test) coincide"]
         if self.optimum == "elastic":
             out.append("every eps is 1: the best fit is D = 0 (no dissipation), exactly")
         elif self.optimum == "upper-edge":
@@ -315,7 +331,7 @@ class FitResult:
         return {
             "D": self.D, "D_low": self.D_low, "D_high": self.D_high, "confidence": self.confidence,
             "optimum": self.optimum, "high_at_edge": self.high_at_edge, "D_edge": self.D_edge,
-            "no_interval": self.no_interval, "notes": self.notes(),
+            "no_interval": self.no_interval, "notes": self.notes(), "eps_input": self.eps_input,
             "A": self.A, "chi2": self.chi2, "dof": self.dof, "weighted": self.weighted,
             "target": self.target, "d": self.d, "rho_eff": self.rho_eff, "n": int(self.v.size),
             "curve": {"v": self.curve_v.tolist(), "eps": self.curve_eps.tolist()},
@@ -475,6 +491,7 @@ def fit_csv(path, *, E: float, nu: float, rho: float, d: float, target: str = "p
     """:func:`read_drop_csv` (``g`` [m/s^2] converts drop heights) then :func:`fit_damping`
     (parameters as there)."""
     data = read_drop_csv(path, g=g)
-    return fit_damping(data.v, data.eps, data.sigma, E=E, nu=nu, rho=rho, d=d, target=target,
-                       tablet_mass=tablet_mass, confidence=confidence, criterion=criterion, method=method,
-                       curve_points=curve_points)
+    r = fit_damping(data.v, data.eps, data.sigma, E=E, nu=nu, rho=rho, d=d, target=target,
+                    tablet_mass=tablet_mass, confidence=confidence, criterion=criterion, method=method,
+                    curve_points=curve_points)
+    return dataclasses.replace(r, eps_input="eps_rebound" if data.kind == "H-h" else "eps as given")

@@ -24,8 +24,11 @@ The end of contact is the force criterion of Sec. III C: the *contact* force (el
 dissipative, gravity excluded) returns to zero, ``x^{3/2} + beta sqrt(x) x' = 0`` with ``x' < 0``.
 The sphere then flies freely. It may separate while still overlapped (``x_end > 0``); it clears the
 surface (``delta = 0``) only if ``eps^2 > 2 G x_end`` (energy in flight: ``v_clear^2 = (eps v)^2 -
-2 g delta_end``), and it then lands again at ``v_next = v_clear``. Between separation and clearing
-the contact force stays zero (``x' + x/beta`` is convex in time during flight and starts at zero,
+2 g delta_end``), and it then lands again at ``v_next = v_clear``. A bounce therefore has two
+restitution coefficients: ``eps`` at separation (force zero, still deformed) and ``eps_rebound =
+v_clear / v`` from the rebound, what a drop test measures (``sqrt(h/H)``); they differ by tens of per
+cent on the late bounces of a small sphere, where ``2 G x_end`` is comparable to ``eps^2``.
+Between separation and clearing the contact force stays zero (``x' + x/beta`` is convex in time during flight and starts at zero,
 so it stays negative if the sphere clears). If the force has not returned to zero by the time the energy
 falls to zero or below, the sphere can never clear the surface and stays in contact for good: in
 contact ``E = x'^2/2 + (2/5) x^{5/2} - G x`` only decreases (``dE/dt = -beta sqrt(x) x'^2``), and
@@ -130,10 +133,12 @@ class GravityContact:
         True if, after separating, the sphere also clears the surface (``eps^2 > 2 G x_end``):
         a genuine rebound.
     eps : float
-        ``-x'`` at separation (``nan`` if it does not separate).
-    eps_clear : float
-        ``sqrt(eps^2 - 2 G x_end)``: the speed when the sphere clears the surface, the ratio of the
-        next impact velocity to this one, ``sqrt(h/H)`` of a ball drop (``nan`` if it does not clear).
+        ``-x'`` at separation (``nan`` if it does not separate): eps *at separation*, where the contact
+        force is zero and the bodies are still deformed.
+    eps_rebound : float
+        ``sqrt(eps^2 - 2 G x_end)``: eps *from the rebound*, the speed back at ``delta = 0`` after the
+        climb against gravity over the impact speed; the ratio of the next impact velocity to this
+        one, ``sqrt(h/H)`` of a ball drop: what a drop test measures (``nan`` if it does not clear).
     tau : float
         Reduced contact time: to separation, or to the moment sticking became certain (0 when the
         energy barrier proves it at first touch).
@@ -149,7 +154,7 @@ class GravityContact:
     separates: bool
     clears: bool
     eps: float
-    eps_clear: float
+    eps_rebound: float
     tau: float
     x_max: float
     x_end: float
@@ -246,7 +251,7 @@ def solve_contact_gravity(beta: float, G: float, *, rtol: float = 1e-10) -> Grav
     sol, q = _integrate(b, G, rtol=rtol)
     if sol is None:  # proven stuck at first touch (see _integrate); nothing to integrate
         nan = float("nan")
-        return GravityContact(beta=b, G=G, separates=False, clears=False, eps=nan, eps_clear=nan, tau=0.0,
+        return GravityContact(beta=b, G=G, separates=False, clears=False, eps=nan, eps_rebound=nan, tau=0.0,
                               x_max=nan, x_end=nan, work=0.0)
     if sol.status != 1:
         raise RuntimeError(f"contact under gravity did not end (beta={b!r}, G={G!r}): {sol.message}")
@@ -260,13 +265,13 @@ def solve_contact_gravity(beta: float, G: float, *, rtol: float = 1e-10) -> Grav
         clears = disc > 0.0
         return GravityContact(
             beta=b, G=G, separates=True, clears=bool(clears), eps=float(eps),
-            eps_clear=float(math.sqrt(disc)) if clears else float("nan"), tau=float(s * s / q),
+            eps_rebound=float(math.sqrt(disc)) if clears else float("nan"), tau=float(s * s / q),
             x_max=x_max, x_end=float(x_end), work=float(w),
         )
     s = sol.t_events[2][0]
     w = sol.y_events[2][0][2]
     nan = float("nan")
-    return GravityContact(beta=b, G=G, separates=False, clears=False, eps=nan, eps_clear=nan,
+    return GravityContact(beta=b, G=G, separates=False, clears=False, eps=nan, eps_rebound=nan,
                           tau=float(s * s / q), x_max=x_max, x_end=nan, work=float(w))
 
 
@@ -283,9 +288,13 @@ class Rebound:
     v : float
         Impact velocity [m/s].
     eps : float
-        Restitution coefficient at separation (force criterion) [-].
-    eps_clear : float
-        Clearing-speed ratio ``v_next / v`` [-] (``sqrt(h/H)``).
+        Restitution coefficient at separation (force criterion: total contact force zero, the
+        sphere still deformed by ``delta_end``) [-].
+    eps_rebound : float
+        Restitution coefficient from the rebound: the speed back at ``delta = 0`` (after the climb
+        against gravity through ``delta_end``) over the impact speed, ``v_next / v = sqrt(h/H)``:
+        what a drop test measures from heights or successive impact speeds [-]. Always below ``eps``;
+        the two differ most on the late, slow bounces of a small sphere.
     delta_end : float
         Overlap at separation [m].
     tau : float
@@ -296,7 +305,7 @@ class Rebound:
 
     v: float
     eps: float
-    eps_clear: float
+    eps_rebound: float
     delta_end: float
     tau: float
     beta: float
@@ -354,12 +363,14 @@ class DropResult:
         return self.stopped == "rest"
 
     def to_dict(self) -> dict:
-        """The CLI's JSON object: ``{"rebounds": [{"v", "eps"}, ...], "v_cutoff", "delta_0"}`` (SI).
+        """The CLI's JSON object: ``{"rebounds": [{"v", "eps", "eps_rebound"}, ...], "v_cutoff", ...}`` (SI).
+
+        Per bounce, ``eps`` is at separation and ``eps_rebound`` from the rebound (:class:`Rebound`).
 
         Strict JSON: a cutoff above :data:`V_SEARCH_MAX` is ``null`` with ``v_cutoff_above``.
         """
         out = {
-            "rebounds": [{"v": r.v, "eps": r.eps} for r in self.rebounds],
+            "rebounds": [{"v": r.v, "eps": r.eps, "eps_rebound": r.eps_rebound} for r in self.rebounds],
             "n_rebounds": len(self.rebounds),
             "v_cutoff": self.v_cutoff if math.isfinite(self.v_cutoff) else None,
             "delta_0": self.delta_0,
@@ -597,9 +608,9 @@ def drop(*, E: float, nu: float, rho: float, d: float, D: float, H: float | None
         work += r.work * v * v
         L = float(length_scale(geom, v))
         T = float(time_scale(geom, v))
-        out.append(Rebound(v=v, eps=r.eps, eps_clear=r.eps_clear, delta_end=r.x_end * L, tau=r.tau * T,
+        out.append(Rebound(v=v, eps=r.eps, eps_rebound=r.eps_rebound, delta_end=r.x_end * L, tau=r.tau * T,
                            beta=r.beta, G=r.G))
-        v = r.eps_clear * v
+        v = r.eps_rebound * v
         if progress is not None:
             progress(len(out), v)
         if h_min is not None and v * v / (2.0 * g) < h_min:
@@ -625,8 +636,9 @@ class GravityCurve:
         Impact velocities [m/s].
     eps : ndarray
         Restitution coefficient (force criterion); ``nan`` where the sphere does not rebound.
-    eps_clear : ndarray
-        ``v_next / v`` (``sqrt(h/H)``); ``nan`` where it does not rebound.
+    eps_rebound : ndarray
+        From the rebound: ``v_next / v`` (``sqrt(h/H)``), the speed back at ``delta = 0`` over the
+        impact speed; ``nan`` where it does not rebound.
     rebounds : ndarray of bool
         Where the sphere leaves the plane.
     beta, G : ndarray
@@ -635,7 +647,7 @@ class GravityCurve:
 
     v: np.ndarray
     eps: np.ndarray
-    eps_clear: np.ndarray
+    eps_rebound: np.ndarray
     rebounds: np.ndarray
     beta: np.ndarray
     G: np.ndarray
@@ -654,7 +666,7 @@ def restitution_with_gravity(v, *, E: float, nu: float, rho: float, d: float, D:
     arr = lambda f: np.array([f(r) for r in res], dtype=float).reshape(sh)  # noqa: E731
     return GravityCurve(
         v=v, eps=np.where(arr(lambda r: r.clears) > 0, arr(lambda r: r.eps), np.nan),
-        eps_clear=arr(lambda r: r.eps_clear), rebounds=np.array([r.clears for r in res]).reshape(sh),
+        eps_rebound=arr(lambda r: r.eps_rebound), rebounds=np.array([r.clears for r in res]).reshape(sh),
         beta=arr(lambda r: r.beta), G=arr(lambda r: r.G),
     )
 

@@ -200,7 +200,7 @@ def test_bounce_series_bounds_the_integrated_count(D):
     r = drop(d=1e-4, D=D, **MCC)
     assert r.stopped == "rest"
     n, t = bounce_series(d=1e-4, D=D, v_from=math.sqrt(2 * r.g * r.H), v_to=r.v_cutoff, **MCC)
-    flight = sum(2.0 * b.eps_clear * b.v / r.g for b in r.rebounds)
+    flight = sum(2.0 * b.eps_rebound * b.v / r.g for b in r.rebounds)
     assert len(r.rebounds) <= n <= 1.3 * len(r.rebounds) + 1
     assert t == pytest.approx(flight, rel=0.01)
 

@@ -32,6 +32,11 @@ def test_gravity_view_data_are_the_backends_fig5a_numbers():
     dr = gravity.drop(**MCC, H=100 * MCC["d"])  # Sec. IV B: H = 100 d
     np.testing.assert_allclose(view.drop_src.data["v"], [r.v for r in dr.rebounds], rtol=1e-12)
     np.testing.assert_allclose(view.drop_src.data["eps"], [r.eps for r in dr.rebounds], rtol=1e-12)
+    # both meanings of a bounce's eps are drawn and named: at separation and from the rebound
+    np.testing.assert_allclose(view.drop_src.data["eps_rebound"], [r.eps_rebound for r in dr.rebounds],
+                               rtol=1e-12)
+    assert "at separation" in view.caption.object and "h/H" in view.caption.object
+    assert "rebound" in view.readout.object and "separation" in view.readout.object
     assert view.cutoff.visible and view.cutoff.location == pytest.approx(dr.v_cutoff, rel=1e-12)
     assert v[0] >= dr.v_cutoff  # the curve starts at the cutoff
     # no-gravity curve: master table of a sphere on a plane, force criterion

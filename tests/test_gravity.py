@@ -188,7 +188,7 @@ def test_cli_drop_json(capsys):
     out = json.loads(capsys.readouterr().out)
     assert set(out) >= {"rebounds", "v_cutoff", "delta_0"}
     assert out["rebounds"][0]["v"] == pytest.approx(math.sqrt(2 * G0 * 0.01))
-    assert all(set(r) == {"v", "eps"} for r in out["rebounds"])
+    assert all(set(r) == {"v", "eps", "eps_rebound"} for r in out["rebounds"])
     rc = main(["drop", "--E", "6e9", "--nu", "0.3", "--rho", "1560", "--d", "1e-4", "--D", "-1"])
     assert rc == 2
     err = capsys.readouterr().err

@@ -178,7 +178,7 @@ def test_gravity_invariants(E, rho, d, D, lv):
     assert np.all(np.isnan(res.eps[~rb]))  # no rebound: no number, said so
     e = res.eps[rb]
     assert np.all(np.isfinite(e) & (e >= 0.0) & (e <= 1.0))
-    ec = res.eps_clear[rb]
+    ec = res.eps_rebound[rb]
     assert np.all(np.isfinite(ec) & (ec >= 0.0) & (ec <= e + 1e-12))
 
 
