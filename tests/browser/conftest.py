@@ -39,3 +39,13 @@ def app_page(page, server_url):
     page.route("**/*", route)
     page.set_default_timeout(30_000)
     return page
+
+
+@pytest.fixture(scope="session")
+def export_page_file(tmp_path_factory):
+    """One static export (the MCC preset's defaults), written once for every test that opens it."""
+    from explorer.export import export_html
+
+    path = tmp_path_factory.mktemp("export-page") / "hkk.html"
+    export_html(path)
+    return path

@@ -1,0 +1,166 @@
+"""Every screen a lecture or a student uses: the dashboard and the static export at five viewport sizes.
+
+At each size (and in projector mode at 1024 x 768) the page must have no horizontal scrollbar, no
+two visible pieces of text drawn over each other, nothing cut by the viewport's right edge, and in
+projector mode at 1024 x 768 both curve plots on the first screen.
+
+Text is collected where it is drawn: every visible DOM text node (one box per line fragment, through
+the shadow roots Panel and Bokeh render into) and, inside each Bokeh canvas, the boxes of plot
+titles, legends and labels from the plot's own views. One page per size keeps the run short.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from explorer.serving import wait_for_curves
+
+pytestmark = pytest.mark.ui
+
+SIZES = {"1920x1080": (1920, 1080), "1366x768": (1366, 768), "1280x720": (1280, 720),
+         "1024x768": (1024, 768), "390x844": (390, 844)}
+
+#: JS: every visible text box on the page, as [left, top, right, bottom, label] in CSS pixels.
+BOXES_JS = r"""() => {
+  const boxes = [];
+  const visible = (el) => {
+    for (let e = el; e; e = e.parentElement || (e.getRootNode && e.getRootNode().host)) {
+      const cs = getComputedStyle(e);
+      if (cs.display === 'none' || cs.visibility === 'hidden' || cs.visibility === 'collapse' || Number(cs.opacity) === 0) return false;
+    }
+    return true;
+  };
+  const walk = (root) => {
+    const it = document.createTreeWalker(root, NodeFilter.SHOW_ELEMENT | NodeFilter.SHOW_TEXT);
+    for (let n = it.currentNode; n; n = it.nextNode()) {
+      if (n.nodeType === Node.TEXT_NODE) {
+        const p = n.parentElement;
+        if (!n.textContent.trim() || !p) continue;
+        const tag = p.tagName.toLowerCase();
+        if (tag === 'style' || tag === 'script' || tag === 'option' || tag === 'title') continue;
+        if (!visible(p)) continue;
+        const r = document.createRange(); r.selectNodeContents(n);
+        for (const q of r.getClientRects()) {
+          if (q.width > 0.5 && q.height > 0.5) boxes.push([q.left, q.top, q.right, q.bottom, n.textContent.trim().slice(0, 40)]);
+        }
+      } else if (n.shadowRoot) { walk(n.shadowRoot); }
+    }
+  };
+  walk(document.body);
+  // text drawn inside Bokeh canvases: titles, legends, labels (their views know their boxes)
+  const doc = window.Bokeh && Bokeh.documents[0];
+  if (doc) {
+    for (const m of doc.all_models) {
+      if (!m.renderers || !m.toolbar) continue;  // plots only
+      const v = Bokeh.index.find_one(m);
+      if (!v || !v.el.isConnected || !visible(v.el)) continue;
+      const o = v.el.getBoundingClientRect();
+      if (o.width === 0) continue;
+      for (const rv of v.renderer_views.values()) {
+        const t = rv.model.type;
+        const text = t === 'Title' || t === 'Label' ? rv.model.text : (t === 'Legend' ? 'legend' : null);
+        if (!text || !rv.bbox || !(rv.bbox.width > 0) || (t === 'Legend' && !rv.model.visible)) continue;
+        if (t === 'Legend' && !rv.model.items.length) continue;
+        const b = rv.bbox;
+        boxes.push([o.left + b.x, o.top + b.y, o.left + b.x + b.width, o.top + b.y + b.height, t + ': ' + String(text).slice(0, 30)]);
+      }
+    }
+  }
+  return boxes;
+}"""
+
+#: JS: the eps(v) and tau(v) plots' boxes (the plots that hold the named curves).
+CURVE_PLOTS_JS = r"""() => {
+  const doc = Bokeh.documents[0], out = {};
+  for (const name of ['eps_curve', 'tau_curve']) {
+    const r = doc.get_model_by_name(name);
+    const p = Array.from(doc.all_models).find((m) => m.renderers && m.toolbar && m.renderers.includes(r));
+    const b = Bokeh.index.find_one(p).el.getBoundingClientRect();
+    out[name] = [b.left, b.top, b.right, b.bottom];
+  }
+  return out;
+}"""
+
+EXPORT_READY = ("() => window.Bokeh && Bokeh.documents.length > 0 && "
+                "Bokeh.documents[0].get_model_by_name('trace').data.t.length > 0")
+
+
+def _inside(a, b, tol=1.0):
+    return a[0] >= b[0] - tol and a[1] >= b[1] - tol and a[2] <= b[2] + tol and a[3] <= b[3] + tol
+
+
+def _overlaps(boxes, tol=1.0):
+    """Pairs of boxes whose interiors intersect by more than ``tol`` px in both directions.
+
+    A legend's own item labels (DOM text inside the legend's box) are part of it, not an overlap.
+    """
+    bad = []
+    for i, a in enumerate(boxes):
+        for b in boxes[i + 1:]:
+            if (b[4].startswith("Legend") and _inside(a, b)) or (a[4].startswith("Legend") and _inside(b, a)):
+                continue
+            w = min(a[2], b[2]) - max(a[0], b[0])
+            h = min(a[3], b[3]) - max(a[1], b[1])
+            if w > tol and h > tol:
+                bad.append((a[4], b[4], round(w), round(h)))
+    return bad
+
+
+def _check(page, where):
+    page.wait_for_timeout(700)  # let the layout settle (fonts, the last re-layout)
+    meta = page.evaluate("() => (document.querySelector('meta[name=viewport]') || {}).content || ''")
+    assert "width=device-width" in meta, f"{where}: no viewport meta tag"
+    sw, iw = page.evaluate("() => [document.scrollingElement.scrollWidth, window.innerWidth]")
+    assert sw <= iw, f"{where}: horizontal scrollbar (scrollWidth {sw} > innerWidth {iw})"
+    boxes = page.evaluate(BOXES_JS)
+    assert len(boxes) > 30, f"{where}: too few text boxes found ({len(boxes)})"
+    cut = [(b[4], round(b[2])) for b in boxes if b[2] > iw + 0.5 or b[0] < -0.5]
+    assert not cut, f"{where}: cut by the viewport's edge (width {iw}): {cut[:8]}"
+    bad = _overlaps(boxes)
+    assert not bad, f"{where}: overlapping text: {bad[:8]}"
+
+
+@pytest.fixture
+def sized(browser):
+    pages = []
+
+    def make(w, h):
+        ctx = browser.new_context(viewport={"width": w, "height": h})
+        pg = ctx.new_page()
+        pg.foreign = []
+        pg.route("**/*", lambda r: r.continue_() if r.request.url.startswith(("http://127.0.0.1", "file:", "data:", "blob:"))
+                 else (pg.foreign.append(r.request.url), r.abort()))
+        pg.set_default_timeout(40_000)
+        pages.append(ctx)
+        return pg
+
+    yield make
+    for ctx in pages:
+        ctx.close()
+
+
+CASES = [(k, False) for k in SIZES] + [("1024x768", True)]
+
+
+@pytest.mark.parametrize("size,projector", CASES, ids=[k + ("-projector" if p else "") for k, p in CASES])
+def test_dashboard_fits_the_screen(sized, server_url, size, projector):
+    w, h = SIZES[size]
+    page = sized(w, h)
+    page.goto(server_url + ("?projector=true" if projector else ""))
+    wait_for_curves(page)
+    _check(page, f"dashboard {size}{' projector' if projector else ''}")
+    if projector and size == "1024x768":
+        plots = page.evaluate(CURVE_PLOTS_JS)
+        for name, (left, top, right, bottom) in plots.items():
+            assert top >= 0 and bottom <= h and right <= w, f"{name} plot not on the first screen: {plots}"
+    assert page.foreign == []
+
+
+@pytest.mark.parametrize("size", list(SIZES))
+def test_export_fits_the_screen(sized, export_page_file, size):
+    w, h = SIZES[size]
+    page = sized(w, h)
+    page.goto(export_page_file.as_uri())
+    page.wait_for_function(EXPORT_READY)
+    _check(page, f"export {size}")
+    assert page.foreign == []
