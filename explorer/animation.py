@@ -213,7 +213,15 @@ def animation_frames(trace, target: str, *, d: float, delta_max: float | None = 
 # ------------------------------------------------------------------------------------------------ JS
 #: ``draw(t)``: place the bodies, the overlap lens, the ghost, the clock text and the cursor at time t.
 _DRAW_JS = """
+function hkk_aspect() {
+  // one length unit per pixel in x and y, whatever width the frame has on this screen
+  const xr = fig.x_range, yr = fig.y_range, w = fig.inner_width, h = fig.inner_height;
+  if (!(w > 0 && h > 0)) { return; }
+  const half = 0.5 * (xr.end - xr.start) * h / w;
+  if (Math.abs(yr.end - half) > 1e-9 * Math.abs(half)) { yr.start = -half; yr.end = half; }
+}
 function hkk_draw(t) {
+  hkk_aspect();
   const F = frames.data, m = meta.data, n = F.t.length;
   if (n < 2) { return; }
   const t0 = F.t[0], t1 = F.t[n - 1];
@@ -368,27 +376,32 @@ class Animation:
         self.speed = RadioButtonGroup(labels=[f"{s:g}\u00d7" for s in SPEEDS], active=DEFAULT_SPEED, width=250,
                                       name="anim_speed")
         self.loop = CheckboxGroup(labels=["loop"], active=[0], width=60, name="anim_loop")
-        self.slider = Slider(start=-PRE, end=PRE, value=0.0, step=0.001, title="t / T", width=590,
-                             name="anim_time", format="0.000")
-        self.caption = Div(text="", width=600, name="anim_caption",
+        self.slider = Slider(start=-PRE, end=PRE, value=0.0, step=0.001, title="t / T", sizing_mode="stretch_width",
+                             min_width=200, name="anim_time", format="0.000")
+        self.caption = Div(text="", sizing_mode="stretch_width", name="anim_caption",
                            styles={"color": "#52606d", "font-size": "0.92em"})
         self.strip = self._strip() if (strip and link_figure is None) else None
         self._link(link_figure if link_figure is not None else self.strip)
         self._install_js()
+        # wraps onto a second line on a narrow screen (a phone) instead of running past it
         controls = row(self.play, self.back, self.fwd, Div(text="speed", styles={"margin-top": "6px"}),
-                       self.speed, self.loop)
+                       self.speed, self.loop, styles={"flex-wrap": "wrap", "row-gap": "4px"},
+                       sizing_mode="stretch_width", name="anim_controls")
         parts = [self.fig, controls, self.slider]
         if self.strip is not None:
             parts.append(self.strip)
         parts.append(self.caption)
-        self.layout = column(*parts, name="anim_layout")
+        self.layout = column(*parts, name="anim_layout", sizing_mode="stretch_width")
         self.data: AnimationFrames | None = None
         if trace is not None:
             self.update(trace, target, d=d, **kw)
 
     # -------------------------------------------------------------------- models
     def _drawing(self):
-        f = figure(frame_width=FRAME_W, frame_height=FRAME_H, x_range=Range1d(-2, 2), y_range=Range1d(-1, 1),
+        # the width follows the container, the height keeps FRAME_W : FRAME_H; the browser keeps one
+        # length unit per pixel in x and y (the y range follows the frame's size, see hkk_aspect)
+        f = figure(width=FRAME_W, height=FRAME_H + 70, sizing_mode="scale_width", max_width=2 * FRAME_W,
+                   x_range=Range1d(-2, 2), y_range=Range1d(-1, 1),
                    tools="", toolbar_location=None, title="", name="anim_figure",
                    background_fill_color="#ffffff", border_fill_color="#ffffff", outline_line_color="#d9dee3")
         f.grid.visible = False
@@ -415,7 +428,7 @@ class Animation:
                                   text_color=_COL["ink"], text_baseline="top", name="anim_clock_text")
         # The values that change with every trace live in the canvas: a changed Div re-lays out the
         # whole page in the browser (~30 ms measured), a changed Label only repaints this plot.
-        self.values_label = Label(x=FRAME_W - 8, y=FRAME_H - 8, x_units="screen", y_units="screen", text="",
+        self.values_label = Label(x=0.99, y=0.98, x_units="data", y_units="data", text="",
                                   text_align="right", text_baseline="top", text_font_size="10pt",
                                   text_color="#52606d",
                                   background_fill_color="white", background_fill_alpha=0.8, name="anim_values")
@@ -448,7 +461,7 @@ class Animation:
                     line_width=2, name="anim_trace_marker")
 
     def _install_js(self):
-        args = dict(frames=self.frames, meta=self.meta, sph=self.sph, tsph=self.tsph, box=self.box, lens=self.lens,
+        args = dict(fig=self.fig, frames=self.frames, meta=self.meta, sph=self.sph, tsph=self.tsph, box=self.box, lens=self.lens,
                     resid=self.resid, ghost=self.ghost, clock=self.clock, cursor=self.cursor, play=self.play,
                     slider=self.slider, speedw=self.speed, loopw=self.loop, back=self.back, fwd=self.fwd)
         code = f"const SPEEDS = {list(SPEEDS)};\n" + _CONTROL_JS
@@ -464,6 +477,7 @@ class Animation:
         self.meta.js_on_change("data", cb("redraw"))
         # runs once the drawing is laid out (static page, server, notebook alike): first frame + keyboard
         self.fig.js_on_change("inner_width", cb("install"))
+        self.fig.js_on_change("inner_height", cb("redraw"))
 
     @staticmethod
     def _meta_data(fr: AnimationFrames | None) -> dict:
@@ -492,6 +506,7 @@ class Animation:
         half_y = 0.5 * span * FRAME_H / FRAME_W
         self.fig.x_range.start, self.fig.x_range.end = x_lo, x_hi
         self.fig.y_range.start, self.fig.y_range.end = -half_y, half_y
+        self.values_label.update(x=x_hi - 0.015 * span, y=0.97 * half_y)
         flat = fr.target in FLAT_TARGETS
         self.sph.data = {"x": [float(fr.x1[0])], "y": [0.0], "r": [r]}
         if flat:

@@ -1,7 +1,7 @@
 """The served dashboard: ``create_app()`` builds one session's page.
 
-Run with ``explorer serve`` or ``panel serve explorer/app.py``. Layout is plain ``pn.Row``/``pn.Column``
-with inline CSS: no template, no CDN stylesheet, no web font.
+Run with ``explorer serve`` or ``panel serve explorer/app.py``. The layout is responsive CSS flexbox
+(:mod:`explorer.layout`): no Panel template, no CDN stylesheet, no web font.
 """
 
 from __future__ import annotations
@@ -19,6 +19,7 @@ from explorer.links import bind_location  # noqa: E402
 from explorer.state import DashboardState  # noqa: E402
 from explorer.tour import TourPanel, apply_step  # noqa: E402
 from explorer.transport import configure as configure_transport  # noqa: E402
+from explorer.layout import MAIN_BASIS, PLOT_BASIS, SECTION_WIDTH, SIDEBAR_BASIS, flex_item, served_template  # noqa: E402
 from explorer.views import CSS, Dashboard, _CARD, _html  # noqa: E402
 
 __all__ = ["create_app", "HELP"]
@@ -54,6 +55,8 @@ PROJECTOR_STYLE = {**BASE_STYLE, "background": "#ffffff", "--bokeh-font-size": "
 def create_app(state: DashboardState | None = None) -> pn.viewable.Viewable:
     """Build the dashboard for one session (state synced with the URL when served)."""
     pn.extension(notifications=False)
+    if pn.state.curdoc is not None and pn.state.curdoc.session_context is not None:
+        pn.state.curdoc.template = served_template()  # the viewport tag
     state = state or DashboardState()
     holder: list = []
     readings: list = []
@@ -73,51 +76,69 @@ def create_app(state: DashboardState | None = None) -> pn.viewable.Viewable:
     if readings:
         _url_error(dash, readings[0])
     c = dash.controls
-    header = pn.Row(
+    header = pn.FlexBox(
         _html("<p class='hkk-title'>Viscoelastic sphere collisions &mdash; the HKK model</p>"
               "<p class='hkk-sub'>Antypov, Elliott &amp; Hancock, Phys. Rev. E 84, 021303 (2011) &middot; "
-              "SI units throughout</p>", sizing_mode="stretch_width"),
-        pn.Row(_html("<span style='line-height:38px'>projector mode</span>", margin=(0, 4)), dash.projector,
-               margin=(6, 12)),
+              "SI units throughout</p>", sizing_mode="stretch_width", styles=flex_item(300, 1)),
+        pn.Row(_html("<span style='line-height:38px;white-space:nowrap'>projector mode</span>", margin=(0, 4)),
+               dash.projector, margin=(6, 12)),
+        flex_wrap="wrap", align_items="center", justify_content="space-between",
         styles={"background": "#ffffff", "border-bottom": "1px solid #d9dee3"}, sizing_mode="stretch_width",
         margin=0,
     )
 
-    def section(title):
-        return _html(f"<div style='font-weight:650;color:#14213d;margin-top:6px;border-bottom:1px solid #e4e7eb'>"
-                     f"{title}</div>", width=320, margin=(6, 8, 2, 8))
+    def section(title, *items):
+        head = _html(f"<div style='font-weight:650;color:#14213d;margin-top:6px;border-bottom:1px solid #e4e7eb'>"
+                     f"{title}</div>", width=SECTION_WIDTH - 10, margin=(6, 8, 2, 8))
+        return pn.Column(head, *items, width=SECTION_WIDTH, margin=0)
 
-    sidebar = pn.Column(
-        section("Preset"), pn.Row(dash.preset, dash.reset, margin=0), dash.source_note,
-        section("Material"), c["E"].panel, c["D"].panel, c["rho"].panel,
-        pn.Row(dash.nu, pn.widgets.TooltipIcon(value=state.param.nu.doc, margin=(16, 0, 0, 0)), margin=0),
-        section("Size and target (Table I)"), c["d"].panel, pn.Row(dash.target, dash.target_pic, margin=0),
-        section("End of collision (Sec. III C)"), dash.criterion,
-        section("Gravity and cohesion"), dash.gravity, c["gamma"].panel, dash.physics_notes,
-        section("Traced collision"), c["v"].panel,
-        width=350, styles={**_CARD, "padding": "4px 4px 10px 4px"}, margin=(8, 6),
+    sections = pn.FlexBox(
+        section("Preset", pn.Row(dash.preset, dash.reset, margin=0), dash.source_note),
+        section("Material", c["E"].panel, c["D"].panel, c["rho"].panel,
+                pn.Row(dash.nu, pn.widgets.TooltipIcon(value=state.param.nu.doc, margin=(16, 0, 0, 0)), margin=0)),
+        section("Size and target (Table I)", c["d"].panel, pn.Row(dash.target, dash.target_pic, margin=0)),
+        section("End of collision (Sec. III C)", dash.criterion),
+        section("Gravity and cohesion", dash.gravity, c["gamma"].panel, dash.physics_notes),
+        section("Traced collision", c["v"].panel),
+        flex_wrap="wrap", align_items="flex-start", sizing_mode="stretch_width", margin=0,
     )
-    plots = pn.Row(pn.pane.Bokeh(dash.eps_fig, margin=0), pn.pane.Bokeh(dash.tau_fig, margin=0),
-                   styles=_CARD, margin=(6, 6))
+    # collapsible: on a projector the plots get the screen; the controls are one click away
+    controls = pn.Card(sections, title="Controls", collapsed=bool(state.projector), styles={
+        **_CARD, "padding": "4px 4px 10px 4px", **flex_item(SIDEBAR_BASIS, 1, 0)}, margin=(8, 6),
+        header_background="#ffffff", sizing_mode="stretch_width", css_classes=["hkk-controls"])
+    for f in (dash.eps_fig, dash.tau_fig):  # a Bokeh pane renders its figure itself: the figure is the flex item
+        f.styles = flex_item(PLOT_BASIS)
+    plots = pn.FlexBox(pn.pane.Bokeh(dash.eps_fig, margin=0, sizing_mode="stretch_width"),
+                       pn.pane.Bokeh(dash.tau_fig, margin=0, sizing_mode="stretch_width"),
+                       flex_wrap="wrap", styles=_CARD, margin=(6, 6), sizing_mode="stretch_width")
     readout = pn.Column(_html("<div style='font-weight:650;color:#14213d'>Readout</div>", margin=(4, 8)),
-                        dash.readout, styles=_CARD, margin=(6, 6), width=370)
-    help_card = pn.Card(_html(HELP, width=1080), title="What am I seeing?", collapsed=True, styles=_CARD,
-                        margin=(6, 6), header_background="#ffffff", width=1120)
+                        dash.readout, styles={**_CARD, "flex": "1 1 360px"}, margin=(6, 6),  # never narrower than its table
+                        sizing_mode="stretch_width")
+    help_card = pn.Card(_html(HELP, sizing_mode="stretch_width"), title="What am I seeing?", collapsed=True,
+                        styles=_CARD, margin=(6, 6), header_background="#ffffff", sizing_mode="stretch_width")
     tour = TourPanel(state, stylesheets=[CSS])
-    anim_card = pn.Card(pn.pane.Bokeh(dash.animation.layout, margin=0),
+    anim_card = pn.Card(pn.pane.Bokeh(dash.animation.layout, margin=0, sizing_mode="stretch_width"),
                         title="Animation — the traced collision (space: play/pause, ← →: step)",
-                        styles=_CARD, margin=(6, 6), header_background="#ffffff", width=1120)
+                        styles=_CARD, margin=(6, 6), header_background="#ffffff", sizing_mode="stretch_width")
     gravity_view, cohesion_view = GravityView(state), CohesionView(state)  # shown only when switched on
-    main = pn.Column(dash.alert, pn.Row(tour.panel, styles=_CARD, margin=(8, 6), width=1120),
-                     pn.Row(dash.rule, styles=_CARD, margin=(8, 6), width=1120), plots,
-                     gravity_view.slot, cohesion_view.slot,
-                     pn.Row(dash.trace_card, readout, margin=0), anim_card, help_card, margin=0)
-    root = pn.Column(header, pn.Row(sidebar, main, margin=0), styles=dict(BASE_STYLE),
-                     stylesheets=[CSS], sizing_mode="stretch_width", margin=0)
+    tour_row = pn.Row(tour.panel, styles=_CARD, margin=(8, 6), sizing_mode="stretch_width")
+    rule_row = pn.Row(dash.rule, styles=_CARD, margin=(8, 6), sizing_mode="stretch_width")
+    dash.trace_card.styles = {**dash.trace_card.styles, **flex_item(PLOT_BASIS, 2, 1)}
+    trace_row = pn.FlexBox(dash.trace_card, readout, flex_wrap="wrap", align_items="flex-start", margin=0,
+                           sizing_mode="stretch_width")
+    main = pn.Column(margin=0, sizing_mode="stretch_width", styles=flex_item(MAIN_BASIS, 100, 1))
+    body = pn.FlexBox(controls, main, flex_wrap="wrap", align_items="flex-start", margin=0,
+                      sizing_mode="stretch_width")
+    root = pn.Column(header, body, styles=dict(BASE_STYLE), stylesheets=[CSS], sizing_mode="stretch_width",
+                     margin=0)
 
     def projector(_=None):
-        root.styles = dict(PROJECTOR_STYLE if state.projector else BASE_STYLE)
-        help_card.visible = not state.projector
+        big = state.projector
+        root.styles = dict(PROJECTOR_STYLE if big else BASE_STYLE)
+        help_card.visible = not big
+        # projector: the curves first (on the first screen of a 1024 x 768 projector), the tour below them
+        first = [plots, rule_row, tour_row] if big else [tour_row, rule_row, plots]
+        main.objects = [dash.alert, *first, gravity_view.slot, cohesion_view.slot, trace_row, anim_card, help_card]
 
     state.param.watch(projector, "projector")
     projector()

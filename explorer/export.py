@@ -47,7 +47,8 @@ import numpy as np
 from physics.cliparse import fail
 
 __all__ = ["export_html", "render_html", "build_document", "resolve_parameters", "ExportResult",
-           "TRACE_BETAS", "SAMPLE_PER_DECADE", "add_arguments", "run_cli", "screenshot", "PAGE_JS", "SUFFIXES"]
+           "TRACE_BETAS", "SAMPLE_PER_DECADE", "add_arguments", "run_cli", "screenshot", "PAGE_JS", "SUFFIXES",
+           "guide_html", "GUIDE_STEPS"]
 
 #: Reduced groups beta of the embedded Fig. 1 traces (4 per decade, 1e-3 .. 1e2; both criteria).
 TRACE_BETAS = tuple(float(f"{10.0 ** (k / 4.0):.12g}") for k in range(-12, 9))
@@ -343,13 +344,40 @@ _CARD = {"background": "#ffffff", "border-radius": "10px", "box-shadow": "0 1px 
 #: Extra page head: a description, a provenance comment and the page background (no external file).
 _TEMPLATE = """
 {% block preamble %}
+<meta name="viewport" content="width=device-width, initial-scale=1">
 <meta name="description" content="{{ description | e }}">
 <!-- {{ provenance }} -->
 {% endblock %}
 {% block postamble %}
-<style>html, body { background: #eef1f4; } body { padding: 10px 14px; }</style>
+<style>html, body { background: #eef1f4; } body { padding: 10px 14px; margin: 0; }
+@media (max-width: 600px) { body { padding: 4px; } }</style>
 {% endblock %}
 """
+
+
+#: Tour steps read out as text on the static page (the figure's first steps, in the paper's order).
+GUIDE_STEPS = ("fig2", "fig3", "table1", "fig1")
+
+
+def guide_html() -> str:
+    """"What am I seeing?" and a guided reading of the figure, as plain text without links.
+
+    A student opens the file without the server: the tour's first steps (:mod:`explorer.tour`)
+    are written out, each with what to look at on this page.
+    """
+    from . import tour
+
+    items = "".join(f"<li><b>{html.escape(tour.step(k).title)}.</b> {tour.step(k).caption}</li>" for k in GUIDE_STEPS)
+    return (
+        "<div class='hkk-sec'>What am I seeing?</div><div class='hkk-note' style='color:#1f2933'>"
+        "A sphere hits a target and bounces back slower. The left plot, &epsilon;(v), is the rebound speed over "
+        "the impact speed against the impact speed v; the right plot, &tau;(v), is how long the bodies touch. "
+        "The blue curve is the collision set by the sliders, the wide grey curve beneath it the preset it "
+        "started from; the pink dot is the traced collision, followed in time in Fig. 1 and the animation "
+        "below. Changing a material, the size or the target only <i>slides</i> the curves (the arrow and the "
+        "sentence above the plots give the shift, Table II of the paper).</div>"
+        "<div class='hkk-sec'>Reading the figure, step by step</div>"
+        f"<ol class='hkk-note hkk-guide' style='color:#1f2933;margin:4px 0;padding-left:1.4em'>{items}</ol>")
 
 
 # --------------------------------------------------------------------------------------- document
@@ -380,7 +408,11 @@ def _log_slider(title, lo, hi, value, name, width=300):
 def _figure(**kw):
     from bokeh.plotting import figure
 
-    f = figure(width=560, height=370, tools="pan,wheel_zoom,box_zoom,reset,save", toolbar_location="above",
+    from .layout import PLOT_BASIS, flex_item
+
+    # the width follows the page (explorer.layout), two plots side by side or one per line
+    f = figure(height=370, sizing_mode="stretch_width", min_width=280, styles=flex_item(PLOT_BASIS),
+               tools="pan,wheel_zoom,box_zoom,reset,save", toolbar_location="above",
                background_fill_color="#fbfcfd", border_fill_color="#ffffff", outline_line_color="#d9dee3", **kw)
     f.grid.grid_line_color = "#e6e9ed"
     f.toolbar.logo = None
@@ -404,6 +436,7 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
     from . import clientside, store
     from .presets import PRESETS
     from .state import DashboardState, format_si
+    from .layout import MAIN_BASIS, PLOT_BASIS, SIDEBAR_BASIS, WRAP, flex_item
     from .views import COLORS, V_WINDOW, target_icon
 
     p = resolve_parameters(preset, **params)
@@ -486,7 +519,9 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
     trace_fig = _figure(title="Fig. 1 \u2014 overlap, rate and forces (each / its max)",
                         x_axis_label="reduced time t / T", y_axis_label="normalised [-]", y_range=Range1d(-1.15, 1.15),
                         x_range=Range1d(0, 3.5))
-    trace_fig.width, trace_fig.height = 700, 320
+    trace_fig.height = 320
+    trace_fig.toolbar_location = "below"  # above, it runs into the title on a narrow screen
+    trace_fig.styles = flex_item(PLOT_BASIS, 2)
     items = []
     for key, label, dash in (("delta", "\u03b4", "solid"), ("ddelta", "d\u03b4/dt", "solid"),
                              ("F_total", "F total", "solid"), ("F_el", "F elastic", "dashed"),
@@ -526,8 +561,8 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
 
     # ---- texts --------------------------------------------------------------------------------
     rule = _div("", name="rule", sizing_mode="stretch_width", styles={"font-size": "1.02em"})
-    readout = _div("", name="readout", width=350)
-    trace_note = _div("", name="trace_note", width=350)
+    readout = _div("", name="readout", sizing_mode="stretch_width")
+    trace_note = _div("", name="trace_note", sizing_mode="stretch_width")
 
     geom = ref.geometry
     consts = {
@@ -589,6 +624,9 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
         "<i>shape</i> of &epsilon;(v), not only its position, so no rescaling can give it: they need the Python "
         "backend (<code>explorer serve</code>).</div>", width=330, name="left_out")
 
+    guide = _div(guide_html(), name="guide", sizing_mode="stretch_width", styles={**_CARD, "padding": "8px 14px"},
+                 margin=(8, 6))
+
     def sec(t):
         return _div(f"<div class='hkk-sec'>{t}</div>", width=320, margin=(6, 6, 0, 6))
 
@@ -596,13 +634,17 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
         sec("Material"), sE, sD, srho, snu, sec("Size and target (Table I)"), sd,
         row(target_w, _div(icons, width=60, margin=(4, 2))), sec("End of collision (Sec. III C)"), crit_w,
         sec("Traced collision (Fig. 1, readout)"), sv, reset_w, left_out, about,
-        width=350, styles=_CARD, margin=(8, 6))
-    readout_card = column(_div("<div class='hkk-sec'>Readout at the traced v</div>", width=340), readout, trace_note,
-                          styles=_CARD, margin=(6, 6), width=380)
-    main = column(row(rule, styles=_CARD, margin=(8, 6), width=1150), row(eps_fig, tau_fig, styles=_CARD, margin=(6, 6)),
-                  row(column(trace_fig, styles=_CARD, margin=(6, 6)), readout_card))
-    body = [header, row(sidebar, main), _animation_section(p)]
-    root = column(*body, name="root", styles={"background": "#eef1f4"})
+        styles={**_CARD, **flex_item(SIDEBAR_BASIS, 1, 0)}, margin=(8, 6), sizing_mode="stretch_width")
+    readout_card = column(_div("<div class='hkk-sec'>Readout at the traced v</div>", sizing_mode="stretch_width"),
+                          readout, trace_note, styles={**_CARD, "flex": "1 1 340px"}, margin=(6, 6),
+                          sizing_mode="stretch_width")
+    wrap = dict(styles=WRAP, sizing_mode="stretch_width")
+    main = column(guide, row(rule, styles=_CARD, margin=(8, 6), sizing_mode="stretch_width"),
+                  row(eps_fig, tau_fig, margin=(6, 6), styles={**_CARD, **WRAP}, sizing_mode="stretch_width"),
+                  row(trace_fig, readout_card, **wrap), sizing_mode="stretch_width",
+                  styles=flex_item(MAIN_BASIS, 100, 1))
+    body = [header, row(sidebar, main, **wrap), _animation_section(p)]
+    root = column(*body, name="root", styles={"background": "#eef1f4"}, sizing_mode="stretch_width")
     doc = Document()
     doc.add_root(root)
     doc.js_on_event(DocumentReady, cb)
@@ -628,8 +670,8 @@ def _animation_section(p: dict):
     note = _div(f"<div class='hkk-sec'>Animation of the exported collision</div><div class='hkk-note'>"
                 f"Computed in Python for the exported parameters at v = {format_si(p['v'])} m/s "
                 f"({p['target']}, end: {p['criterion']}); it does <b>not</b> follow the sliders above "
-                "(for that run <code>explorer serve</code>).</div>", width=900)
-    return column(note, anim, styles=_CARD, margin=(6, 6), name="animation")
+                "(for that run <code>explorer serve</code>).</div>", sizing_mode="stretch_width")
+    return column(note, anim, styles=_CARD, margin=(6, 6), name="animation", sizing_mode="stretch_width")
 
 
 def render_html(*, now: _dt.datetime | None = None, **params) -> str:

@@ -286,23 +286,32 @@ class TourPanel:
         opts.update({_short(k): k for k in STEP_KEYS})
         self.select = pn.widgets.Select(options=opts, value=state.tour, width=250, margin=(4, 6))
         self.select.link(state, value="tour", bidirectional=True)
-        self.prev = pn.widgets.Button(label="\u25c0 previous (p)", width=130, margin=(4, 4), css_classes=["tour-prev"])
-        self.next = pn.widgets.Button(label="next (n) \u25b6", width=120, margin=(4, 4), color="primary",
+        # no fixed widths: the buttons take their label's width at any font size (projector mode)
+        self.prev = pn.widgets.Button(label="\u25c0 previous (p)", width=None, margin=(4, 4), css_classes=["tour-prev"])
+        self.next = pn.widgets.Button(label="next (n) \u25b6", width=None, margin=(4, 4), color="primary",
                                       css_classes=["tour-next"])
         self.prev.on_click(lambda _e: self.move(-1))
         self.next.on_click(lambda _e: self.move(+1))
-        self.try_it = pn.widgets.Button(label="Try it", width=90, margin=(4, 8), color="success",
+        self.try_it = pn.widgets.Button(label="Try it", width=None, margin=(4, 8), color="success",
                                         css_classes=["tour-try"])
         self.try_it.on_click(lambda _e: self.try_next())
         kw = dict(stylesheets=list(stylesheets) + [TOUR_CSS])
         self.title = pn.pane.HTML("", margin=(4, 8), sizing_mode="stretch_width", css_classes=["tour-title"], **kw)
-        self.caption = pn.pane.HTML("", margin=(0, 8), width=520, css_classes=["tour-caption"], **kw)
-        self.table = pn.pane.HTML("", margin=(0, 8), width=540, css_classes=["tour-table"], **kw)
-        self.try_text = pn.pane.HTML("", margin=(4, 8), width=430, css_classes=["tour-try-text"], **kw)
-        self.body = pn.Row(pn.Column(self.caption, pn.Row(self.try_text, self.try_it, margin=0), margin=0),
-                           self.table, margin=0)
-        self.panel = pn.Column(pn.Row(self.title, self.select, self.prev, self.next, margin=0), self.body,
-                               margin=0, sizing_mode="stretch_width")
+        # flex rows that wrap: side by side on a wide screen, stacked on a phone
+        grow = {"flex": "1 1 300px", "min-width": "0"}
+        self.caption = pn.pane.HTML("", margin=(0, 8), sizing_mode="stretch_width", css_classes=["tour-caption"], **kw)
+        self.table = pn.pane.HTML("", margin=(0, 8), sizing_mode="stretch_width", styles=grow,
+                                  css_classes=["tour-table"], **kw)
+        self.try_text = pn.pane.HTML("", margin=(4, 8), sizing_mode="stretch_width", styles=grow,
+                                     css_classes=["tour-try-text"], **kw)
+        self.body = pn.FlexBox(
+            pn.Column(self.caption, pn.FlexBox(self.try_text, self.try_it, margin=0, align_items="center"),
+                      margin=0, sizing_mode="stretch_width", styles=grow),
+            self.table, margin=0, flex_wrap="wrap", sizing_mode="stretch_width")
+        self.title.styles = grow
+        self.panel = pn.Column(pn.FlexBox(self.title, self.select, self.prev, self.next, margin=0, flex_wrap="wrap",
+                                          align_items="center", sizing_mode="stretch_width"),
+                               self.body, margin=0, sizing_mode="stretch_width")
         state.param.watch(self._on_tour, "tour")
         self.render()
 

@@ -66,6 +66,7 @@ table.hkk-readout { border-collapse: collapse; width: 100%; font-variant-numeric
 table.hkk-readout td { padding: 5px 8px; border-bottom: 1px solid #e4e7eb; white-space: nowrap; }
 table.hkk-readout td.val { text-align: right; font-weight: 600; color: #14213d; }
 table.hkk-readout td.unit { color: #52606d; }
+table.hkk-readout td:last-child { white-space: normal; }
 """
 
 _CARD = {"background": "#ffffff", "border-radius": "10px", "box-shadow": "0 1px 4px rgba(20,33,61,0.12)",
@@ -315,17 +316,18 @@ class Dashboard:
         self.alert = _html("", visible=False, margin=(0, 10), sizing_mode="stretch_width", name="alert")
         self._notices: dict[str, str] = {}
         self.rule = _html("", css_classes=["hkk-rule"], sizing_mode="stretch_width", margin=(0, 12))
-        self.readout = _html("", width=340, margin=(4, 8))
-        self.source_note = _html("", css_classes=["hkk-note"], width=330, margin=(0, 8))
-        self.physics_notes = _html("", css_classes=["hkk-note"], width=330, margin=(0, 8))
+        self.readout = _html("", sizing_mode="stretch_width", margin=(4, 8))
+        self.source_note = _html("", css_classes=["hkk-note"], width=310, margin=(0, 8))
+        self.physics_notes = _html("", css_classes=["hkk-note"], width=310, margin=(0, 8))
         # --- figures -------------------------------------------------------------------------
         self.eps_fig = self._eps_figure()
         self.tau_fig = self._tau_figure()
         self.trace_fig = self._trace_figure()
         self._install_clientside()
         self.animation = Animation(None, st.target, d=st.d, link_figure=self.trace_fig, strip=False)
-        self.trace_card = pn.Card(pn.pane.Bokeh(self.trace_fig, margin=0), title="Fig. 1 \u2014 one collision at v",
-                                  collapsed=False, styles=_CARD, margin=(6, 6), header_background="#ffffff")
+        self.trace_card = pn.Card(pn.pane.Bokeh(self.trace_fig, margin=0, sizing_mode="stretch_width"),
+                                  title="Fig. 1 \u2014 one collision at v", collapsed=False, styles=_CARD,
+                                  margin=(6, 6), header_background="#ffffff", sizing_mode="stretch_width")
         self.trace_card.param.watch(lambda e: self.update_trace() if not e.new else None, "collapsed")
         # --- wiring --------------------------------------------------------------------------
         st.param.watch(lambda *_e: self._request("curves"), ["E", "nu", "rho", "D", "d", "target", "criterion",
@@ -340,7 +342,8 @@ class Dashboard:
 
     # ------------------------------------------------------------------ figures
     def _base_fig(self, **kw):
-        f = figure(width=540, height=360, tools="pan,wheel_zoom,box_zoom,reset,save",
+        # the width follows the container (explorer.layout); the height is fixed
+        f = figure(height=360, sizing_mode="stretch_width", min_width=280, tools="pan,wheel_zoom,box_zoom,reset,save",
                    toolbar_location="above", background_fill_color="#fbfcfd", border_fill_color="#ffffff",
                    outline_line_color="#d9dee3", **kw)
         f.grid.grid_line_color = "#e6e9ed"
@@ -409,7 +412,8 @@ class Dashboard:
         f = self._base_fig(title="Overlap, rate and forces (each / its max)",
                            x_axis_label="reduced time t / T", y_axis_label="normalised [-]",
                            x_range=Range1d(0.0, 3.3), y_range=Range1d(-1.15, 1.15))
-        f.width, f.height = 660, 300
+        f.height = 300
+        f.toolbar_location = "below"  # above, it runs into the title on a narrow screen
         items = []
         for key, label, dash in (("delta", "\u03b4", "solid"), ("ddelta", "d\u03b4/dt", "solid"),
                                  ("F_total", "F total", "solid"), ("F_el", "F elastic", "dashed"),
@@ -667,12 +671,17 @@ class Dashboard:
         an.fig.xaxis.axis_label_text_font_size = "14pt" if big else "10pt"
         an.fig.xaxis.major_label_text_font_size = "13pt" if big else "9.5pt"
         an._clock_text.glyph.text_font_size = "16pt" if big else "11pt"
+        an.values_label.text_font_size = "14pt" if big else "10pt"
+        # fixed-width buttons: wide enough for the projector's larger type
+        for w, (small_w, big_w) in ((an.play, (96, 130)), (an.back, (70, 100)), (an.fwd, (70, 100)),
+                                    (an.speed, (250, 360)), (an.loop, (60, 90))):
+            w.width = big_w if big else small_w
         for name in ("anim_sphere", "anim_target_sphere", "anim_target_box", "anim_ghost", "anim_residual"):
             name += "_glyph"
             an.fig.select_one({"name": name}).glyph.line_width = 3 if big else 1.5
         self.trace_fig.select_one({"name": "anim_cursor_line"}).glyph.line_width = 4 if big else 2
         for f in (self.eps_fig, self.tau_fig, self.trace_fig):
-            f.toolbar_location = None if big else "above"
+            f.toolbar_location = None if big else ("below" if f is self.trace_fig else "above")
             f.title.text_font_size = "17pt" if big else "12pt"
             for ax in (f.xaxis, f.yaxis):
                 ax.axis_label_text_font_size = "16pt" if big else "11pt"

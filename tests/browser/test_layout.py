@@ -20,7 +20,8 @@ pytestmark = pytest.mark.ui
 SIZES = {"1920x1080": (1920, 1080), "1366x768": (1366, 768), "1280x720": (1280, 720),
          "1024x768": (1024, 768), "390x844": (390, 844)}
 
-#: JS: every visible text box on the page, as [left, top, right, bottom, label] in CSS pixels.
+#: JS: every visible text box on the page, as [left, top, right, bottom, label] in CSS pixels, and the
+#: labels of text cut by an ancestor that hides its overflow (a label wider than its button).
 BOXES_JS = r"""() => {
   const boxes = [];
   const visible = (el) => {
@@ -30,6 +31,15 @@ BOXES_JS = r"""() => {
     }
     return true;
   };
+  // the nearest ancestor that hides what overflows it horizontally (a button cutting its label)
+  const clipper = (el) => {
+    for (let e = el; e; e = e.parentElement || (e.getRootNode && e.getRootNode().host)) {
+      const o = getComputedStyle(e).overflowX;
+      if (o === 'hidden' || o === 'clip') return e.getBoundingClientRect();
+    }
+    return null;
+  };
+  const clipped = [], controls = [];
   const walk = (root) => {
     const it = document.createTreeWalker(root, NodeFilter.SHOW_ELEMENT | NodeFilter.SHOW_TEXT);
     for (let n = it.currentNode; n; n = it.nextNode()) {
@@ -40,10 +50,21 @@ BOXES_JS = r"""() => {
         if (tag === 'style' || tag === 'script' || tag === 'option' || tag === 'title') continue;
         if (!visible(p)) continue;
         const r = document.createRange(); r.selectNodeContents(n);
+        const clip = clipper(p);
         for (const q of r.getClientRects()) {
-          if (q.width > 0.5 && q.height > 0.5) boxes.push([q.left, q.top, q.right, q.bottom, n.textContent.trim().slice(0, 40)]);
+          if (!(q.width > 0.5 && q.height > 0.5)) continue;
+          const label = n.textContent.trim().slice(0, 40);
+          boxes.push([q.left, q.top, q.right, q.bottom, label]);
+          if (clip && (q.right > clip.right + 1 || q.left < clip.left - 1)) clipped.push(label);
         }
-      } else if (n.shadowRoot) { walk(n.shadowRoot); }
+      } else if (n.nodeType === Node.ELEMENT_NODE) {
+        const tag = n.tagName.toLowerCase();
+        if ((tag === 'button' || tag === 'input' || tag === 'select' || tag === 'textarea') && visible(n)) {
+          const q = n.getBoundingClientRect();
+          if (q.width > 0.5 && q.height > 0.5) controls.push([q.left, q.top, q.right, q.bottom, tag + ': ' + (n.textContent || n.value || '').trim().slice(0, 30)]);
+        }
+        if (n.shadowRoot) walk(n.shadowRoot);
+      }
     }
   };
   walk(document.body);
@@ -66,7 +87,7 @@ BOXES_JS = r"""() => {
       }
     }
   }
-  return boxes;
+  return {boxes, clipped, controls};
 }"""
 
 #: JS: the eps(v) and tau(v) plots' boxes (the plots that hold the named curves).
@@ -112,12 +133,18 @@ def _check(page, where):
     assert "width=device-width" in meta, f"{where}: no viewport meta tag"
     sw, iw = page.evaluate("() => [document.scrollingElement.scrollWidth, window.innerWidth]")
     assert sw <= iw, f"{where}: horizontal scrollbar (scrollWidth {sw} > innerWidth {iw})"
-    boxes = page.evaluate(BOXES_JS)
+    found = page.evaluate(BOXES_JS)
+    boxes = found["boxes"]
+    assert not found["clipped"], f"{where}: text cut by its own box: {found['clipped'][:8]}"
     assert len(boxes) > 30, f"{where}: too few text boxes found ({len(boxes)})"
     cut = [(b[4], round(b[2])) for b in boxes if b[2] > iw + 0.5 or b[0] < -0.5]
     assert not cut, f"{where}: cut by the viewport's edge (width {iw}): {cut[:8]}"
     bad = _overlaps(boxes)
     assert not bad, f"{where}: overlapping text: {bad[:8]}"
+    # a control (button, entry, menu) drawn over text that is not its own
+    over = [(t[4], c[4]) for c in found["controls"] for t in boxes
+            if not _inside(t, c) and _overlaps([t, c])]
+    assert not over, f"{where}: a control covers text: {over[:8]}"
 
 
 @pytest.fixture
