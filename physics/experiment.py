@@ -155,7 +155,7 @@ def convert_target(eps: float, *, from_target: str = "plane", to_target: str = "
 
 @dataclass(frozen=True)
 class SizePrediction:
-    """``eps`` of a ball drop from ``H = h d`` predicted at another diameter (Table III).
+    """``eps`` measured at one diameter predicted at another (Sec. IV B, Table III), SI units.
 
     Attributes
     ----------
@@ -163,10 +163,19 @@ class SizePrediction:
         ``eps`` at diameter ``d`` (input) and at ``d_new`` (prediction) [-].
     d, d_new : float
         Diameters [m].
-    D : float
-        The damping constant [Pa s] that gives ``eps_in`` at ``d`` (with the given ``E, nu, rho``).
-    beta_in, beta_out : float
-        The HKK groups of the two first impacts.
+    v, v_new : float
+        Impact velocities of the two collisions [m/s]: equal for a given ``v``, ``sqrt(2 g H)`` with
+        ``H = h_over_d * d`` each under the height rule.
+    D : float or None
+        The damping constant [Pa s] that gives ``eps_in`` at ``(d, v)`` (``None`` for eq. 6, which has
+        no ``D``).
+    beta_in, beta_out : float or None
+        The HKK groups of the two collisions (``None`` for eq. 6, whose group is the same at every
+        size: the prediction is ``eps_in``).
+    target, damping, criterion : str
+        Table I target, dissipative law (``hkk`` or ``prescribed``) and end of contact.
+    height_rule : bool
+        True if each size is dropped from ``h_over_d`` diameters (the paper's ``H = 100 d``).
     gravity : bool
         Whether gravity was included (first impact of :func:`physics.gravity.drop`).
     """
@@ -175,54 +184,101 @@ class SizePrediction:
     eps_out: float
     d: float
     d_new: float
-    D: float
-    beta_in: float
-    beta_out: float
+    v: float
+    v_new: float
+    D: float | None
+    beta_in: float | None
+    beta_out: float | None
+    target: str
+    damping: str
+    criterion: str
+    height_rule: bool
     gravity: bool
 
+    def to_dict(self) -> dict:
+        """The CLI's JSON object (every attribute, SI)."""
+        return {k: getattr(self, k) for k in self.__dataclass_fields__}
 
-def size_prediction(eps: float, *, d: float, d_new: float, E: float = 6e9, nu: float = 0.3,
-                    rho: float = 1560.0, h_over_d: float = 100.0, g: float = STANDARD_GRAVITY,
-                    gravity: bool = False, method: str = "table") -> SizePrediction:
-    """Predict the first-rebound ``eps`` at diameter ``d_new`` from ``eps`` at ``d`` (Sec. IV B).
 
-    Both drops are from ``H = h_over_d * d``, so ``v = sqrt(2 g H)``. The ``D`` that gives ``eps``
-    at ``d`` is found from the master curve, then used at ``d_new``. Without gravity the answer is
-    independent of ``E, nu, rho`` (``beta_out = (d_new/d)^(-9/10) beta_in``); with gravity the first
-    contact of each drop is integrated with :mod:`physics.gravity` and ``D`` is re-solved for it.
+def size_prediction(eps: float, *, d: float, d_new: float, E: float, nu: float, rho: float,
+                    target: str = "plane", damping: str = "hkk", v: float | None = None,
+                    h_over_d: float = 100.0, g: float = STANDARD_GRAVITY, gravity: bool = False,
+                    criterion: str = "force", method: str = "table") -> SizePrediction:
+    """Predict ``eps`` at diameter ``d_new`` from ``eps`` measured at ``d`` (Sec. IV B, Table III).
+
+    With ``v`` both collisions are at that impact velocity; without it (the height rule of Sec. IV B)
+    each sphere is dropped from ``H = h_over_d * d``, so ``v = sqrt(2 g H)`` differs with size. For
+    ``damping="hkk"`` the ``D`` that gives ``eps`` at ``(d, v)`` is found on the master curve and used
+    at ``(d_new, v_new)``: since ``beta ~ d^-1 v^(1/5)`` (Table II), ``beta_out = (d/d_new)
+    (v_new/v)^(1/5) beta_in``, i.e. ``(d_new/d)^(-9/10) beta_in`` under the height rule, the same for
+    every material (what Table III tabulates). For eq. 6 (``damping="prescribed"``) ``eps`` depends on
+    neither size nor velocity: the prediction is the input. With ``gravity`` (a drop on a plane, HKK)
+    the first contact of each drop is integrated with :mod:`physics.gravity` and ``D`` re-solved for it.
 
     Parameters
     ----------
     eps : float
-        Measured first-rebound restitution coefficient at ``d``, ``0 < eps < 1``.
+        Measured restitution coefficient at ``d``, ``0 < eps < 1``.
     d, d_new : float
         Diameters [m].
     E, nu, rho : float
-        Material [Pa, -, kg/m^3] (MCC by default); matter only with ``gravity``.
+        Material [Pa, -, kg/m^3]: they fix ``D`` (the prediction itself does not depend on them
+        without gravity).
+    target : str
+        Table I collision type of both collisions (:data:`physics.geometry.TARGETS`).
+    damping : {"hkk", "prescribed"}
+        Dissipative law: eq. 5 or eq. 6.
+    v : float, optional
+        Impact velocity [m/s] of both collisions; ``None``: the height rule.
     h_over_d : float
-        Drop height in diameters.
+        Drop height in diameters under the height rule.
+    g : float
+        Gravitational acceleration [m/s^2] (height rule and ``gravity``).
+    gravity : bool
+        Include gravity in the contact (``target="plane"``, ``damping="hkk"`` only).
+    criterion : {"force", "overlap"}
+        End of contact (Sec. III C).
     """
     d = V.positive("d", d, "m")
     d_new = V.positive("d_new", d_new, "m")
+    E = V.positive("E", E, "Pa")
+    nu = V.poisson("nu", nu)
+    rho = V.positive("rho", rho, "kg/m^3")
+    V.choice("target", target, TARGETS)
+    V.choice("damping", damping, ("hkk", "prescribed"))
+    V.choice("criterion", criterion, CRITERIA)
+    e = V.in_range("eps", eps, 0.0, 1.0, lo_open=True, hi_open=True)
     h = V.positive("h_over_d", h_over_d)
     g = V.positive("g", g, "m/s^2")
-    b_in = beta_of_eps(eps, method=method)
-    geo = target_geometry("plane", E=E, nu=nu, rho=rho, d=d)
-    geo_new = target_geometry("plane", E=E, nu=nu, rho=rho, d=d_new)
-    v, v_new = math.sqrt(2.0 * g * h * d), math.sqrt(2.0 * g * h * d_new)
+    rule = v is None
+    if rule:
+        v, v_new = math.sqrt(2.0 * g * h * d), math.sqrt(2.0 * g * h * d_new)
+    else:
+        v = v_new = V.velocity("v", v)
+    common = dict(eps_in=e, d=d, d_new=d_new, v=v, v_new=v_new, target=target, damping=damping,
+                  criterion=criterion, height_rule=rule, gravity=bool(gravity))
+    if gravity and (target != "plane" or damping != "hkk" or criterion != "force"):
+        raise ValueError(f"gravity = True is valid only with target = 'plane', damping = 'hkk' and criterion = "
+                         f"'force' (a ball drop, physics.gravity); got target = {target!r}, damping = "
+                         f"{damping!r}, criterion = {criterion!r}")
+    if damping == "prescribed":
+        return SizePrediction(eps_out=e, D=None, beta_in=None, beta_out=None, **common)
+    b_in = beta_of_eps(e, criterion=criterion, method=method)
+    geo = target_geometry(target, E=E, nu=nu, rho=rho, d=d)
+    geo_new = target_geometry(target, E=E, nu=nu, rho=rho, d=d_new)
     D = b_in / float(_beta(geo, 1.0, v))
     if gravity:
         def first(geom, vv, DD):  # only the first impact matters: one contact
             rc = solve_contact_gravity(float(_beta(geom, DD, vv)), float(gravity_group(geom, vv, g)))
             return rc.eps if rc.clears else 0.0
 
-        D = math.exp(brentq(lambda u: math.log(first(geo, v, math.exp(u))) - math.log(eps),
+        D = math.exp(brentq(lambda u: math.log(first(geo, v, math.exp(u))) - math.log(e),
                             math.log(D) - 0.5, math.log(D) + 0.5, xtol=1e-12))
         eps_out = first(geo_new, v_new, D)
     else:
-        eps_out = float(eps_of_beta(float(_beta(geo_new, D, v_new)), method=method))
-    return SizePrediction(eps_in=float(eps), eps_out=float(eps_out), d=d, d_new=d_new, D=D,
-                          beta_in=b_in, beta_out=float(_beta(geo_new, D, v_new)), gravity=bool(gravity))
+        eps_out = float(eps_of_beta(float(_beta(geo_new, D, v_new)), criterion=criterion, method=method))
+    return SizePrediction(eps_out=float(eps_out), D=D, beta_in=b_in, beta_out=float(_beta(geo_new, D, v_new)),
+                          **common)
 
 
 #: Table III's input row (eps at diameter d, ball drop from H = 100 d).
@@ -231,11 +287,15 @@ TABLE_III_INPUT = (0.5, 0.6, 0.7, 0.8, 0.9)
 TABLE_III_PAPER = (0.0002, 0.0041, 0.0079, 0.0174, 0.0552)
 
 
-def table_iii(eps_values=TABLE_III_INPUT, *, ratio: float = 0.01, d: float = 0.01, gravity: bool = False,
-              method: str = "table", **material) -> tuple[SizePrediction, ...]:
-    """Table III: :func:`size_prediction` for each input ``eps`` with ``d_new = ratio * d``."""
+def table_iii(eps_values=TABLE_III_INPUT, *, E: float, nu: float, rho: float, ratio: float = 0.01,
+              d: float = 0.01, gravity: bool = False, method: str = "table") -> tuple[SizePrediction, ...]:
+    """Table III: :func:`size_prediction` (height rule, plane) for each input ``eps``, ``d_new = ratio * d``.
+
+    Without gravity the result does not depend on ``E, nu, rho`` or ``d`` (only on ``ratio``); they
+    are asked for because ``D`` does.
+    """
     ratio = V.positive("ratio", ratio)
-    return tuple(size_prediction(e, d=d, d_new=ratio * d, gravity=gravity, method=method, **material)
+    return tuple(size_prediction(e, d=d, d_new=ratio * d, E=E, nu=nu, rho=rho, gravity=gravity, method=method)
                  for e in eps_values)
 
 

@@ -634,7 +634,7 @@ def _table_iii(i: int):
     def f():
         from .experiment import TABLE_III_INPUT, TABLE_III_PAPER, table_iii
 
-        preds = table_iii()  # universal (no D, E or rho): no gravity, cached master curves
+        preds = table_iii(**MCC)  # universal (no D, E or rho): no gravity, cached master curves
         out = [p.eps_out for p in preds]
         e_in, printed = TABLE_III_INPUT[i], TABLE_III_PAPER[i]
         text = f"{printed:.4f}"  # every entry is printed with four decimals

@@ -99,7 +99,7 @@ def test_table_iii_reproduced_except_first_entry():
     """Table III (H = 100 d, d -> 0.01 d). Entries 2-5 agree to the printed digits; the first is
     0.0023, printed 0.0002 (erratum: a dropped digit; 0.0002 would break the monotone trend of the
     master curve's eps ~ beta^(-5/3) tail, see findings)."""
-    rows = ex.table_iii()
+    rows = ex.table_iii(**MCC)
     got = [r.eps_out for r in rows]
     for g_, p_ in list(zip(got, ex.TABLE_III_PAPER))[1:]:
         assert abs(g_ - p_) < 1e-4
@@ -118,8 +118,8 @@ def test_table_iii_is_material_independent_and_gravity_negligible():
 
 def test_size_prediction_round_trip():
     """Predicting back from d_new to d returns the input eps."""
-    fwd = ex.size_prediction(0.8, d=0.01, d_new=1e-3)
-    back = ex.size_prediction(fwd.eps_out, d=1e-3, d_new=0.01)
+    fwd = ex.size_prediction(0.8, d=0.01, d_new=1e-3, **MCC)
+    back = ex.size_prediction(fwd.eps_out, d=1e-3, d_new=0.01, **MCC)
     assert back.eps_out == pytest.approx(0.8, rel=1e-9)
 
 
