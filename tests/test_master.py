@@ -29,6 +29,9 @@ def _midpoints(criterion, every, upto=None):
     return mids if upto is None else mids[mids <= upto]
 
 
+# Every midpoint of every knot interval: tests/exhaustive/test_every_knot.py (its own CI step).
+
+
 def test_force_table_matches_direct_integration_at_500_random_groups_and_midpoints():
     rng = np.random.default_rng(20110808)
     betas = np.concatenate([10 ** rng.uniform(-7, 7, 500), _midpoints("force", 7)])
@@ -42,12 +45,6 @@ def test_overlap_table_matches_direct_integration():
     betas = np.concatenate([10 ** rng.uniform(-7, 2, 200), _midpoints("overlap", 23, upto=100.0)])
     worst = _worst(betas, "overlap")
     assert np.all(worst < 1e-9), worst  # measured worst 1.3e-10 (eps near beta = 3.4)
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("criterion", ["force", "overlap"])
-def test_every_knot_midpoint(criterion):
-    assert np.all(_worst(_midpoints(criterion, 1), criterion) < 1e-9)
 
 
 def test_small_damping_extrapolation_below_the_table():
