@@ -8,20 +8,9 @@ dropped the good ones with it.
 
 from __future__ import annotations
 
-from urllib.parse import urlencode
-
 from .state import URL_PARAMETERS, DashboardState, LinkReading, read_link
 
-__all__ = ["bind_location", "state_query"]
-
-
-def state_query(state: DashboardState) -> str:
-    """The query string (``?preset=mcc&E=6000000000.0&...``) that reopens ``state`` exactly."""
-    out = {}
-    for key, name in URL_PARAMETERS.items():
-        val = getattr(state, name)
-        out[key] = str(val).lower() if isinstance(val, bool) else repr(val) if isinstance(val, float) else str(val)
-    return "?" + urlencode(out)
+__all__ = ["bind_location"]
 
 
 def bind_location(state: DashboardState, location, on_reading) -> LinkReading:
@@ -43,7 +32,7 @@ def bind_location(state: DashboardState, location, on_reading) -> LinkReading:
         return reading
 
     def write(*_events):
-        q = state_query(state)
+        q = state.query()
         seen[1] = q
         if location.search != q:
             location.search = q

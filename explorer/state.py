@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from urllib.parse import parse_qsl
+from urllib.parse import parse_qsl, urlencode
 
 import param
 
@@ -235,10 +235,8 @@ class DashboardState(param.Parameterized):
 
     def query(self) -> str:
         """The URL query string reproducing this state (``?E=...&D=...``)."""
-        parts = []
-        for q, name in URL_PARAMETERS.items():
+        out = {}
+        for key, name in URL_PARAMETERS.items():
             val = getattr(self, name)
-            if isinstance(val, bool):
-                val = str(val).lower()
-            parts.append(f"{q}={val!r}" if isinstance(val, float) else f"{q}={val}")
-        return "?" + "&".join(parts)
+            out[key] = str(val).lower() if isinstance(val, bool) else repr(val) if isinstance(val, float) else str(val)
+        return "?" + urlencode(out)

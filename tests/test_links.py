@@ -19,7 +19,7 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 from panel.io.location import Location
 
 from explorer import cli, export
-from explorer.links import bind_location, state_query
+from explorer.links import bind_location
 from explorer.state import SHOWN_MAX, URL_ALIASES, URL_PARAMETERS, DashboardState, read_link, shown
 
 #: Common XSS payloads (the issue's own first): tags with handlers, script, javascript: URLs,
@@ -181,12 +181,12 @@ def test_bind_location_applies_the_valid_ones_and_writes_the_state_back():
     first = bind_location(state, loc, seen.append)
     assert (state.d, state.gravity, state.target, state.E) == (0.001, True, "plane", 6e9)
     assert [m.split(" ")[0] for m in first.refused] == ["E", "'foo'"]
-    assert loc.search == state_query(state)  # the address bar holds the state shown
+    assert loc.search == state.query()  # the address bar holds the state shown
     assert read_link(loc.search).values == {k: getattr(state, k) for k in URL_PARAMETERS}
     # the browser's echo of the address it opened with does not undo a later change
     state.E = 2e10
     loc.search = "?E=-1&d=0.001&gravity=true&target=plane&foo=1"
-    assert state.E == 2e10 and loc.search == state_query(state) and len(seen) == 1
+    assert state.E == 2e10 and loc.search == state.query() and len(seen) == 1
     # a new query from the browser is read, one parameter at a time
     loc.search = "?v=0.25&nu=0.9"
     assert state.v == 0.25 and state.nu == 0.3 and seen[-1].refused[0].startswith("nu = 0.9")
@@ -300,3 +300,14 @@ def test_export_force_replaces_and_a_failed_render_loses_nothing(tmp_path, monke
     with pytest.raises(RuntimeError):
         export.export_html(page, force=True)
     assert page.read_text() == "<html>new</html>" and sorted(p.name for p in tmp_path.iterdir()) == ["page.HTM"]
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.fixed_dictionaries({
+    **{n: st.floats(*_bounds(n)) for n in NUMERIC}, **{n: st.booleans() for n in BOOLEAN},
+    **{n: st.sampled_from(DashboardState.param[n].objects) for n in CHOICE}}))
+def test_a_state_s_own_link_reopens_it_exactly(values):
+    state = DashboardState()
+    state.param.update(**values)
+    r = read_link(state.query())
+    assert r.refused == () and r.notes == () and r.values == {k: getattr(state, k) for k in URL_PARAMETERS}
