@@ -41,6 +41,11 @@ bounds ``tol`` below at 1e-7. Every advice has a cost bound known before it star
 
 Caveat: a DEM contact starts at an arbitrary phase of the step, not on a step as here; the error
 envelope is the same, the oscillation is phase-averaged.
+
+Schemes (:data:`SCHEMES`): ``leapfrog`` is the paper's (above); ``velocity-verlet`` is LAMMPS's
+(:mod:`physics.verlet`: explicit damping with the half-step velocity, contact ending at a step), whose
+error is first order in the step and is taken as the worst over the start phases
+:data:`physics.verlet.PHASES` (each run costs one step count per phase in the cost bound).
 """
 
 from __future__ import annotations
@@ -54,7 +59,10 @@ from . import _validate as V
 from .geometry import TARGETS, target_geometry
 from .reduced import CRITERIA, beta as _beta, time_scale
 
-__all__ = ["StepAdvice", "advise_step", "allowed_reduced_step", "fixed_step_error", "TOL_RANGE"]
+__all__ = ["StepAdvice", "advise_step", "allowed_reduced_step", "fixed_step_error", "TOL_RANGE", "SCHEMES"]
+
+#: Fixed-step schemes the advice can be for: the paper's leap-frog or LAMMPS's velocity Verlet.
+SCHEMES = ("leapfrog", "velocity-verlet")
 
 #: Valid relative tolerances on eps: below 1e-7 the master tables' own accuracy (~1e-10 for the
 #: overlap criterion) and the fixed-step cost (~1e6 steps per collision) make advice meaningless.
@@ -102,6 +110,8 @@ class StepAdvice:
     target, criterion : str
     betas_checked : int
         Number of grid points in ``[beta_min, beta_max]``.
+    scheme : str
+        The integrator the advice is for (:data:`SCHEMES`).
     """
 
     dt: float
@@ -117,6 +127,7 @@ class StepAdvice:
     target: str
     criterion: str
     betas_checked: int
+    scheme: str = "leapfrog"
 
     def as_dict(self) -> dict:
         return {k: getattr(self, k) for k in self.__dataclass_fields__}
@@ -145,15 +156,26 @@ class _Budget:
         if self.left < 0:
             raise ValueError(
                 f"tol = {self.tol:g} is out of reach within the cost bound: the advice needs more than "
-                f"{ADVICE_MAX_STEPS:g} leap-frog steps (reached at beta = {beta:.3g}); valid: a larger tol "
+                f"{ADVICE_MAX_STEPS:g} fixed steps (reached at beta = {beta:.3g}); valid: a larger tol "
                 "or narrower d and v ranges (fewer beta to check)")
 
 
-def fixed_step_error(beta: float, dt: float, criterion: str = "force", *, _budget: _Budget | None = None) -> float:
-    """``|eps_dt / eps - 1|`` of the fixed-step scheme at reduced step ``dt`` (unit ``T``) [-]."""
+def fixed_step_error(beta: float, dt: float, criterion: str = "force", *, scheme: str = "leapfrog",
+                     _budget: _Budget | None = None) -> float:
+    """``|eps_dt / eps - 1|`` of the fixed-step scheme at reduced step ``dt`` (unit ``T``) [-].
+
+    For ``scheme="velocity-verlet"`` the worst over the start phases (:mod:`physics.verlet`).
+    """
     from .integrate import solve_fixed_step
 
+    V.choice("scheme", scheme, SCHEMES)
     eps, tau = _exact(beta, criterion)
+    if scheme == "velocity-verlet":
+        from .verlet import PHASES, velocity_verlet_error
+
+        if _budget is not None:
+            _budget.spend(len(PHASES) * (int(tau / dt) + 2), beta)
+        return velocity_verlet_error(beta, dt, eps, criterion=criterion)
     if _budget is not None:
         _budget.spend(int(tau / dt) + 1, beta)
     try:
@@ -169,36 +191,43 @@ _ERR_CACHE: dict = {}
 _ERR_CACHE_MAX = 4096
 
 
-def _err_j(beta: float, criterion: str, j: int, budget: _Budget | None = None) -> float:
-    key = (beta, criterion, j)
+def _err_j(beta: float, criterion: str, j: int, budget: _Budget | None = None, scheme: str = "leapfrog") -> float:
+    key = (beta, criterion, j, scheme)
     if key not in _ERR_CACHE:
         if budget is not None:
-            budget.spend(int(_n(j)) + 1, beta)
+            budget.spend((len(_phases()) if scheme == "velocity-verlet" else 1) * (int(_n(j)) + 1), beta)
         if len(_ERR_CACHE) >= _ERR_CACHE_MAX:
             _ERR_CACHE.clear()
         _, tau = _exact(beta, criterion)
-        _ERR_CACHE[key] = fixed_step_error(beta, tau / _n(j), criterion)
+        _ERR_CACHE[key] = fixed_step_error(beta, tau / _n(j), criterion, scheme=scheme)
     return _ERR_CACHE[key]
+
+
+def _phases():
+    from .verlet import PHASES
+
+    return PHASES
 
 
 def _n(j: int) -> float:
     return _LADDER_BASE ** (2.0 + j / _LADDER_PER_OCTAVE)
 
 
-def allowed_reduced_step(beta: float, tol: float, criterion: str = "force", *,
+def allowed_reduced_step(beta: float, tol: float, criterion: str = "force", *, scheme: str = "leapfrog",
                          _budget: _Budget | None = None) -> float:
     """Largest ladder step (reduced, unit ``T``) whose window of finer steps keeps eps within ``tol``.
 
     Raises ``ValueError`` naming ``tol`` if even ``2^18`` steps per collision do not reach it.
     """
-    ok = lambda j: _err_j(beta, criterion, j, _budget) <= tol  # noqa: E731
+    V.choice("scheme", scheme, SCHEMES)
+    ok = lambda j: _err_j(beta, criterion, j, _budget, scheme) <= tol  # noqa: E731
     # Coarse search by octaves for a passing pair (j, j + 8).
     j = 0
     while not (ok(j) and ok(j + _WINDOW)):
         j += _WINDOW
         if j + _WINDOW > _J_MAX:
-            best = min(e for (b, c, _), e in _ERR_CACHE.items() if b == beta and c == criterion)
-            raise ValueError(f"tol = {tol:g} is out of reach: at beta = {beta:.3g} the leap-frog's eps error is "
+            best = min(e for (b, c, _, s), e in _ERR_CACHE.items() if b == beta and c == criterion and s == scheme)
+            raise ValueError(f"tol = {tol:g} is out of reach: at beta = {beta:.3g} the {scheme}'s eps error is "
                              f"still {best:.2g} with {_n(_J_MAX):.3g} steps per collision; valid: tol >= "
                              f"{2.0 * best:.2g} here")
     # Fill the window above j, then walk to coarser steps while they pass.
@@ -233,6 +262,7 @@ def advise_step(
     tol: float = 1e-3,
     criterion: str = "force",
     per_decade: int = 6,
+    scheme: str = "leapfrog",
 ) -> StepAdvice:
     """The largest fixed leap-frog step [s] keeping ``eps`` within ``tol`` over the given ranges.
 
@@ -258,6 +288,8 @@ def advise_step(
         End of contact (Sec. III C) used by both the scheme and the exact value.
     per_decade : int
         Grid points per decade of ``beta`` (endpoints always included).
+    scheme : {"leapfrog", "velocity-verlet"}
+        The DEM code's integrator: the paper's leap-frog or LAMMPS's velocity Verlet.
 
     Returns
     -------
@@ -278,6 +310,7 @@ def advise_step(
     V.choice("target", target, TARGETS)
     tol = V.in_range("tol", tol, *TOL_RANGE)
     V.choice("criterion", criterion, CRITERIA)
+    V.choice("scheme", scheme, SCHEMES)
     if not (isinstance(per_decade, (int, np.integer)) and 1 <= per_decade <= 50):
         raise ValueError(f"per_decade = {per_decade!r} is out of range; valid range: integers in [1, 50]")
 
@@ -302,13 +335,14 @@ def advise_step(
         T = np.array([min(float(time_scale(g, v)) for g, v in corners)])
 
     budget = _Budget(ADVICE_MAX_STEPS, tol)
-    h = np.array([allowed_reduced_step(float(b), tol, criterion, _budget=budget) for b in grid])
+    h = np.array([allowed_reduced_step(float(b), tol, criterion, scheme=scheme, _budget=budget) for b in grid])
     dt_each = T * h
     k = int(np.argmin(dt_each))
     dt = float(dt_each[k])
 
     def errors(step):
-        return np.array([fixed_step_error(float(b), step / t, criterion, _budget=budget) for b, t in zip(grid, T)])
+        return np.array([fixed_step_error(float(b), step / t, criterion, scheme=scheme, _budget=budget)
+                         for b, t in zip(grid, T)])
 
     err = errors(dt)
     for _ in range(16):
@@ -323,7 +357,7 @@ def advise_step(
     conserv = math.inf
     for i in range(1, 2 * _LADDER_PER_OCTAVE + 1):
         f = 2.0 ** (i / _LADDER_PER_OCTAVE)
-        if fixed_step_error(worst_b, dt * f / worst_T, criterion, _budget=budget) > tol:
+        if fixed_step_error(worst_b, dt * f / worst_T, criterion, scheme=scheme, _budget=budget) > tol:
             conserv = f
             break
 
@@ -335,5 +369,5 @@ def advise_step(
         steps_per_elastic_collision=float(TAU_ELASTIC * worst_T / dt), tau_min=float(taus.min()),
         worst_beta=worst_b, beta_min=b_lo, beta_max=b_hi, max_error=float(err.max()),
         conservatism=float(conserv), tol=tol, target=target, criterion=criterion,
-        betas_checked=int(grid.size),
+        betas_checked=int(grid.size), scheme=scheme,
     )

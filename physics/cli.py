@@ -5,6 +5,7 @@ Subcommands
 restitution   eps and tau at given impact velocities (HKK, eq. 6, or cohesive with ``--gamma``)
 tables        verify the data tables (rebuilding stale ones into the user's cache) or ``--rebuild`` them
 drop, fit     ball drop with gravity and fitting D to data (see :mod:`physics.cli_experiment`)
+dem           the LAMMPS input of a collision, its time step and eps (see :mod:`physics.cli_dem`)
 predict       eps measured at one diameter predicted at another (see :mod:`physics.cli_predict`)
 
 Errors in the arguments exit with code 2 and one line on stderr (:mod:`physics.cliparse`).
@@ -27,7 +28,7 @@ from .reduced import CRITERIA
 __all__ = ["main", "build_parser"]
 
 #: Modules that add subcommands: each has ``register(subparsers)``.
-_PLUGINS = ("physics.cli_experiment", "physics.cli_extra", "physics.cli_reproduce", "physics.cli_predict")
+_PLUGINS = ("physics.cli_experiment", "physics.cli_extra", "physics.cli_reproduce", "physics.cli_predict", "physics.cli_dem")
 
 #: One example per subcommand, shown at the end of its ``--help`` (a test parses each one).
 EXAMPLES = {
@@ -39,6 +40,8 @@ EXAMPLES = {
     "advise-step": "python -m physics advise-step --E 6e9 --nu 0.3 --rho 1560 --D 12000 --d-min 1e-4 "
                    "--d-max 1e-2 --v-min 0.1 --v-max 10",
     "reproduce": "python -m physics reproduce --claim eps-0.612",
+    "dem": "python -m physics dem --engine lammps --target plane --E 6e9 --nu 0.3 --rho 1560 --d 1e-3 --eps 0.6 "
+           "--v-at 1",
     "predict": "python -m physics predict --eps 0.6 --d 0.01 --d-new 1e-4 --E 6e9 --nu 0.3 --rho 1560 --height-rule",
 }
 
