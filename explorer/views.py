@@ -48,6 +48,9 @@ LABELS = {
 #: about the time the browser needs to receive and paint the curves.
 TRACE_DELAY_MS = 60
 
+#: Most lines the link banner lists per kind (refused, repeated) before "and N more".
+BANNER_ITEMS = 16
+
 #: Visible velocity window [m/s] of the eps(v), tau(v) plots (the curves extend beyond; pan or zoom).
 V_WINDOW = (1e-6, 1e3)
 
@@ -473,15 +476,19 @@ class Dashboard:
 
     def show_link_reading(self, reading: LinkReading) -> None:
         """The link banner: each refused parameter with its value and what is valid, and the keys given
-        more than once; nothing when the link was read whole."""
+        more than once; nothing when the link was read whole. At most :data:`BANNER_ITEMS` lines
+        per list, then how many more (a link can carry any number of unknown keys)."""
+        def items(msgs):
+            shown_ = "".join(f"<li>{html.escape(m)}</li>" for m in msgs[:BANNER_ITEMS])
+            more = len(msgs) - BANNER_ITEMS
+            return f"<ul>{shown_}{f'<li>and {more} more</li>' if more > 0 else ''}</ul>"
+
         parts = []
         if reading.refused:
-            items = "".join(f"<li>{html.escape(m)}</li>" for m in reading.refused)
             parts.append("<b>Some link parameters were refused</b> (the others apply; the page keeps its "
-                         f"values for these):<ul>{items}</ul>")
+                         f"values for these):{items(reading.refused)}")
         if reading.notes:
-            items = "".join(f"<li>{html.escape(m)}</li>" for m in reading.notes)
-            parts.append(f"<b>Repeated link parameters</b>:<ul>{items}</ul>")
+            parts.append(f"<b>Repeated link parameters</b>:{items(reading.notes)}")
         self._notice("link", "".join(parts))
 
     def _error(self, where: str, exc: Exception):

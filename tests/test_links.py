@@ -228,6 +228,14 @@ def test_typed_entries_show_hostile_text_as_text(dash, payload):
         c.text.value = "1"  # a change, so the next payload is an event again (refused or not)
 
 
+def test_a_link_with_thousands_of_keys_gives_a_short_banner(dash):
+    from explorer.views import BANNER_ITEMS
+
+    dash.show_link_reading(read_link("?" + "&".join(f"k{i}=1&k{i}=2" for i in range(5000))))
+    assert dash.alert.object.count("<li>") == 2 * (BANNER_ITEMS + 1)
+    assert f"and {5000 - BANNER_ITEMS} more" in dash.alert.object and len(dash.alert.object) < 20_000
+
+
 def test_a_backend_message_is_shown_as_text(dash, monkeypatch):
     from explorer import store
 
