@@ -122,6 +122,11 @@ class ReducedCollision:
         Residual reduced overlap at separation (0 for the ``overlap`` criterion).
     nfev : int
         Right-hand-side evaluations (steps for the fixed-step scheme).
+    trace : ReducedTrace or None
+        The sampled time series (``trace_points > 0``).
+    at : callable or None
+        With ``dense=True``: ``at(t) -> (x, x')`` at reduced times ``0 <= t <= tau`` (array), the
+        solver's dense output (same order as the steps).
     """
 
     group: float
@@ -136,6 +141,7 @@ class ReducedCollision:
     x_end: float
     nfev: int
     trace: ReducedTrace | None = field(default=None, repr=False)
+    at: object = field(default=None, repr=False, compare=False)
 
 
 def _check(group, law, criterion):
@@ -153,6 +159,7 @@ def solve_reduced(
     method: str = "DOP853",
     rtol: float = 1e-13,
     trace_points: int = 0,
+    dense: bool = False,
 ) -> ReducedCollision:
     """Integrate one reduced collision with an adaptive SciPy solver and event location.
 
@@ -167,6 +174,8 @@ def solve_reduced(
         Relative tolerance handed to the solver.
     trace_points : int
         If positive, also return a :class:`ReducedTrace` sampled at this many times.
+    dense : bool
+        Also return the continuous solution ``at(t)`` (:attr:`ReducedCollision.at`).
     """
     b, lw = _check(group, law, criterion)
     V.choice("method", method, ADAPTIVE_METHODS)
@@ -255,7 +264,7 @@ def solve_reduced(
     else:
         S_max = 200.0 + 50.0 * q * max(b, 1.0) ** 2 * (1.0 + math.log1p(b))
     kwargs = dict(method=method, rtol=rtol, atol=1e-40, events=(end, turn),
-                  dense_output=trace_points > 0)
+                  dense_output=trace_points > 0 or dense)
     if method in ("Radau", "LSODA"):
         kwargs["jac"] = jac
         kwargs["atol"] = 1e-30
@@ -301,10 +310,19 @@ def solve_reduced(
         tr = ReducedTrace(
             t=ss**m / q, x=x, p=P, f_el=x**1.5, f_dis=b * x**al * P, t_end=s_end**m / q
         )
+    at = None
+    if dense:
+        dsol = sol.sol
+
+        def at(t):
+            ss = np.clip(q * np.asarray(t, dtype=float), 0.0, s_end**m) ** (1.0 / m)
+            ys = dsol(np.ravel(ss))
+            P = ys[1] - mu * ys[0] if gform else ys[1]
+            return np.maximum(ys[0], 0.0).reshape(ss.shape) / q, P.reshape(ss.shape)
     return ReducedCollision(
         group=b, law=law, criterion=criterion, method=method, eps=float(eps),
         one_minus_eps=float(one_minus), tau=float(s_end**m / q), x_max=float(x_max),
-        t_max=float(t_max), x_end=float(x_end / q), nfev=int(sol.nfev), trace=tr,
+        t_max=float(t_max), x_end=float(x_end / q), nfev=int(sol.nfev), trace=tr, at=at,
     )
 
 
