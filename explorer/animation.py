@@ -482,9 +482,10 @@ class Animation:
     @staticmethod
     def _meta_data(fr: AnimationFrames | None) -> dict:
         if fr is None:
-            return {"r": [1.0], "flat": [0], "t_end": [0.0], "tmin": [-PRE], "tmax": [PRE], "step": [0.05],
+            return {"mag": [1.0], "unit": [1.0], "r": [1.0], "flat": [0], "t_end": [0.0], "tmin": [-PRE], "tmax": [PRE], "step": [0.05],
                     "box_len": [1.0], "ghost_x": [0.0], "sep_text": [""]}
-        return {"r": [fr.radius], "flat": [int(fr.target in FLAT_TARGETS)], "t_end": [fr.t_end],
+        return {"mag": [fr.magnification], "unit": [fr.unit],
+                "r": [fr.radius], "flat": [int(fr.target in FLAT_TARGETS)], "t_end": [fr.t_end],
                 "tmin": [float(fr.t[0])], "tmax": [float(fr.t[-1])], "step": [float((fr.t[-1] - fr.t[0]) / 100)],
                 "box_len": [fr.radius * (4.0 / 3.0 if fr.target == "free-cylinder" else 0.9)],
                 "ghost_x": [float(np.interp(fr.t_end, fr.t, fr.x1))],

@@ -120,6 +120,8 @@ def create_app(state: DashboardState | None = None) -> pn.viewable.Viewable:
     anim_card = pn.Card(pn.pane.Bokeh(dash.animation.layout, margin=0, sizing_mode="stretch_width"),
                         title="Animation — the traced collision (space: play/pause, ← →: step)",
                         styles=_CARD, margin=(6, 6), header_background="#ffffff", sizing_mode="stretch_width")
+    dash.anim_card = anim_card  # collapsed, the animation is not updated; opened, it catches up
+    anim_card.param.watch(lambda e: dash.update_trace() if not e.new else None, "collapsed")
     gravity_view, cohesion_view = GravityView(state), CohesionView(state)  # shown only when switched on
     tour_row = pn.Row(tour.panel, styles=_CARD, margin=(8, 6), sizing_mode="stretch_width")
     rule_row = pn.Row(dash.rule, styles=_CARD, margin=(8, 6), sizing_mode="stretch_width")

@@ -23,7 +23,10 @@ from __future__ import annotations
 
 import json
 
-__all__ = ["SHIFT_JS", "TAU_AXIS_JS", "TAU_PAD", "TAU_FILL", "rescale_code", "shift_factors_js"]
+import numpy as np
+
+__all__ = ["SHIFT_JS", "TAU_AXIS_JS", "TAU_PAD", "TAU_FILL", "TRACE_JS", "rescale_code", "shift_factors_js", "trace_spec",
+           "trace_columns", "FRAMES_JS", "trace_drag_code"]
 
 #: ``hkk_shift(base, cur, gt) -> [s, u]``; ``base``/``cur`` hold ``E, nu, rho, d, D, target``.
 SHIFT_JS = """
@@ -111,3 +114,182 @@ for (const arrows of [arrows_eps, arrows_tau]) {
   arrows.change.emit();
 }
 """
+
+
+# ------------------------------------------------------------------------------------------ trace
+#: The Fig. 1 trace from the trace tables, in the browser: the arithmetic of
+#: :meth:`physics.trace_table.TraceTable.point` and :meth:`physics.trace_table.TracePoint.sample`
+#: step by step (``tests/test_explorer_state.py`` runs both on the same points). ``tab`` holds the
+#: columns ``scalars`` and ``nodes`` of one law and criterion, flattened per knot; ``spec`` its grid
+#: (:func:`trace_spec`).
+TRACE_JS = """
+function hkk_trace_point(tab, spec, b) {
+  const K = spec.order, n = spec.n, NS = spec.ns, NV = 4 * (spec.nodes + 1);
+  const u = Math.log(Math.max(b, spec.lo));
+  const x = (Math.min(Math.max(u, spec.u0), spec.u0 + (n - 1) * spec.h) - spec.u0) / spec.h;
+  const i = Math.min(Math.max(Math.floor(x) - (Math.floor(K / 2) - 1), 0), n - K);
+  const w = new Float64Array(K);
+  for (let j = 0; j < K; j++) {
+    w[j] = 1.0;
+    for (let k = 0; k < K; k++) { if (k !== j) { w[j] *= (x - (i + k)) / (j - k); } }
+  }
+  const S = tab.scalars, V = tab.nodes, s = new Float64Array(NS), nodes = new Float64Array(NV);
+  for (let j = 0; j < K; j++) {
+    for (let c = 0; c < NS; c++) { s[c] += w[j] * S[(i + j) * NS + c]; }
+    for (let c = 0; c < NV; c++) { nodes[c] += w[j] * V[(i + j) * NV + c]; }
+  }
+  const tmax = Math.exp(s[0]);
+  return {b: b, tmax: tmax, tau: tmax + Math.exp(s[1]), tv: tmax + Math.exp(s[2]), xm: Math.exp(s[3]),
+          eps: Math.exp(s[4]), fd: Math.exp(s[5]) * Math.max(1.0, s[6]), ft: Math.exp(s[7]) * Math.max(1.0, s[8]),
+          nodes: nodes, N: spec.nodes, m: spec.m, alpha: spec.alpha};
+}
+function hkk_bary(nodes, off, N, c) {  // barycentric interpolation on the Chebyshev-Lobatto points of [0, 1]
+  let den = 0.0;
+  const q = new Float64Array(N + 1);
+  for (let k = 0; k <= N; k++) {
+    const d = c - 0.5 * (1.0 - Math.cos(Math.PI * k / N));
+    if (d === 0.0) { return [nodes[off + k], nodes[off + N + 1 + k]]; }
+    q[k] = ((k % 2 === 0) ? 1.0 : -1.0) * ((k === 0 || k === N) ? 0.5 : 1.0) / d;
+    den += q[k];
+  }
+  let y = 0.0, p = 0.0;
+  for (let k = 0; k <= N; k++) { const qk = q[k] / den; y += nodes[off + k] * qk; p += nodes[off + N + 1 + k] * qk; }
+  return [y, p];
+}
+function hkk_trace_sample(P, npts) {
+  const nA = Math.floor(npts / 2), nB = npts - nA, N = P.N, m = P.m, tmax = P.tmax;
+  const dB = P.tau - tmax, dV = P.tv - tmax;
+  const lam = Math.log1p(dV / tmax), H = Math.log1p(dB / tmax) / lam;
+  const zF = 1.0 - Math.pow(Math.max(1.0 - H, 0.0), 1.0 / m);
+  const t = new Float64Array(npts), x = new Float64Array(npts), p = new Float64Array(npts),
+        f_el = new Float64Array(npts), f_dis = new Float64Array(npts), f_total = new Float64Array(npts);
+  const ka = P.b * Math.pow(P.xm, P.alpha), ke = Math.pow(P.xm, 1.5);
+  for (let i = 0; i < npts; i++) {
+    let yp;
+    if (i < nA) {
+      const w = i / nA;
+      t[i] = tmax * Math.pow(w, m);
+      yp = hkk_bary(P.nodes, 0, N, w);
+    } else {
+      const z = (i - nA) / (nB - 1);
+      t[i] = tmax + tmax * Math.expm1(lam * (1.0 - Math.pow(1.0 - zF * z, m)));
+      yp = hkk_bary(P.nodes, 2 * (N + 1), N, z);
+    }
+    const y = Math.max(yp[0], 0.0), e = Math.pow(y, 1.5 * m), fd = ka * y * yp[1];
+    x[i] = Math.pow(y, m); p[i] = yp[1]; f_el[i] = e; f_dis[i] = fd / P.fd; f_total[i] = (ke * e + fd) / P.ft;
+  }
+  t[npts - 1] = P.tau;
+  return {t: t, delta: x, ddelta: p, F_el: f_el, F_dis: f_dis, F_total: f_total};
+}
+"""
+
+
+def trace_spec(law: str = "hkk", criterion: str = "force") -> dict:
+    """The grid of one trace table as the browser's :data:`TRACE_JS` reads it (plain numbers)."""
+    from physics import trace_table as TT
+    from physics.reduced import LAWS
+
+    u = TT.table().arrays(law, criterion)["u"]
+    return {"u0": float(u[0]), "h": float(u[1] - u[0]), "n": int(u.size), "order": TT.ORDER, "nodes": TT.NODES,
+            "ns": len(TT.SCALARS), "lo": TT.RANGES[(law, criterion)][0], "hi": TT.RANGES[(law, criterion)][1],
+            "m": LAWS[law].m, "alpha": LAWS[law].alpha}
+
+
+def trace_columns(law: str = "hkk", criterion: str = "force", dtype=np.float64) -> dict:
+    """``{"scalars", "nodes"}`` of one trace table flattened per knot, for a ColumnDataSource."""
+    from physics import trace_table as TT
+
+    a = TT.table().arrays(law, criterion)
+    n = a["u"].size
+    return {"scalars": np.ascontiguousarray(a["scalars"], dtype=np.float64).reshape(n, -1),
+            "nodes": np.ascontiguousarray(a["nodes"], dtype=dtype).reshape(n, -1)}
+
+
+#: The animation's frames of a trace (:func:`explorer.animation.animation_frames`, same steps) and
+#: ``np.interp``. ``tr`` holds the trace columns ``t, delta, F_total``; ``g`` the geometry
+#: ``{te, dmax, d, target, mag, unit, pre, post, n}``.
+FRAMES_JS = """
+function hkk_interp(x, xp, fp) {   // numpy.interp: linear, clamped to the end values
+  const n = xp.length;
+  if (x <= xp[0]) return fp[0];
+  if (x >= xp[n - 1]) return fp[n - 1];
+  let lo = 0, hi = n - 1;
+  while (hi - lo > 1) { const mid = (lo + hi) >> 1; if (xp[mid] <= x) lo = mid; else hi = mid; }
+  const w = (x - xp[lo]) / (xp[hi] - xp[lo]);
+  return fp[lo] + w * (fp[hi] - fp[lo]);
+}
+function hkk_frames(tr, g) {
+  const t = tr.t, dn = tr.delta, fn = tr.F_total, n = t.length, N = g.n;
+  const r = 0.5 * g.d / g.unit, M = g.mag;
+  const s0 = (dn[1] - dn[0]) / (t[1] - t[0]), s1 = (dn[n - 1] - dn[n - 2]) / (t[n - 1] - t[n - 2]);
+  const free = g.target === "free-sphere" || g.target === "free-cylinder";
+  const F = {t: new Float64Array(N), x1: new Float64Array(N), x2: new Float64Array(N),
+             delta_n: new Float64Array(N), force_n: new Float64Array(N)};
+  const a = -g.pre, bnd = g.te + g.post;
+  for (let i = 0; i < N; i++) {
+    const tf = a + (bnd - a) * i / (N - 1);
+    const inside = tf >= 0 && tf <= t[n - 1];
+    const df = tf < 0 ? s0 * tf : (inside ? hkk_interp(tf, t, dn) : dn[n - 1] + s1 * (tf - t[n - 1]));
+    const rel = M * g.dmax * df / g.unit;
+    F.t[i] = tf;
+    F.force_n[i] = inside ? hkk_interp(tf, t, fn) : 0.0;
+    F.delta_n[i] = inside ? df : NaN;
+    if (free) { F.x1[i] = -r + 0.5 * rel; F.x2[i] = (g.target === "free-sphere" ? r : 0.0) - 0.5 * rel; }
+    else { F.x1[i] = -r + rel; F.x2[i] = g.target === "fixed-sphere" ? r : 0.0; }
+  }
+  F.t[N - 1] = bnd;
+  F.r = r;
+  F.delta_end_rel = hkk_interp(g.te, t, dn);
+  F.ghost_x = hkk_interp(g.te, F.t, F.x1);
+  return F;
+}
+"""
+
+
+def trace_drag_code(specs: dict, anim: dict) -> str:
+    """JS appended to :func:`rescale_code`: the Fig. 1 trace and the animation follow a drag.
+
+    With ``s, u`` of the in-drag shift, the traced ``v`` keeps ``beta = beta_0 s^(-1/5)`` and
+    ``T = T_0 u s^(1/5)`` (``beta_0, T_0``: the server's values at ``v``, in ``trace_base``, with
+    ``v``, ``criterion``, ``trace_on`` and ``anim_on``, 0 while the view is collapsed); the trace is
+    :data:`TRACE_JS` at that ``beta``, the frames :data:`FRAMES_JS` at the animation's magnification.
+    Arguments: ``trace_tab`` (the current criterion's table), ``trace_src``, ``trace_end``,
+    ``end_span``, ``trace_x`` and the animation's ``frames``, ``meta``, ``sph``, ``tsph``, ``aslider``.
+    ``specs`` maps criterion to :func:`trace_spec`; ``anim`` holds ``pre, post, n`` of the frames.
+    """
+    return (TRACE_JS + FRAMES_JS + f"const TSPECS = {json.dumps(specs)}, ANIM = {json.dumps(anim)};" + """
+const B = trace_base.data;
+if (B.trace_on.length && B.trace_on[0] && trace_tab.data.scalars.length) {
+  const crit = B.criterion[0], spec = TSPECS[crit];
+  const beta = B.beta[0] * Math.pow(s, -0.2);
+  if (spec && beta <= spec.hi) {
+    const P = hkk_trace_point(trace_tab.data, spec, beta);
+    const c = hkk_trace_sample(P, trace_src.data.t.length);
+    const td = trace_src.data;
+    for (const k in c) { for (let i = 0; i < c[k].length; i++) { td[k][i] = c[k][i]; } }
+    trace_src.change.emit();
+    const xe = c.delta[c.delta.length - 1];
+    trace_end.data.t[0] = P.tau; trace_end.data.y[0] = xe; trace_end.change.emit();
+    end_span.location = P.tau;
+    trace_x.end = P.tau;
+    const md = meta.data;
+    if (B.anim_on[0] && frames.data.t.length && md.mag) {
+      const v = B.v[0], T = B.T[0] * u * Math.pow(s, 0.2);
+      const F = hkk_frames(c, {te: P.tau, dmax: v * T * P.xm, d: cur.d, target: bp.target, mag: md.mag[0],
+                               unit: md.unit[0], pre: ANIM.pre, post: ANIM.post, n: frames.data.t.length});
+      const fd = frames.data;
+      for (const k of ["t", "x1", "x2", "delta_n", "force_n"]) { for (let i = 0; i < F[k].length; i++) { fd[k][i] = F[k][i]; } }
+      frames.change.emit();
+      if (sph.data.r.length) { sph.data.r[0] = F.r; sph.change.emit(); }
+      if (tsph.data.r.length) { tsph.data.r[0] = F.r; tsph.change.emit(); }
+      const n = F.t.length;
+      aslider.start = F.t[0]; aslider.end = F.t[n - 1];
+      meta.data = Object.assign({}, md, {r: [F.r], t_end: [P.tau], tmin: [F.t[0]], tmax: [F.t[n - 1]],
+        step: [(F.t[n - 1] - F.t[0]) / 100], ghost_x: [F.ghost_x],
+        box_len: [F.r * (bp.target === "free-cylinder" ? 4.0 / 3.0 : 0.9)],
+        sep_text: ["separation at t/T = " + P.tau.toFixed(3) + ": residual \\u03b4 = " + F.delta_end_rel.toFixed(2)
+                   + " \\u03b4max (hatched), no force"]});
+    }
+  }
+}
+""")

@@ -22,9 +22,10 @@ with the exact Table II factors ``s, u`` computed in the browser by the same Jav
 dashboard uses while a slider is dragged (:data:`explorer.clientside.SHIFT_JS`; target factors
 read from :func:`physics.reduced_coefficients`). So the curves drawn are not an approximation:
 ``eps_curve`` at ``v_i`` equals ``physics.restitution(v_i, ...)`` to rounding. The readout at the
-traced velocity interpolates the embedded curve (cubic in ``ln beta``) and says so; Fig. 1 shows the
-trace of the nearest of :data:`TRACE_BETAS` (a normalised trace depends on ``beta`` only) and says
-which. Gravity and cohesion change the curve's shape, not only its position: they need the Python
+traced velocity, the Fig. 1 trace and the animation come from the embedded trace tables
+(:mod:`physics.trace_table`, both end criteria) by the browser's copy of their interpolation
+(:data:`explorer.clientside.TRACE_JS`): at the exact ``beta`` of the traced ``v``, following every
+slider. Gravity and cohesion change the curve's shape, not only its position: they need the Python
 backend and are left out, with a note on the page.
 """
 
@@ -47,13 +48,14 @@ import numpy as np
 from physics.cliparse import fail
 
 __all__ = ["export_html", "render_html", "build_document", "resolve_parameters", "ExportResult",
-           "TRACE_BETAS", "SAMPLE_PER_DECADE", "add_arguments", "run_cli", "screenshot", "PAGE_JS", "SUFFIXES",
-           "guide_html", "GUIDE_STEPS"]
+           "TRACE_POINTS", "TRACE_DTYPE", "SAMPLE_PER_DECADE", "add_arguments", "run_cli", "screenshot",
+           "PAGE_JS", "SUFFIXES", "guide_html", "GUIDE_STEPS", "trace_tables"]
 
-#: Reduced groups beta of the embedded Fig. 1 traces (4 per decade, 1e-3 .. 1e2; both criteria).
-TRACE_BETAS = tuple(float(f"{10.0 ** (k / 4.0):.12g}") for k in range(-12, 9))
-#: Points per trace (stored as float32: they are normalised to their maximum and only drawn).
-TRACE_POINTS = 200
+#: Points of the drawn Fig. 1 trace (as on the dashboard).
+TRACE_POINTS = 400
+#: The embedded trace tables' node values are stored as float32 (half the size; the rounding moves a
+#: drawn value by < 2e-7 of its maximum, ``tests/test_export_cli.py``), their scalars as float64.
+TRACE_DTYPE = "float32"
 #: Master-curve points per decade of beta (both criteria).
 SAMPLE_PER_DECADE = 40
 #: The physical parameters a page can be exported with, in display order.
@@ -119,27 +121,11 @@ def _bank(criterion: str, ref) -> dict:
             "tau_el0": closed_forms.TAU_ELASTIC * T0, "eps_small": small, "eps_large": large}
 
 
-def _trace_bank(ref) -> dict:
-    """Normalised Fig. 1 traces at :data:`TRACE_BETAS` for both criteria (float32, drawn only)."""
-    from physics.reduced import beta as beta_of
+def trace_tables() -> dict:
+    """The HKK trace tables of both criteria as embedded in the page: ``{criterion: columns}``."""
+    from . import clientside
 
-    from . import store
-
-    B0 = float(beta_of(ref.geometry, ref.material.D, 1.0))
-    m = ref.material
-    cols = {k: [] for k in ("beta", "criterion", "t", "delta", "ddelta", "F_el", "F_dis", "F_total",
-                            "t_end", "delta_end_rel")}
-    for crit in ("force", "overlap"):
-        for b in TRACE_BETAS:
-            tr = store.trace(E=m.E, nu=m.nu, rho=m.rho, D=m.D, d=ref.d, target=ref.target, criterion=crit,
-                             v=(b / B0) ** 5, points=TRACE_POINTS)
-            cols["beta"].append(b)
-            cols["criterion"].append(crit)
-            for k in ("t", "delta", "ddelta", "F_el", "F_dis", "F_total"):
-                cols[k].append(np.asarray(getattr(tr, k), dtype=np.float32))
-            cols["t_end"].append(float(tr.t_end))
-            cols["delta_end_rel"].append(float(tr.delta_end_rel))
-    return cols
+    return {c: clientside.trace_columns("hkk", c, dtype=TRACE_DTYPE) for c in ("force", "overlap")}
 
 
 # --------------------------------------------------------------------------------------- JavaScript
@@ -222,6 +208,65 @@ function interp(bank, beta) {     // cubic Lagrange in ln(beta) on the uniform e
 }
 """
 
+#: ``hkk_anim_update(an, tr, g)``: the animation of a trace, as :meth:`explorer.animation.Animation.update`
+#: lays it out (frames by :data:`explorer.clientside.FRAMES_JS`, magnification, ranges, bodies, texts).
+ANIM_JS = r"""
+function hkk_magnification(x) {   // explorer.animation.nice_magnification
+  if (!isFinite(x) || x <= 1) return 1.0;
+  const k = Math.floor(Math.log10(x));
+  for (const m of [5, 2, 1]) { if (m * Math.pow(10, k) <= x * (1 + 1e-12)) return m * Math.pow(10, k); }
+  return Math.pow(10, k);
+}
+function hkk_anim_update(an, tr, g) {
+  const unit = g.d >= 1e-3 ? 1e-3 : (g.d >= 1e-6 ? 1e-6 : 1e-9);
+  const uname = g.d >= 1e-3 ? "mm" : (g.d >= 1e-6 ? "µm" : "nm");
+  const M = hkk_magnification(ANIM.overlap_drawn * g.d / g.dmax);
+  const F = hkk_frames(tr, {te: g.te, dmax: g.dmax, d: g.d, target: g.target, mag: M, unit: unit,
+                            pre: ANIM.pre, post: ANIM.post, n: ANIM.n});
+  const r = F.r, n = F.t.length, free = ANIM.free.includes(g.target), flat = ANIM.flat.includes(g.target);
+  let gap = 0;
+  for (let i = 0; i < n; i++) {
+    const rel = free ? 2 * (F.x1[i] + r) : F.x1[i] + r;
+    gap = Math.max(gap, Math.abs(rel));
+  }
+  const half_x = free ? 2 * r + 0.5 * gap + 0.25 * r : 2 * r + gap + 0.25 * r;
+  let x_lo = free ? -half_x : -2 * r - gap - 0.25 * r, x_hi = free ? half_x : 2 * r + 0.7 * r;
+  if (g.target === "plane") x_hi = 1.6 * r;
+  const span = x_hi - x_lo, half_y = 0.5 * span * ANIM.h / ANIM.w;
+  an.fig.x_range.start = x_lo; an.fig.x_range.end = x_hi;
+  an.fig.y_range.start = -half_y; an.fig.y_range.end = half_y;
+  an.sph.data = {x: [F.x1[0]], y: [0.0], r: [r]};
+  if (flat) {
+    const bl = r * (g.target === "free-cylinder" ? 4.0 / 3.0 : 0.9), h = g.target === "free-cylinder" ? r : 2 * half_y;
+    an.box.data = {left: [F.x2[0]], right: [F.x2[0] + bl], bottom: [-h], top: [h]};
+    an.tsph.data = {x: [], y: [], r: []};
+  } else {
+    an.box.data = {left: [], right: [], bottom: [], top: []};
+    an.tsph.data = {x: [F.x2[0]], y: [0.0], r: [r]};
+  }
+  if (g.target === "plane") an.support.data = {left: [0.9 * r], right: [x_hi], bottom: [-2 * half_y], top: [2 * half_y]};
+  else if (g.target === "fixed-sphere") an.support.data = {left: [1.85 * r], right: [x_hi], bottom: [-0.45 * r], top: [0.45 * r]};
+  else an.support.data = {left: [], right: [], bottom: [], top: []};
+  an.com.data = free ? {x: [0.5 * (F.x1[0] + F.x2[0] + (g.target === "free-cylinder" ? 2 * r / 3 : 0.0))],
+                        y: [-0.86 * half_y], text: ["centre of mass (frame at rest)"]} : {x: [], y: [], text: []};
+  an.frames.data = {t: F.t, x1: F.x1, x2: F.x2, delta_n: F.delta_n, force_n: F.force_n};
+  const t0 = an.clock.data.t[0], t_now = Math.min(Math.max(t0, F.t[0]), F.t[n - 1]);
+  an.clock.data = {t: [t_now, t_now], playing: [0, 0], x: [x_lo + 0.03 * span, x_lo + 0.03 * span],
+                   y: [0.97 * half_y, 0.86 * half_y], text: ["", ""]};
+  an.slider.start = F.t[0]; an.slider.end = F.t[n - 1];
+  an.slider.value = Math.min(Math.max(an.slider.value, F.t[0]), F.t[n - 1]);
+  an.meta.data = {mag: [M], unit: [unit], r: [r], flat: [flat ? 1 : 0], t_end: [g.te], tmin: [F.t[0]],
+                  tmax: [F.t[n - 1]], step: [(F.t[n - 1] - F.t[0]) / 100],
+                  box_len: [r * (g.target === "free-cylinder" ? 4.0 / 3.0 : 0.9)], ghost_x: [F.ghost_x],
+                  sep_text: ["separation at t/T = " + g.te.toFixed(3) + ": residual δ = "
+                             + F.delta_end_rel.toFixed(2) + " δmax (hatched), no force"]};
+  an.fig.title.text = ANIM.titles[g.target] + ": sizes to scale (d = " + fmt_g(2 * r, 3) + " " + uname
+    + "), overlap × " + fmt_g(M, 12);
+  an.xaxis.axis_label = "position [" + uname + "]  (sizes to scale; overlap and gap × " + fmt_g(M, 12) + ")";
+  an.values.text = "T = " + fmt_g(g.T, 3) + " s   ε = " + g.eps.toFixed(3);
+}
+"""
+
 #: Body of the one ``CustomJS`` attached to every control and to ``DocumentReady``.
 UPDATE_JS = r"""
 const P = state.data;
@@ -282,43 +327,55 @@ const beta = B0 * Math.pow(vt / s, 0.2);
 const q = interp(bank, beta);
 const T = u * Math.pow(K0, -0.4) * Math.pow(vt / s, -0.2);
 const L = u * s * Math.pow((vt / s) * (vt / s) / K0, 0.4);
-P.beta[0] = beta; P.eps[0] = q[0]; P.tau[0] = T * q[1]; P.delta_max[0] = L * q[2];
-marker.data = {v: [vt], eps: [q[0]], tau: [T * q[1]]};
-const rows = [["v", fmt_html(vt, 4), "m/s", "traced"], ["\u03b2", fmt_html(beta, 4), "", "exact"],
-              ["\u03b5", fmt_html(q[0], 5), "", "interpolated"], ["\u03c4", fmt_html(T * q[1], 4), "s", "interpolated"],
-              ["\u03b4max", fmt_html(L * q[2], 4), "m", "interpolated"], ["T", fmt_html(T, 4), "s", "time unit"]];
+P.beta[0] = beta;
+// the traced collision from the trace table at this beta: trace, readout values and animation
+const tspec = TSPECS[crit];
+const PT = beta <= tspec.hi ? hkk_trace_point((crit === "force" ? ttab_force : ttab_overlap).data, tspec, beta) : null;
+let rows;
+if (PT !== null) {
+  const c = hkk_trace_sample(PT, TRACE_POINTS);
+  const xe = c.delta[c.delta.length - 1];
+  P.eps[0] = PT.eps; P.tau[0] = T * PT.tau; P.delta_max[0] = L * PT.xm; P.delta_end[0] = L * PT.xm * xe;
+  P.t_end[0] = PT.tau;
+  marker.data = {v: [vt], eps: [PT.eps], tau: [T * PT.tau]};
+  rows = [["v", fmt_html(vt, 4), "m/s", "traced"], ["\u03b2", fmt_html(beta, 4), "", "exact"],
+          ["\u03b5", fmt_html(PT.eps, 5), "", "trace table"], ["\u03c4", fmt_html(T * PT.tau, 4), "s", "trace table"],
+          ["\u03b4max", fmt_html(L * PT.xm, 4), "m", "trace table"], ["T", fmt_html(T, 4), "s", "time unit"],
+          ["\u03b4 at separation", fmt_html(L * PT.xm * xe, 4), "m", "trace table"]];
+  trace_src.data = c;
+  trace_end.data = {t: [PT.tau], y: [xe]};
+  end_span.location = PT.tau;
+  trace_x.start = 0; trace_x.end = PT.tau * 1.02;
+  end_label.text = "end of contact (" + (crit === "force" ? "F = 0" : "\u03b4 = 0") + ") at t/T = "
+    + PT.tau.toFixed(3) + "\nresidual \u03b4/\u03b4max = " + xe.toFixed(3);
+  trace_note.text = "<b>Trace:</b> at \u03b2 = " + fmt_si(beta, 4) + " from the embedded trace table "
+    + "(a normalised trace depends on \u03b2 only), the same interpolation as the live dashboard's.";
+  if (anim_frames.data.t.length) {
+    hkk_anim_update({frames: anim_frames, meta: anim_meta, sph: anim_sph, tsph: anim_tsph, box: anim_box,
+                     support: anim_support, com: anim_com, clock: anim_clock, slider: anim_slider, fig: anim_fig,
+                     xaxis: anim_xaxis, values: anim_values},
+                    c, {te: PT.tau, dmax: L * PT.xm, d: cur.d, target: cur.target, T: T, eps: PT.eps});
+  }
+} else {
+  P.eps[0] = q[0]; P.tau[0] = T * q[1]; P.delta_max[0] = L * q[2];
+  marker.data = {v: [vt], eps: [q[0]], tau: [T * q[1]]};
+  rows = [["v", fmt_html(vt, 4), "m/s", "traced"], ["\u03b2", fmt_html(beta, 4), "", "exact"],
+          ["\u03b5", fmt_html(q[0], 5), "", "master curve"], ["\u03c4", fmt_html(T * q[1], 4), "s", "master curve"],
+          ["\u03b4max", fmt_html(L * q[2], 4), "m", "master curve"], ["T", fmt_html(T, 4), "s", "time unit"]];
+  trace_note.text = "<b>No trace:</b> \u03b2 = " + fmt_si(beta, 4) + " is above the embedded trace table ("
+    + fmt_si(tspec.hi, 3) + " for this end criterion); run <code>explorer serve</code>.";
+}
 let body = "";
 for (const [a, b, c, d] of rows) {
   body += "<tr><td>" + a + "</td><td class='val'>" + b + "</td><td class='unit'>" + c
         + "</td><td class='unit'>" + d + "</td></tr>";
 }
 const where = q[3] === "inside" ? "" : (q[3] === "below"
-  ? "<div class='hkk-note'>\u03b2 below the table: near-elastic limit 1\u2212\u03b5 = C\u2081\u03b2.</div>"
+  ? "<div class='hkk-note'>\u03b2 below the master curve: near-elastic limit 1\u2212\u03b5 = C\u2081\u03b2.</div>"
   : "<div class='hkk-note'>\u03b2 above the embedded table: no value (run <code>explorer serve</code>).</div>");
 readout.text = "<table class='hkk-readout'>" + body + "</table>" + where
-  + "<div class='hkk-note'>Interpolated: cubic in ln \u03b2 between the embedded master-curve points "
-  + "(" + SAMPLE_PER_DECADE + " per decade). The curves themselves are exact.</div>";
-// Fig. 1: the nearest precomputed beta of this criterion
-const tb = trace_bank.data;
-let j = -1, jd = Infinity;
-for (let i = 0; i < tb.beta.length; i++) {
-  if (tb.criterion[i] !== crit) continue;
-  const dd = Math.abs(Math.log(tb.beta[i] / beta));
-  if (dd < jd) { jd = dd; j = i; }
-}
-trace_src.data = {t: tb.t[j], delta: tb.delta[j], ddelta: tb.ddelta[j], F_el: tb.F_el[j], F_dis: tb.F_dis[j],
-                  F_total: tb.F_total[j]};
-trace_end.data = {t: [tb.t_end[j]], y: [tb.delta_end_rel[j]]};
-end_span.location = tb.t_end[j];
-trace_x.start = 0; trace_x.end = tb.t[j][tb.t[j].length - 1] * 1.02;
-end_label.text = "end of contact (" + (crit === "force" ? "F = 0" : "\u03b4 = 0") + ") at t/T = "
-  + tb.t_end[j].toFixed(3) + "\nresidual \u03b4/\u03b4max = " + tb.delta_end_rel[j].toFixed(3);
-P.trace_beta[0] = tb.beta[j];
-const outside = jd > 0.5 * Math.log(10) / 4 + 1e-9;
-trace_note.text = "<b>Precomputed trace:</b> shown at the nearest precomputed \u03b2 = " + fmt_si(tb.beta[j], 3)
-  + " (traced v gives \u03b2 = " + fmt_si(beta, 4) + ")" + (outside ? ", <b>outside the precomputed range</b>" : "")
-  + ". A normalised trace depends on \u03b2 only; this file holds " + TRACE_COUNT + " of them per criterion, \u03b2 = "
-  + fmt_si(TRACE_MIN, 3) + " to " + fmt_si(TRACE_MAX, 3) + ".";
+  + "<div class='hkk-note'>From the embedded trace table at the exact \u03b2 (the served dashboard's "
+  + "interpolation). The curves are exact rescalings of the master curve.</div>";
 """
 
 CSS = """
@@ -433,7 +490,7 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
     from physics import closed_forms, reduced, scaling
     from physics.api import Collision, Material
 
-    from . import clientside, store
+    from . import animation, clientside, store
     from .presets import PRESETS
     from .state import DashboardState, format_si
     from .layout import MAIN_BASIS, PLOT_BASIS, SIDEBAR_BASIS, WRAP, flex_item
@@ -459,12 +516,13 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
                            name="curves")
     state = ColumnDataSource(data={**{k: [p[k]] for k in PARAMETERS}, "rule": [sh.rule], "s": [sh.v_factor],
                                    "u": [sh.tau_factor], "beta": [math.nan], "eps": [math.nan],
-                                   "tau": [math.nan], "delta_max": [math.nan], "trace_beta": [math.nan]},
+                                   "tau": [math.nan], "delta_max": [math.nan], "delta_end": [math.nan],
+                                   "t_end": [math.nan]},
                              name="state")
     arrow_eps = ColumnDataSource(data={k: [] for k in ("x0", "y0", "x1", "y1")}, name="arrow_eps")
     arrow_tau = ColumnDataSource(data={k: [] for k in ("x0", "y0", "x1", "y1")}, name="arrow_tau")
     marker = ColumnDataSource(data={"v": [], "eps": [], "tau": []}, name="marker")
-    trace_bank = ColumnDataSource(data=_trace_bank(ref), name="trace_bank")
+    ttabs = {c: ColumnDataSource(data=cols, name=f"trace_table_{c}") for c, cols in trace_tables().items()}
     trace_src = ColumnDataSource(data={k: [] for k in ("t", "delta", "ddelta", "F_el", "F_dis", "F_total")},
                                  name="trace")
     trace_end = ColumnDataSource(data={"t": [], "y": []}, name="trace_end")
@@ -571,14 +629,25 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
         "B0": float(reduced.beta(geom, pre.D, 1.0)), "C1": closed_forms.C1_SMALL_DAMPING,
         "TAU_EL": closed_forms.TAU_ELASTIC, "X_EL": closed_forms.X_MAX_ELASTIC,
         "TARGET_KEYS": tkeys, "CRITERIA": crits, "VMID": math.sqrt(V_WINDOW[0] * V_WINDOW[1]), "VWIN": list(V_WINDOW),
-        "SAMPLE_PER_DECADE": SAMPLE_PER_DECADE, "TRACE_COUNT": len(TRACE_BETAS), "TRACE_MIN": min(TRACE_BETAS),
-        "TRACE_MAX": max(TRACE_BETAS),
+        "SAMPLE_PER_DECADE": SAMPLE_PER_DECADE, "TRACE_POINTS": TRACE_POINTS,
+        "TSPECS": {c: clientside.trace_spec("hkk", c) for c in ("force", "overlap")},
+        "ANIM": {"pre": animation.PRE, "post": animation.POST, "n": animation.N_FRAMES, "w": animation.FRAME_W,
+                 "h": animation.FRAME_H, "overlap_drawn": animation.OVERLAP_DRAWN,
+                 "flat": list(animation.FLAT_TARGETS), "free": list(animation.FREE_TARGETS),
+                 "titles": {k: f"{t.letter} \u00b7 {t.label.split(' (')[0]}" for k, t in physics.TARGETS.items()}},
     }
+    tr0 = store.trace(E=p["E"], nu=p["nu"], rho=p["rho"], D=p["D"], d=p["d"], target=p["target"],
+                      criterion=p["criterion"], v=p["v"], points=TRACE_POINTS)
+    anim = animation.Animation(tr0, p["target"], d=p["d"])
     code = (clientside.shift_factors_js(store.target_factors())
-            + "".join(f"const {k} = {json.dumps(v)};\n" for k, v in consts.items()) + PAGE_JS + UPDATE_JS)
+            + "".join(f"const {k} = {json.dumps(v)};\n" for k, v in consts.items()) + PAGE_JS
+            + clientside.TRACE_JS + clientside.FRAMES_JS + ANIM_JS + UPDATE_JS)
     cb = CustomJS(code=code, args=dict(
         state=state, bank_force=banks["force"], bank_overlap=banks["overlap"], src=src, arrow_eps=arrow_eps,
-        arrow_tau=arrow_tau, marker=marker, trace_src=trace_src, trace_end=trace_end, trace_bank=trace_bank,
+        arrow_tau=arrow_tau, marker=marker, trace_src=trace_src, trace_end=trace_end,
+        ttab_force=ttabs["force"], ttab_overlap=ttabs["overlap"], anim_frames=anim.frames, anim_meta=anim.meta,
+        anim_sph=anim.sph, anim_tsph=anim.tsph, anim_box=anim.box, anim_support=anim.support, anim_com=anim.com,
+        anim_clock=anim.clock, anim_slider=anim.slider, anim_fig=anim.fig, anim_xaxis=anim.fig.xaxis[0], anim_values=anim.values_label,
         end_span=end_span, end_label=end_label, shift_label=shift_label, rule=rule, readout=readout,
         trace_note=trace_note, tau_y=tau_fig.y_range, trace_x=trace_fig.x_range, sE=sE, sD=sD, sd=sd, srho=srho, snu=snu, sv=sv, target_w=target_w, crit_w=crit_w,
         reset_w=reset_w))
@@ -643,7 +712,7 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
                   row(eps_fig, tau_fig, margin=(6, 6), styles={**_CARD, **WRAP}, sizing_mode="stretch_width"),
                   row(trace_fig, readout_card, **wrap), sizing_mode="stretch_width",
                   styles=flex_item(MAIN_BASIS, 100, 1))
-    body = [header, row(sidebar, main, **wrap), _animation_section(p)]
+    body = [header, row(sidebar, main, **wrap), _animation_section(anim)]
     root = column(*body, name="root", styles={"background": "#eef1f4"}, sizing_mode="stretch_width")
     doc = Document()
     doc.add_root(root)
@@ -652,26 +721,14 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
     return _Page(document=doc, parameters=p, created=created, version=version, query=query)
 
 
-def _animation_section(p: dict):
-    """The teaching animation (:func:`explorer.animation.build_animation`) of the exported traced collision.
-
-    It animates the collision at the exported parameters and ``v`` and does not follow the sliders
-    (its frames are computed in Python); the caption says so.
-    """
+def _animation_section(anim):
+    """The teaching animation (:class:`explorer.animation.Animation`): its frames follow the controls."""
     from bokeh.layouts import column
 
-    from . import animation, store
-    from .state import format_si
-
-    tr = store.trace(E=p["E"], nu=p["nu"], rho=p["rho"], D=p["D"], d=p["d"], target=p["target"],
-                     criterion=p["criterion"], v=p["v"])
-    anim = animation.build_animation(tr, p["target"], d=p["d"])
-
-    note = _div(f"<div class='hkk-sec'>Animation of the exported collision</div><div class='hkk-note'>"
-                f"Computed in Python for the exported parameters at v = {format_si(p['v'])} m/s "
-                f"({p['target']}, end: {p['criterion']}); it does <b>not</b> follow the sliders above "
-                "(for that run <code>explorer serve</code>).</div>", sizing_mode="stretch_width")
-    return column(note, anim, styles=_CARD, margin=(6, 6), name="animation", sizing_mode="stretch_width")
+    note = _div("<div class='hkk-sec'>Animation of the traced collision</div><div class='hkk-note'>"
+                "Its frames are computed in your browser from the embedded trace table at the traced v: they "
+                "follow every slider, the target and the end criterion.</div>", sizing_mode="stretch_width")
+    return column(note, anim.layout, styles=_CARD, margin=(6, 6), name="animation", sizing_mode="stretch_width")
 
 
 def render_html(*, now: _dt.datetime | None = None, **params) -> str:

@@ -24,14 +24,14 @@ import numpy as np
 import panel as pn
 
 import physics
-from physics import closed_forms, scaling
+from physics import closed_forms, reduced, scaling, trace_table
 from physics.api import Collision, Material
 
 from .presets import DEFAULT_PRESET, PRESETS
 
 __all__ = [
-    "CurveData", "PointData", "TraceData", "CANONICAL_V", "curves", "point", "trace", "curve_shift",
-    "quantise", "gravity_view", "cohesion_curve", "fig6_curve", "fig6_point",
+    "CurveData", "PointData", "TraceData", "CANONICAL_V", "curves", "point", "trace", "trace_from_table",
+    "curve_shift", "quantise", "gravity_view", "cohesion_curve", "fig6_curve", "fig6_point",
 ]
 
 #: Canonical impact velocities [m/s] of the MCC preset (free sphere, d = 100 um): beta from 1e-3 to 100
@@ -181,8 +181,28 @@ def _norm(a: np.ndarray) -> np.ndarray:
     return a / m if m > 0 and math.isfinite(m) else np.zeros_like(a)
 
 
+def _table_trace(col: Collision, criterion: str, v: float, points: int) -> TraceData | None:
+    """The trace from the cached trace tables (:mod:`physics.trace_table`), or None beyond them."""
+    geom = col.geometry
+    b = float(reduced.beta(geom, col.material.D, v))
+    if not trace_from_table(criterion=criterion, beta=b):
+        return None
+    pt = trace_table.lookup(b, "hkk", criterion)
+    t, c = pt.sample(points)
+    L = float(reduced.length_scale(geom, v))
+    T = float(reduced.time_scale(geom, v))
+    return TraceData(
+        t=t, delta=c["x"], ddelta=c["p"], F_el=c["f_el"], F_dis=c["f_dis"], F_total=c["f_total"], t_end=pt.tau,
+        delta_end_rel=pt.x_end / pt.x_max, delta_end=pt.x_end * L, delta_max=pt.x_max * L, time_unit=T,
+        F_max=pt.f_total_max * geom.m_eff * L / T**2, eps=pt.eps,
+    )
+
+
 @pn.cache(max_items=32, policy="LRU")
 def _trace(E, nu, rho, D, d, target, criterion, v, points) -> TraceData:
+    tab = _table_trace(_collision(E, nu, rho, D, d, target), criterion, v, points)
+    if tab is not None:
+        return tab
     tr = physics.trace(v, target=target, E=E, nu=nu, rho=rho, d=d, D=D, criterion=criterion, points=points,
                        rtol=TRACE_RTOL)
     T = tr.time_unit
@@ -195,8 +215,19 @@ def _trace(E, nu, rho, D, d, target, criterion, v, points) -> TraceData:
     )
 
 
+def trace_from_table(*, criterion: str, beta: float) -> bool:
+    """Is the trace at ``beta`` a table lookup (else :func:`trace` integrates it)?"""
+    return 0.0 <= beta <= trace_table.RANGES[("hkk", criterion)][1]
+
+
 def trace(*, E, nu, rho, D, d, target, criterion="force", v, points=400) -> TraceData:
-    """Integrate one collision at ``v`` [m/s] (one backend call, ~10-50 ms; cached)."""
+    """One collision at ``v`` [m/s], normalised as in Fig. 1 (cached).
+
+    Without gravity or cohesion the normalised trace depends on ``beta`` alone: it is looked up in
+    the trace tables (:mod:`physics.trace_table`, the same interpolation the browser runs while a
+    slider is dragged, :data:`explorer.clientside.TRACE_JS`). Beyond the tables' range it is
+    integrated (one backend call, ~10-50 ms).
+    """
     q = quantise
     return _trace(q(E), q(nu), q(rho), q(D), q(d), target, criterion, q(v), int(points))
 

@@ -282,6 +282,12 @@ class Dashboard:
         self.trace_src = ColumnDataSource(
             data={k: [] for k in ("t", "delta", "ddelta", "F_el", "F_dis", "F_total")}, name="trace")
         self.trace_end = ColumnDataSource(data={"t": [], "y": []}, name="trace_end")
+        # the trace table of the current criterion and the traced collision's beta_0, T_0 at v: the
+        # browser redraws the trace and the animation from them while a slider is dragged
+        self.trace_tab = ColumnDataSource(data={"scalars": [], "nodes": []}, name="trace_table")
+        self.trace_base = ColumnDataSource(data={k: [] for k in ("beta", "T", "v", "criterion", "trace_on", "anim_on")},
+                                           name="trace_base")
+        self._tab_criterion = None
         # --- controls ------------------------------------------------------------------------
         self.controls = {n: LogControl(st, n) for n in ("E", "D", "d", "rho")}
         self.controls["gamma"] = LogControl(st, "gamma", lo=1e-3, zero_is_off=True)
@@ -326,8 +332,8 @@ class Dashboard:
         self.eps_fig = self._eps_figure()
         self.tau_fig = self._tau_figure()
         self.trace_fig = self._trace_figure()
-        self._install_clientside()
         self.animation = Animation(None, st.target, d=st.d, link_figure=self.trace_fig, strip=False)
+        self._install_clientside()
         self.trace_card = pn.Card(pn.pane.Bokeh(self.trace_fig, margin=0, sizing_mode="stretch_width"),
                                   title="Fig. 1 \u2014 one collision at v", collapsed=False, styles=_CARD,
                                   margin=(6, 6), header_background="#ffffff", sizing_mode="stretch_width")
@@ -439,12 +445,20 @@ class Dashboard:
         return f
 
     def _install_clientside(self):
-        code = clientside.rescale_code(store.target_factors(), V_WINDOW)
+        from .animation import N_FRAMES, POST, PRE
+
+        specs = {c: clientside.trace_spec("hkk", c) for c in physics.CRITERIA}
+        code = (clientside.rescale_code(store.target_factors(), V_WINDOW)
+                + clientside.trace_drag_code(specs, {"pre": PRE, "post": POST, "n": N_FRAMES}))
         c = self.controls
+        an = self.animation
         args = {"src": self.src, "base": self.base_src, "arrows_eps": self.arrow_eps, "arrows_tau": self.arrow_tau,
                 "tau_y": self.tau_fig.y_range,
                 "sE": c["E"].slider, "sD": c["D"].slider, "sd": c["d"].slider, "srho": c["rho"].slider,
-                "snu": self.nu}
+                "snu": self.nu, "trace_tab": self.trace_tab, "trace_base": self.trace_base,
+                "trace_src": self.trace_src, "trace_end": self.trace_end, "end_span": self.end_span,
+                "trace_x": self.trace_fig.x_range, "frames": an.frames, "meta": an.meta, "sph": an.sph,
+                "tsph": an.tsph, "aslider": an.slider}
         for w in (c["E"].slider, c["D"].slider, c["d"].slider, c["rho"].slider, self.nu):
             w.jscallback(value=code, args=args)
 
@@ -593,8 +607,9 @@ class Dashboard:
         requests before the next tick give one trace.
         """
         doc = _served_doc()
-        if doc is None:
-            self.update_trace()
+        pt = getattr(self, "_point", None)
+        if doc is None or (pt is not None and store.trace_from_table(criterion=self.state.criterion, beta=pt.beta)):
+            self.update_trace()  # a table lookup (~1 ms): in the same message as the curves
             return
         if not self._trace_pending:
             self._trace_pending = True
@@ -615,6 +630,8 @@ class Dashboard:
         st = self.state
         if self.trace_card.collapsed if hasattr(self, "trace_card") else False:
             self._render_readout(None)  # only visible views compute; the readout keeps the table values
+            if self.trace_base.data["trace_on"] != [0]:
+                self.trace_base.data = {**self.trace_base.data, "trace_on": [0]}
             return
         try:
             tr = store.trace(**st.physical(), criterion=st.criterion, v=st.v)
@@ -624,6 +641,11 @@ class Dashboard:
             return
         self.trace_src.data = {"t": tr.t, "delta": tr.delta, "ddelta": tr.ddelta, "F_el": tr.F_el,
                                "F_dis": tr.F_dis, "F_total": tr.F_total}
+        pt = getattr(self, "_point", None)
+        lookup = pt is not None and store.trace_from_table(criterion=st.criterion, beta=pt.beta)
+        if lookup and self._tab_criterion != st.criterion:
+            self.trace_tab.data = clientside.trace_columns("hkk", st.criterion)
+            self._tab_criterion = st.criterion
         self.trace_end.data = {"t": [tr.t_end], "y": [tr.delta_end_rel]}
         self.end_span.location = tr.t_end
         end_word = "F = 0" if st.criterion == "force" else "\u03b4 = 0"
@@ -631,10 +653,16 @@ class Dashboard:
                                f"residual \u03b4/\u03b4max = {tr.delta_end_rel:.3f}")
         # a fixed range set here: an auto-range would be computed in the browser and sent back
         self.trace_fig.x_range.update(start=0.0, end=float(tr.t[-1]))
-        try:
-            self.animation.update(tr, st.target, d=st.d)
-        except ValueError as exc:
-            self._error("The animation", exc)
+        anim_card = getattr(self, "anim_card", None)
+        anim_on = anim_card is None or not anim_card.collapsed
+        if anim_on:  # a collapsed animation computes and sends nothing
+            try:
+                self.animation.update(tr, st.target, d=st.d)
+            except ValueError as exc:
+                self._error("The animation", exc)
+        self.trace_base.data = {"beta": [pt.beta if pt is not None else math.nan], "T": [tr.time_unit],
+                                "v": [st.v], "criterion": [st.criterion], "trace_on": [int(lookup)],
+                                "anim_on": [int(anim_on)]}
         self._render_readout(tr)
 
     def _render_readout(self, tr):

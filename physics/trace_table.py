@@ -37,10 +37,11 @@ error ``d tau`` of the end would otherwise show as ``sqrt(d tau)``. Below the fi
 point of a trace is its end exactly, not a sample near it.
 
 The worst errors against direct integration are measured in ``tests/test_trace_table.py``. The table
-lives in ``assets/trace_tables.npz`` with a provenance sidecar (:mod:`physics.assets`), is verified
-on load and rebuilt, with progress on stderr, when missing or stale. Regenerate with::
+ships as ``physics/data/trace_tables.npz`` with a provenance sidecar (:mod:`physics.data`), is
+verified on load and, if missing or stale, rebuilt into the user's cache with progress on stderr.
+Regenerate the shipped copy with::
 
-    python -m physics tables --rebuild --only trace
+    python -m physics tables --rebuild --only trace_tables --out physics/data
 """
 
 from __future__ import annotations
@@ -54,31 +55,31 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import assets
+from . import data
 from .reduced import CRITERIA, LAWS
 
-__all__ = ["TraceTable", "TracePoint", "load", "build", "table", "lookup", "ASSET", "FORMAT", "RANGES",
+__all__ = ["TraceTable", "TracePoint", "load", "build", "table", "lookup", "SPEC", "FORMAT", "RANGES",
            "KNOTS_PER_DECADE", "NODES", "ORDER", "FIELDS", "CURVES", "SCALARS"]
 
 FORMAT = 1
-ASSET = assets.ASSETS / "trace_tables.npz"
-SIDECAR = assets.sidecar(ASSET)
-GENERATOR = "python -m physics tables --rebuild --only trace"
+GENERATOR = "python -m physics tables --rebuild --only trace_tables --out physics/data"
 RTOL = 1e-13
 #: Lowest tabulated group; below it the first knot's trace is used.
 B_MIN = 1e-7
 #: Tabulated range of the group per (law, criterion): the master curves' range for HKK; for eq. 6
-#: ``b = (sqrt(5)/2) C(eps0) < sqrt(5)`` for every ``eps0`` in (0, 1].
+#: ``b = (sqrt(5)/2) C(eps0) < sqrt(5)``; ``b <= 1.99`` is ``eps0 >= 0.002``, ``b <= 1.5`` is
+#: ``eps0 >= 0.06`` (towards ``sqrt(5)`` the overlap criterion's creep never ends and its eps and
+#: tau change too fast in ``ln b`` for the stencil).
 RANGES = {
     ("hkk", "force"): (B_MIN, 1e7),
     ("hkk", "overlap"): (B_MIN, 1e3),
-    ("prescribed", "force"): (B_MIN, 2.5),
-    ("prescribed", "overlap"): (B_MIN, 2.5),
+    ("prescribed", "force"): (B_MIN, 1.99),
+    ("prescribed", "overlap"): (B_MIN, 1.5),
 }
 #: Knots per decade of ``b``: the overlap criterion's end, where the attraction nearly stops the
-#: separation (``b`` ~ 1 to 10), needs twice the density for display precision.
+#: separation (HKK ``b`` ~ 1 to 10, eq. 6 towards its upper end), needs twice the density.
 KNOTS_PER_DECADE = {("hkk", "force"): 20, ("hkk", "overlap"): 40, ("prescribed", "force"): 20,
-                    ("prescribed", "overlap"): 20}
+                    ("prescribed", "overlap"): 40}
 #: Chebyshev-Lobatto intervals per phase (``NODES + 1`` points).
 NODES = 32
 #: Knots of the Lagrange stencil in ``ln b``.
@@ -192,6 +193,11 @@ def knot(args) -> tuple[np.ndarray, np.ndarray]:
     tA, tB = phase_times(tmax, tau - tmax, dV, lw.m, nd, nd)
     tB[-1] = tau
     raw = np.stack([_fields(r, b, lw.alpha, tA), _fields(r, b, lw.alpha, tB)])  # (2, 4, N+1)
+    if criterion == "overlap":
+        # x(tau) = 0 by definition; the dense output's rounding there, raised to the power alpha,
+        # would be noise of order 1e-4 (eq. 6) that no interpolation in b could follow
+        raw[1, :, -1] = 0.0
+        raw[1, 1, -1] = -r.eps
     # Maxima of the positive (repulsive) and the negative part of each force, over each phase's own
     # coordinate: each is smooth in b, while their larger one switches branch (the attraction at the
     # end of the overlap criterion overtakes the damping's push) and would not be.
@@ -211,26 +217,21 @@ def knot(args) -> tuple[np.ndarray, np.ndarray]:
     return scal, nodes
 
 
-def build(path=ASSET, *, workers: int | None = None, progress=sys.stderr):
-    """Integrate every knot of every (law, criterion) and write the asset and its provenance sidecar."""
-    from concurrent.futures import ProcessPoolExecutor
+def build(path, progress=sys.stderr, *, workers: int | None = None):
+    """Integrate every knot of every (law, criterion) and write the table and its sidecar at ``path``.
 
+    About three CPU-minutes (the overlap criterion's creep near ``b = 1e3`` dominates), spread over
+    every core; progress goes to ``progress`` from the first second.
+    """
     t0 = time.perf_counter()
     jobs = [(u, law, c) for (law, c) in RANGES for u in _grid(law, c)]
+    # expensive knots first, so the pool stays balanced
     order = sorted(range(len(jobs)), key=lambda i: -(jobs[i][0] if jobs[i][2] == "overlap" else -99))
+    solved = data.run_pool(knot, [jobs[i] for i in order], label="trace tables, knots", workers=workers,
+                           progress=progress)
     results = [None] * len(jobs)
-    workers = workers or max(1, os.cpu_count() or 1)
-    with ProcessPoolExecutor(max_workers=workers) as ex:
-        futs = {i: ex.submit(knot, jobs[i]) for i in order}
-        for done, i in enumerate(order, 1):
-            results[i] = futs[i].result()
-            if progress is not None and (done % 20 == 0 or done == len(jobs)):
-                bar = "#" * int(30 * done / len(jobs))
-                progress.write(f"\r  trace tables [{bar:<30}] {done}/{len(jobs)} knots, "
-                               f"{time.perf_counter() - t0:5.0f} s")
-                progress.flush()
-    if progress is not None:
-        progress.write("\n")
+    for i, r in zip(order, solved):
+        results[i] = r
     arrays = {}
     k = 0
     for law, c in RANGES:
@@ -240,7 +241,7 @@ def build(path=ASSET, *, workers: int | None = None, progress=sys.stderr):
         arrays[f"{_key(law, c)}_u"] = u
         arrays[f"{_key(law, c)}_scalars"] = np.array([s for s, _ in chunk])
         arrays[f"{_key(law, c)}_nodes"] = np.array([n for _, n in chunk])
-    assets.write(path, arrays, _meta(seconds=time.perf_counter() - t0))
+    data.write(path, arrays, _meta(seconds=time.perf_counter() - t0))
     return path
 
 
@@ -310,6 +311,33 @@ class TracePoint:
         m = LAWS[self.law].m
         return 0.0 if self.criterion == "overlap" else float(self.nodes[1, 0, -1]) ** m * self.x_max
 
+    def sample(self, points: int = 400) -> tuple[np.ndarray, dict]:
+        """``(t, curves)`` at ``points`` reduced times: half uniform in the compression coordinate
+        (so the square-root start is drawn), half uniform in the restitution coordinate, ending at
+        ``tau`` exactly. ``curves`` as in :meth:`at`."""
+        if not (isinstance(points, (int, np.integer)) and 4 <= points <= 100_000):
+            raise ValueError(f"points = {points!r} is out of range; valid range: integers in [4, 100000]")
+        nA = points // 2
+        nB = points - nA
+        w = np.arange(nA) / nA
+        z = np.arange(nB) / (nB - 1)
+        m = LAWS[self.law].m
+        tA, tB = phase_times(self.t_max, self.tau - self.t_max, self.t_v - self.t_max, m, w, z)
+        tB[-1] = self.tau
+        t = np.concatenate([tA, tB])
+        return t, self._curves(np.concatenate([barycentric(self.nodes[0], w), barycentric(self.nodes[1], z)],
+                                              axis=1), t.shape)
+
+    def _curves(self, out: np.ndarray, shape) -> dict:
+        m = LAWS[self.law].m
+        y = np.maximum(out[0], 0.0).reshape(shape)
+        p = out[1].reshape(shape)
+        al = LAWS[self.law].alpha
+        f_el = self.x_max**1.5 * y ** (1.5 * m)
+        f_dis = self.group * self.x_max**al * y * p
+        return {"x": y**m, "p": p, "f_el": y ** (1.5 * m), "f_dis": f_dis / self.f_dis_max,
+                "f_total": (f_el + f_dis) / self.f_total_max}
+
     def at(self, t) -> dict:
         """Normalised ``x, p, f_el, f_dis, f_total`` at reduced times ``0 <= t <= tau`` (arrays)."""
         t = np.asarray(t, float)
@@ -320,13 +348,7 @@ class TracePoint:
             out[:, a] = barycentric(self.nodes[0], c[a])
         if np.any(~a):
             out[:, ~a] = barycentric(self.nodes[1], c[~a])
-        y = np.maximum(out[0], 0.0).reshape(t.shape)
-        p = out[1].reshape(t.shape)
-        al = LAWS[self.law].alpha
-        f_el = self.x_max**1.5 * y ** (1.5 * m)
-        f_dis = self.group * self.x_max**al * y * p
-        return {"x": y**m, "p": p, "f_el": y ** (1.5 * m), "f_dis": f_dis / self.f_dis_max,
-                "f_total": (f_el + f_dis) / self.f_total_max}
+        return self._curves(out, t.shape)
 
 
 @dataclass(frozen=True)
@@ -364,23 +386,26 @@ class TraceTable:
         return {k: self.data[f"{key}_{k}"] for k in ("u", "scalars", "nodes")}
 
 
-def _read(path):
-    cols = [f"{_key(*k)}_{c}" for k in RANGES for c in ("u", "scalars", "nodes")]
-    expect = {k: v for k, v in _meta().items() if k not in ("seconds", "what", "paper", "solver")}
-    return assets.read(path, expect, cols)
+_META = _meta()
+#: The data file: verified against the format, ranges, grid and representation; built by :func:`build`.
+SPEC = data.Spec(
+    name="trace_tables",
+    expect={k: v for k, v in _META.items() if k in ("format", "ranges", "knots_per_decade", "nodes", "order",
+                                                   "fields", "scalars")},
+    columns=tuple(f"{_key(*k)}_{c}" for k in RANGES for c in ("u", "scalars", "nodes")),
+    build=build, what="the trace tables", cpu_seconds=200.0)
 
 
-def load(path=ASSET, *, rebuild: bool = True) -> TraceTable:
-    """Read and verify the trace tables; rebuild them (with progress on stderr) if stale."""
-    try:
-        data, meta = _read(path)
-    except assets.StaleAssetError as err:
-        if not rebuild:
-            raise
-        sys.stderr.write(f"hkk-explorer: trace tables need rebuilding ({err}); this takes a few minutes\n")
-        build(path)
-        data, meta = _read(path)
-    return TraceTable(data=data, meta=meta)
+def load(directory=None, *, rebuild: bool = True) -> TraceTable:
+    """Read and verify the trace tables.
+
+    ``directory=None`` looks where :func:`physics.data.load` looks (shipped, then cached) and
+    rebuilds into the cache if ``rebuild``; a ``directory`` reads only that directory.
+    """
+    from pathlib import Path
+
+    got = data.read(SPEC, Path(directory)) if directory is not None else data.load(SPEC, rebuild=rebuild)
+    return TraceTable(data=got.arrays, meta=got.meta)
 
 
 @functools.lru_cache(maxsize=1)

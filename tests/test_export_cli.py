@@ -22,7 +22,7 @@ import physics
 from physics import master, scaling
 from physics.api import Collision, Material
 from explorer import cli, clientside, store
-from explorer.export import PAGE_JS, SAMPLE_PER_DECADE, TRACE_BETAS, build_document, export_html
+from explorer.export import PAGE_JS, SAMPLE_PER_DECADE, build_document, export_html, trace_tables
 from explorer.state import format_si
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -169,17 +169,30 @@ def test_embedded_master_curve_is_the_backend_at_the_reference_velocities():
     assert doc.get_model_by_name("eps_curve") is not None and doc.get_model_by_name("tau_curve") is not None
 
 
-def test_embedded_traces_cover_both_criteria_normalised():
+def test_embedded_trace_tables_are_the_physics_tables_to_float32():
+    from physics import trace_table as TT
+
     doc = build_document(now=NOW).document
-    tb = doc.get_model_by_name("trace_bank").data
-    assert len(tb["beta"]) == 2 * len(TRACE_BETAS) and len(TRACE_BETAS) >= 15
-    assert sorted(set(tb["criterion"])) == ["force", "overlap"]
-    for k in ("delta", "F_total"):
-        for a in tb[k]:
-            assert np.max(np.abs(a)) == pytest.approx(1.0, rel=1e-6)
-    # a normalised trace depends on beta only: the end of contact of the elastic-like end is near tau*_el
-    i = tb["beta"].index(min(TRACE_BETAS))
-    assert tb["t_end"][i] == pytest.approx(physics.closed_forms.TAU_ELASTIC, rel=1e-2)
+    tab = TT.table()
+    for crit in ("force", "overlap"):
+        d = doc.get_model_by_name(f"trace_table_{crit}").data
+        a = tab.arrays("hkk", crit)
+        np.testing.assert_array_equal(np.asarray(d["scalars"]).ravel(), a["scalars"].ravel())
+        nodes = np.asarray(d["nodes"], float).reshape(a["nodes"].shape)
+        assert np.max(np.abs(nodes - a["nodes"])) <= 6e-8 * np.max(np.abs(a["nodes"]))
+        # what the rounding does to a drawn trace: < 2e-7 of its maximum
+        rounded = TT.TraceTable(data={**tab.data, f"hkk_{crit}_nodes": nodes}, meta=tab.meta)
+        worst = 0.0
+        for b in np.geomspace(1e-6, TT.RANGES[("hkk", crit)][1], 25):
+            c0 = tab.point(float(b), "hkk", crit).sample(400)[1]
+            c1 = rounded.point(float(b), "hkk", crit).sample(400)[1]
+            worst = max(worst, max(float(np.max(np.abs(c0[k] - c1[k]))) for k in c0))
+        assert worst < 2e-7, worst
+
+
+def test_export_size_under_3_mb_with_the_trace_tables(tmp_path):
+    res = export_html(tmp_path / "x.html", now=NOW)
+    assert res.size_bytes < 3_000_000, res.size_bytes
 
 
 NODE = shutil.which("node")

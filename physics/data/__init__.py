@@ -45,6 +45,7 @@ CACHE_ENV = "HKK_EXPLORER_CACHE"
 REGISTRY = {
     "master_tables": "physics.master:SPEC",
     "fig6_tables": "physics.cohesion:FIG6_SPEC",
+    "trace_tables": "physics.trace_table:SPEC",
 }
 
 

@@ -17,7 +17,10 @@ import pytest
 import physics
 from physics import scaling
 from physics.api import Collision, Material
-from explorer.export import TRACE_BETAS, export_html
+from explorer import animation, clientside, store
+from explorer.export import TRACE_POINTS, export_html, trace_tables
+from physics import trace_table as TT
+from physics.reduced import length_scale, time_scale
 from explorer.presets import PRESETS
 
 pytestmark = pytest.mark.ui
@@ -155,21 +158,74 @@ def test_criterion_switch_uses_the_overlap_master_curve(offline):
     assert st["criterion"] == "overlap" and len(c["v"]) > 300
 
 
-def test_traced_v_readout_and_nearest_precomputed_trace(offline):
+TRACE_JS_READ = """() => { const doc = Bokeh.documents[0]; const o = {};
+  const t = doc.get_model_by_name('trace').data; for (const k in t) o[k] = Array.from(t[k]);
+  const f = doc.get_model_by_name('anim_frames').data;
+  for (const k in f) o['frame_' + k] = Array.from(f[k], (x) => isNaN(x) ? null : x);
+  o.magnification = doc.get_model_by_name('anim_meta').data.mag[0];
+  o.readout = doc.get_model_by_name('readout').text; return o; }"""
+
+
+def _embedded_table():
+    """The table as the page embeds it (float32 node values): what its JavaScript interpolates."""
+    tab = TT.table()
+    data = dict(tab.data)
+    for crit, cols in trace_tables().items():
+        data[f"hkk_{crit}_nodes"] = np.asarray(cols["nodes"], float).reshape(tab.data[f"hkk_{crit}_nodes"].shape)
+    return TT.TraceTable(data=data, meta=tab.meta)
+
+
+def _check_trace_against_table(page):
+    st = page.evaluate(STATE_JS)
+    got = page.evaluate(TRACE_JS_READ)
+    r = physics.collide(np.array([st["v"]]), **_params(st), criterion=st["criterion"])
+    beta = float(r.group[0])
+    assert st["beta"] == pytest.approx(beta, rel=1e-12)
+    pt = _embedded_table().point(beta, "hkk", st["criterion"])
+    t, c = pt.sample(TRACE_POINTS)
+    np.testing.assert_allclose(got["t"], t, rtol=1e-12, atol=0)
+    for js_key, py_key in (("delta", "x"), ("ddelta", "p"), ("F_el", "f_el"), ("F_dis", "f_dis"), ("F_total", "f_total")):
+        assert np.max(np.abs(np.asarray(got[js_key], float) - c[py_key])) < 1e-12, js_key
+    # the readout's values are the table's (eps, tau, delta_max: with T and L of the exact shift)
+    assert st["eps"] == pytest.approx(pt.eps, rel=1e-12)
+    geom = _collision(st).geometry
+    T, L = float(time_scale(geom, st["v"])), float(length_scale(geom, st["v"]))
+    assert st["tau"] == pytest.approx(T * pt.tau, rel=1e-12)
+    assert st["delta_max"] == pytest.approx(L * pt.x_max, rel=1e-12)
+    assert st["delta_end"] == pytest.approx(L * pt.x_end, rel=1e-9, abs=1e-12 * L)
+    assert st["eps"] == pytest.approx(float(r.eps[0]), rel=5e-6)  # and the master table agrees
+    assert st["tau"] == pytest.approx(float(r.tau[0]), rel=2e-6)
+    assert st["delta_max"] == pytest.approx(float(r.delta_max[0]), rel=1e-7)
+    # the animation's frames: explorer.animation.animation_frames of this trace
+    tr = store.TraceData(t=t, delta=c["x"], ddelta=c["p"], F_el=c["f_el"], F_dis=c["f_dis"], F_total=c["f_total"],
+                         t_end=pt.tau, delta_end_rel=pt.x_end / pt.x_max, delta_end=0.0, delta_max=st["delta_max"],
+                         time_unit=1.0, F_max=1.0, eps=pt.eps)
+    fr = animation.animation_frames(tr, st["target"], d=st["d"])
+    assert got["magnification"] == fr.magnification
+    for k in ("t", "x1", "x2", "force_n"):
+        np.testing.assert_allclose(np.asarray(got["frame_" + k], float), getattr(fr, k), rtol=1e-9, atol=1e-9 * fr.radius)
+    return st, got
+
+
+def test_traced_trace_readout_and_animation_are_the_tables_at_the_exact_beta(offline):
     offline.evaluate(SET_JS, ["slider_v", "value", -2.0])
     offline.wait_for_function(f"() => ({STATE_JS})().v === 0.01")
-    st = offline.evaluate(STATE_JS)
-    r = physics.collide(np.array([0.01]), **_params(st), criterion=st["criterion"])
-    assert st["beta"] == pytest.approx(float(r.group[0]), rel=1e-12)  # beta: exact
-    # eps, tau, delta_max: cubic interpolation of the embedded curve (40 points per decade)
-    assert st["eps"] == pytest.approx(float(r.eps[0]), rel=1e-6)
-    assert st["tau"] == pytest.approx(float(r.tau[0]), rel=1e-6)
-    assert st["delta_max"] == pytest.approx(float(r.delta_max[0]), rel=1e-6)
-    nearest = min(TRACE_BETAS, key=lambda b: abs(math.log(b / st["beta"])))
-    assert st["trace_beta"] == nearest
-    note = offline.evaluate("() => Bokeh.documents[0].get_model_by_name('trace_note').text")
-    assert "nearest precomputed" in note
+    _check_trace_against_table(offline)
+    assert "trace table" in offline.evaluate("() => Bokeh.documents[0].get_model_by_name('trace_note').text")
     assert offline.errors == []
+
+
+def test_dragging_D_moves_the_trace_and_the_frames_to_the_table_values(offline):
+    """Offline (file://, network blocked): each step of a D drag redraws trace and frames exactly."""
+    st0, got0 = _check_trace_against_table(offline)
+    x0 = math.log10(st0["D"])
+    for dx in (0.37, 1.21, 2.05):  # a drag: `value` changes only (no release)
+        offline.evaluate(SET_JS, ["slider_D", "value", x0 + dx])
+        want = float(f"{10 ** (x0 + dx):.3g}")
+        offline.wait_for_function(f"() => Math.abs(({STATE_JS})().D - {want!r}) < 1e-9 * {want!r}")
+        st, got = _check_trace_against_table(offline)
+        assert st["beta"] > st0["beta"] and got["t"][-1] != got0["t"][-1]
+    assert offline.errors == [] and offline.blocked == []
 
 
 def test_reset_returns_to_the_exported_state(offline):

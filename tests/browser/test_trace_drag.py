@@ -1,0 +1,70 @@
+"""The served dashboard's Fig. 1 trace and animation while a slider is dragged: the trace table's
+values at the dragged parameters, computed in the browser (no server round trip)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from physics import scaling, trace_table as TT
+from physics.api import Collision, Material
+from physics.reduced import time_scale
+from explorer import animation, store
+from explorer.serving import wait_for_curves
+
+pytestmark = pytest.mark.ui
+
+FIND_SLIDER = """(title) => { for (const m of Bokeh.documents[0].all_models) { if (m.type === 'Slider'
+  && typeof m.title === 'string' && m.title.startsWith(title)) { return m.id; } } return null; }"""
+SET_SLIDER = """([id, prop, x]) => { const m = Bokeh.documents[0].get_model_by_id(id);
+  const o = {}; o[prop] = x; m.setv(o); return m.value; }"""
+READ = """() => { const doc = Bokeh.documents[0], o = {};
+  const t = doc.get_model_by_name('trace').data; for (const k in t) o[k] = Array.from(t[k]);
+  const f = doc.get_model_by_name('anim_frames').data;
+  for (const k in f) o['frame_' + k] = Array.from(f[k], (x) => isNaN(x) ? null : x);
+  const m = doc.get_model_by_name('anim_meta').data; o.mag = m.mag[0]; o.t_end = m.t_end[0];
+  const b = doc.get_model_by_name('trace_base').data; for (const k in b) o['base_' + k] = b[k][0];
+  const c = doc.get_model_by_name('curve_base').data; for (const k in c) o['cur_' + k] = c[k][0];
+  return o; }"""
+
+
+def _col(p):
+    return Collision(Material(E=p["E"], nu=p["nu"], rho=p["rho"], D=p["D"]), d=p["d"], target=p["target"])
+
+
+def test_D_drag_moves_trace_and_frames_to_the_table_values(app_page, server_url):
+    app_page.goto(server_url)
+    wait_for_curves(app_page)
+    app_page.wait_for_function("() => { const b = Bokeh.documents[0].get_model_by_name('trace_base');"
+                               " return b && b.data.trace_on.length && b.data.trace_on[0] === 1; }")
+    o0 = app_page.evaluate(READ)
+    base = {k: o0["cur_" + k] for k in ("E", "nu", "rho", "d", "D", "target")}
+    sid = app_page.evaluate(FIND_SLIDER, "D [")
+    x0 = app_page.evaluate("(id) => Bokeh.documents[0].get_model_by_id(id).value", sid)
+    v = o0["base_v"]
+    for dx in (0.5, 1.3):
+        app_page.evaluate(SET_SLIDER, [sid, "value", x0 + dx])  # a drag: `value` only, no release
+        o = app_page.evaluate(READ)
+        cur = dict(base, D=10 ** (x0 + dx))
+        s = scaling.shift(_col(base), _col(cur)).v_factor
+        beta = o0["base_beta"] * s**-0.2
+        assert float(_col(cur).group(v)) == pytest.approx(beta, rel=1e-12)  # the browser's beta is exact
+        pt = TT.table().point(beta, "hkk", o0["base_criterion"])
+        t, c = pt.sample(len(o["t"]))
+        np.testing.assert_allclose(o["t"], t, rtol=1e-12, atol=0)
+        for js_key, py_key in (("delta", "x"), ("ddelta", "p"), ("F_el", "f_el"), ("F_dis", "f_dis"),
+                               ("F_total", "f_total")):
+            assert np.max(np.abs(np.asarray(o[js_key], float) - c[py_key])) < 1e-12, js_key
+        assert o["t_end"] == pytest.approx(pt.tau, rel=1e-14)
+        T = float(time_scale(_col(cur).geometry, v))
+        tr = store.TraceData(t=t, delta=c["x"], ddelta=c["p"], F_el=c["f_el"], F_dis=c["f_dis"], F_total=c["f_total"],
+                             t_end=pt.tau, delta_end_rel=pt.x_end / pt.x_max, delta_end=0.0,
+                             delta_max=v * T * pt.x_max, time_unit=T, F_max=1.0, eps=pt.eps)
+        fr = animation.animation_frames(tr, base["target"], d=base["d"], magnification=o["mag"])
+        for k in ("t", "x1", "x2", "force_n"):
+            np.testing.assert_allclose(np.asarray(o["frame_" + k], float), getattr(fr, k), rtol=1e-9,
+                                       atol=1e-9 * fr.radius)
+        assert not math.isclose(o["t"][-1], o0["t"][-1])
+    assert app_page.errors == []
