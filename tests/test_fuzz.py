@@ -20,7 +20,7 @@ import warnings
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
 import physics
@@ -41,11 +41,28 @@ EDGE = [0.0, -0.0, -1.0, 1.0, math.nan, math.inf, -math.inf, 5e-324, 1e-310, 1e-
         1e300, 1.7e308, 0.5, 0.49999999, 2.0]
 
 
-def numbers(lo, hi):
+def plausible(lo, hi):
+    return st.floats(math.log10(lo), math.log10(hi)).map(lambda x: 10.0**x)
+
+
+def numbers(lo, hi, *, none=True):
     """Mostly plausible values (log-uniform in [lo, hi]), often edge floats or other types."""
-    plausible = st.floats(math.log10(lo), math.log10(hi)).map(lambda x: 10.0**x)
-    return st.one_of(plausible, plausible, plausible, st.sampled_from(EDGE), st.floats(allow_nan=True),
-                     st.integers(-3, 3), plausible.map(np.float64), st.just("abc"), st.none())
+    p = plausible(lo, hi)
+    others = [st.sampled_from(EDGE), st.floats(allow_nan=True), st.integers(-3, 3), p.map(np.float64),
+              st.just("abc")] + ([st.none()] if none else [])
+    return st.one_of(p, p, p, *others)
+
+
+def cases(*, choices=None, none=True, **ranges):
+    """Keyword dictionaries: half of them all plausible (results), half with any value (refusals).
+
+    ``choices`` maps a keyword to ``(valid options, invalid options)``.
+    """
+    choices = choices or {}
+    clean = {k: plausible(*r) for k, r in ranges.items()} | {k: st.sampled_from(ok) for k, (ok, _) in choices.items()}
+    dirty = ({k: numbers(*r, none=none) for k, r in ranges.items()}
+             | {k: st.sampled_from(ok + bad) for k, (ok, bad) in choices.items()})
+    return st.one_of(st.fixed_dictionaries(clean), st.fixed_dictionaries(dirty))
 
 
 def _refusal_ok(msg: str) -> None:
@@ -62,13 +79,16 @@ def _check_collision(r, method):
 
 
 @FUZZ
-@given(v=st.lists(numbers(1e-6, 1e3), max_size=4), E=numbers(1e3, 1e12), nu=numbers(0.01, 0.49),
-       rho=numbers(1.0, 2e4), d=numbers(1e-9, 1.0), D=numbers(1e-3, 1e9),
-       target=st.sampled_from(["plane", "free-sphere", "fixed-sphere", "free-cylinder", "moon"]),
-       criterion=st.sampled_from(["force", "overlap", "never"]),
-       method=st.sampled_from(["table", "table", "direct", "verlet", "bogus"]),
-       damping=st.sampled_from(["hkk", "hkk", "prescribed"]), eps0=numbers(0.01, 1.0), dt=numbers(1e-3, 1.0))
-def test_api_keyword_values(v, E, nu, rho, d, D, target, criterion, method, damping, eps0, dt):
+@given(v=st.one_of(st.lists(plausible(1e-6, 1e3), min_size=1, max_size=4), st.lists(numbers(1e-6, 1e3), max_size=4)),
+       m=cases(E=(1e3, 1e12), nu=(0.01, 0.49), rho=(1.0, 2e4), d=(1e-9, 1.0), D=(1e-3, 1e9), eps0=(0.01, 1.0),
+               dt=(1e-3, 1.0), choices=dict(
+                   target=(["plane", "free-sphere", "fixed-sphere", "free-cylinder"], ["moon"]),
+                   criterion=(["force", "overlap"], ["never"]),
+                   method=(["table", "table", "direct", "verlet"], ["bogus"]),
+                   damping=(["hkk", "hkk", "prescribed"], ["none"]))))
+def test_api_keyword_values(v, m):
+    target, criterion, method, damping = m["target"], m["criterion"], m["method"], m["damping"]
+    E, nu, rho, d, D, eps0, dt = (m[k] for k in ("E", "nu", "rho", "d", "D", "eps0", "dt"))
     if method == "direct" and (criterion == "overlap" or len(v) > 2):
         method = "table"  # direct overlap integration near beta = 3e3 takes tens of seconds per velocity
     kw = dict(E=E, nu=nu, rho=rho, d=d, D=D, target=target, criterion=criterion, method=method, damping=damping,
@@ -79,20 +99,25 @@ def test_api_keyword_values(v, E, nu, rho, d, D, target, criterion, method, damp
             r = physics.collide(v, **kw)
         except ValueError as err:
             _refusal_ok(str(err))
+            event(f"refused: {str(err).split(' ', 1)[0]}")
             return
     _check_collision(r, method)
+    event(f"result ({r.eps.size} velocities)")
 
 
 @FUZZ
-@given(v=numbers(1e-6, 1e3), E=numbers(1e3, 1e12), rho=numbers(1.0, 2e4), d=numbers(1e-9, 1.0),
-       D=numbers(1e-3, 1e9), as_list=st.sampled_from([None, 0, 1, 2]))
-def test_api_trace_values(v, E, rho, d, D, as_list):
+@given(m=cases(v=(1e-6, 1e3), E=(1e3, 1e12), rho=(1.0, 2e4), d=(1e-9, 1.0), D=(1e-3, 1e9)),
+       as_list=st.sampled_from([None, None, None, 0, 1, 2]))
+def test_api_trace_values(m, as_list):
+    v, E, rho, d, D = (m[k] for k in ("v", "E", "rho", "d", "D"))
     vv = v if as_list is None else [v] * as_list
     try:
         t = physics.trace(vv, E=E, nu=0.3, rho=rho, d=d, D=D)
     except ValueError as err:
         _refusal_ok(str(err))
+        event("refused")
         return
+    event("result")
     assert 0.0 <= t.eps <= 1.0 and t.t_end > 0.0 and np.all(np.isfinite(t.delta))
 
 
@@ -110,22 +135,27 @@ def _arg(x) -> str:
 
 
 def _cli_refusal_ok(rc, err):
+    event("exit 2")
     assert rc == 2, (rc, err)
     lines = [ln for ln in err.splitlines() if "warning:" not in ln]
     assert len(lines) == 1 and "internal error" not in err and "Traceback" not in err, err
     assert "np." not in err and "float64" not in err, err
 
 
-cli_numbers = lambda lo, hi: numbers(lo, hi).filter(lambda x: x is not None)  # noqa: E731
+def cli_numbers(lo, hi):
+    return numbers(lo, hi, none=False)
 
 
 @FUZZ
-@given(E=cli_numbers(1e3, 1e12), nu=cli_numbers(0.01, 0.49), rho=cli_numbers(1.0, 2e4), d=cli_numbers(1e-9, 1.0),
-       D=cli_numbers(1e-3, 1e9), v=st.lists(cli_numbers(1e-6, 1e3), min_size=1, max_size=3),
-       extra=st.sampled_from([[], ["--criterion", "overlap"], ["--method", "verlet", "--dt", "0.01"],
-                              ["--method", "verlet", "--dt", "5"], ["--method", "verlet"], ["--dt", "0.1"],
-                              ["--damping", "prescribed", "--eps0", "0.5"], ["--target", "free-sphere"]]))
-def test_cli_restitution(E, nu, rho, d, D, v, extra, capsys):
+@given(m=cases(E=(1e3, 1e12), nu=(0.01, 0.49), rho=(1.0, 2e4), d=(1e-9, 1.0), D=(1e-3, 1e9), none=False),
+       v=st.one_of(st.lists(plausible(1e-6, 1e3), min_size=1, max_size=3),
+                   st.lists(cli_numbers(1e-6, 1e3), min_size=1, max_size=3)),
+       extra=st.sampled_from([[], [], ["--criterion", "overlap"], ["--method", "verlet", "--dt", "0.01"],
+                              ["--method", "verlet", "--dt", "0.2"], ["--damping", "prescribed", "--eps0", "0.5"],
+                              ["--target", "free-sphere"], ["--method", "verlet", "--dt", "5"],
+                              ["--method", "verlet"], ["--dt", "0.1"]]))
+def test_cli_restitution(m, v, extra, capsys):
+    E, nu, rho, d, D = (m[k] for k in ("E", "nu", "rho", "d", "D"))
     argv = ["restitution", "--E", _arg(E), "--nu", _arg(nu), "--rho", _arg(rho), "--d", _arg(d), "--D", _arg(D),
             "--v", *map(_arg, v), *extra, "--json"]
     rc, out, err = _cli(argv, capsys)
@@ -133,15 +163,17 @@ def test_cli_restitution(E, nu, rho, d, D, v, extra, capsys):
         _cli_refusal_ok(rc, err)
         return
     res = json.loads(out)
+    event("exit 0")
     slack = 1e-3 if "verlet" in extra else 0.0
     assert all(0.0 <= e <= 1.0 + slack for e in res["eps"]) and all(t > 0 for t in res["tau"]), res
 
 
 @FUZZ
-@given(E=cli_numbers(1e6, 1e12), rho=cli_numbers(100.0, 2e4), d=cli_numbers(1e-9, 1e-1),
-       D=cli_numbers(1e-2, 1e6), H=st.one_of(st.none(), cli_numbers(1e-6, 10.0)),
-       n=st.one_of(st.integers(0, 20), st.sampled_from([-1, 10**9])), h_min=st.one_of(st.none(), cli_numbers(1e-6, 1.0)))
-def test_cli_drop(E, rho, d, D, H, n, h_min, capsys):
+@given(m=cases(E=(1e6, 1e12), rho=(100.0, 2e4), d=(1e-9, 1e-1), D=(1e-2, 1e6), none=False), H=st.one_of(st.none(), plausible(1e-6, 10.0), cli_numbers(1e-6, 10.0)),
+       n=st.one_of(st.integers(0, 20), st.integers(0, 20), st.sampled_from([-1, 10**9])),
+       h_min=st.one_of(st.none(), st.none(), plausible(1e-8, 1e-2), cli_numbers(1e-6, 1.0)))
+def test_cli_drop(m, H, n, h_min, capsys):
+    E, rho, d, D = (m[k] for k in ("E", "rho", "d", "D"))
     argv = ["drop", "--E", _arg(E), "--nu", "0.3", "--rho", _arg(rho), "--d", _arg(d), "--D", _arg(D),
             "--max-rebounds", str(n), "--json"]
     if H is not None:
@@ -153,6 +185,7 @@ def test_cli_drop(E, rho, d, D, H, n, h_min, capsys):
         _cli_refusal_ok(rc, err)
         return
     res = json.loads(out)
+    event(f"exit 0, stopped at {res['stopped']}")
     assert res["n_rebounds"] <= n and res["stopped"] in ("rest", "max_rebounds", "h_min")
     assert all(0.0 <= b["eps"] <= 1.0 and b["v"] > 0 for b in res["rebounds"]), res
     assert res["remaining"] is None or res["remaining"] >= 0.0
@@ -166,8 +199,10 @@ cell = st.one_of(st.floats(allow_nan=True, allow_infinity=True).map(repr), st.fl
 @given(header=st.sampled_from(["v,eps", "v,eps,sigma", "H,h", "H,h,sigma", "velocity;epsilon", "x,y", "", "v"]),
        rows=st.lists(st.lists(cell, min_size=0, max_size=4), max_size=12),
        sep=st.sampled_from([",", ";", "\t"]), bom=st.booleans(), encoding=st.sampled_from(["utf-8", "latin-1", "utf-16"]),
-       good=st.lists(st.tuples(st.floats(0.05, 10.0), st.floats(0.0, 1.0)), max_size=8))
-def test_csv_files(header, rows, sep, bom, encoding, good, tmp_path_factory, capsys):
+       good=st.lists(st.tuples(st.floats(0.05, 10.0), st.floats(0.0, 1.0)), max_size=8), clean=st.booleans())
+def test_csv_files(header, rows, sep, bom, encoding, good, clean, tmp_path_factory, capsys):
+    if clean:  # a well-formed file (any encoding, BOM or not): the fit answers or names why not
+        header, rows = "v,eps", []
     lines = [header.replace(",", sep)] + [sep.join(r) for r in rows] + [f"{a!r}{sep}{b!r}" for a, b in good]
     text = "\n".join(lines) + "\n"
     try:
@@ -181,10 +216,12 @@ def test_csv_files(header, rows, sep, bom, encoding, good, tmp_path_factory, cap
     try:
         r = fit_csv(p, E=6e9, nu=0.3, rho=1560.0, d=0.01)
     except ValueError as err:
+        event("refused")
         msg = str(err)
         assert str(p) in msg or msg.split(" ", 1)[0] in NAMES, msg
         assert "np." not in msg and "float64" not in msg and len(msg) < 2000, msg
     else:
+        event(f"fit: {r.optimum}" + (", no interval" if r.no_interval else ""))
         assert math.isfinite(r.D) and r.D >= 0.0 and r.optimum in ("interior", "elastic", "upper-edge")
         assert (r.D_low is None) == (r.D_high is None) == (r.no_interval is not None)
         if r.D_low is not None:
@@ -194,3 +231,29 @@ def test_csv_files(header, rows, sep, bom, encoding, good, tmp_path_factory, cap
         json.loads(out)
     else:
         _cli_refusal_ok(rc, err)
+
+
+@FUZZ
+@given(m=cases(E=(1e6, 1e12), D=(1e-2, 1e6), d1=(1e-6, 1e-1), d2=(1e-6, 1e-1), v1=(1e-3, 1e2), v2=(1e-3, 1e2),
+               tol=(1e-5, 0.1), none=False),
+       criterion=st.sampled_from(["force", "force", "overlap"]))
+def test_cli_advise_step(m, criterion, capsys, monkeypatch):
+    from physics import advisor
+
+    def ordered(a, b):
+        return (a, b) if not all(isinstance(x, float) and math.isfinite(x) for x in (a, b)) else tuple(sorted((a, b)))
+
+    E, D, tol = m["E"], m["D"], m["tol"]
+    d, v = ordered(m["d1"], m["d2"]), ordered(m["v1"], m["v2"])
+    # a smaller cost bound keeps each case within the budget; a refusal is an answer too
+    monkeypatch.setattr(advisor, "ADVICE_MAX_STEPS", 300_000)
+    argv = ["advise-step", "--E", _arg(E), "--nu", "0.3", "--rho", "1560", "--D", _arg(D), "--d-min", _arg(d[0]),
+            "--d-max", _arg(d[1]), "--v-min", _arg(v[0]), "--v-max", _arg(v[1]), "--tol", _arg(tol),
+            "--criterion", criterion, "--json"]
+    rc, out, err = _cli(argv, capsys)
+    if rc != 0:
+        _cli_refusal_ok(rc, err)
+        return
+    a = json.loads(out)
+    event("exit 0")
+    assert a["dt"] > 0 and math.isfinite(a["dt"]) and a["max_error"] <= a["tol"], a
