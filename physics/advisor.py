@@ -74,11 +74,11 @@ _LADDER_BASE = 2.0
 _LADDER_PER_OCTAVE = 8
 _J_MAX = 8 * 16  # n up to 2^18 steps per collision (~0.3 s per run)
 #: Cost bound of one advice, known before it starts: leap-frog steps over all runs (0.5-1.2 us each
-#: in Python on the shared 2-core machine, so 4-10 s at most). Beyond it the advice is refused with
+#: in Python on an idle 2-core machine, so 2-5 s at most; several times that under heavy load). Beyond it the advice is refused with
 #: the reason. Measured for MCC, D = 12000 Pa s, d 0.1-10 mm, v 0.1-10 m/s (16 beta): tol = 1e-4
 #: takes 2.5e6 steps, 1e-5 1.2e7 and 1e-6 5.2e7 (both refused: narrower ranges reach them); one
 #: beta reaches 1e-6 with ~1e6.
-ADVICE_MAX_STEPS = 8_000_000
+ADVICE_MAX_STEPS = 4_000_000
 _WINDOW = _LADDER_PER_OCTAVE  # accept a step only if the finer steps down to half of it pass
 
 

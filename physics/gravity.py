@@ -79,10 +79,10 @@ __all__ = [
     "settle",
 ]
 
-#: Default bound on the rebounds :func:`drop` integrates one by one: one contact costs 4-16 ms on
-#: the shared 2-core machine, so at most ~5 s; beyond it the rest of the series is summed on the
-#: master curve (:func:`bounce_series`) and reported as the remainder.
-DROP_MAX_REBOUNDS = 300
+#: Default bound on the rebounds :func:`drop` integrates one by one: one contact costs ~4 ms on an
+#: idle 2-core machine (~30 ms when it is shared seven-fold), so ~1 s (~6 s); beyond it the rest of
+#: the series is summed on the master curve (:func:`bounce_series`) and reported as the remainder.
+DROP_MAX_REBOUNDS = 200
 #: The cutoff search gives up above this impact velocity [m/s] (``v_cutoff = inf`` then: no rebound
 #: at any velocity up to it; far beyond it neither a Hertz contact nor Newtonian mechanics apply).
 V_SEARCH_MAX = 1e8
