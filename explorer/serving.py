@@ -27,9 +27,13 @@ def free_port() -> int:
 
 
 @contextlib.contextmanager
-def served(port: int | None = None, timeout: float = 60.0, *, with_process: bool = False, command=None,
+def served(port: int | None = None, timeout: float = 300.0, *, with_process: bool = False, command=None,
            ready_path: str = ""):
     """A dashboard server in a subprocess; yields the base URL ``http://127.0.0.1:PORT/``.
+
+    ``timeout`` [s] bounds the wait for the first answer: generous, since on a busy machine the start
+    (imports, the first page) can take minutes, and that must not fail a test; a server that exits
+    fails at once with its output.
 
     By default it runs ``explorer serve``; ``command(port)`` may give another argument list (e.g.
     ``panel serve explorer/app.py``), answered at ``ready_path``. With ``with_process=True`` it

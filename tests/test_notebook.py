@@ -90,6 +90,6 @@ def test_panel_serve_runs_the_app_file():
                 "--address", "127.0.0.1", "--allow-websocket-origin", f"127.0.0.1:{port}"]
 
     # generous limits: a busy machine slows the start and the first render, it must not fail the test
-    with served(command=command, ready_path="app", timeout=600) as url:
+    with served(command=command, ready_path="app") as url:
         body = urllib.request.urlopen(url + "app", timeout=300).read().decode()  # noqa: S310 - localhost
     assert "HKK collision explorer" in body or "bokeh" in body.lower()
