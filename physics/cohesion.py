@@ -456,7 +456,7 @@ def cohesive_collide(
     beta, kappa = np.broadcast_to(beta, v.shape), np.broadcast_to(kappa, v.shape)
     if beta.size and np.max(beta) > BETA_MAX:
         i = int(np.argmax(beta))
-        raise ValueError(f"v = {v.flat[i]!r} m/s gives beta = {beta.flat[i]:.4g} > {BETA_MAX:g}; valid "
+        raise ValueError(f"v = {V.num(v.flat[i])} m/s gives beta = {beta.flat[i]:.4g} > {BETA_MAX:g}; valid "
                          f"range: beta <= {BETA_MAX:g} (eps ~ beta^-5 < 1e-15 beyond)")
     names = ("eps", "tau", "x_max", "kinetic", "stored", "viscous", "snap_in_loss", "break_loss",
              "residual")

@@ -370,7 +370,7 @@ def fit_damping(v, eps, sigma=None, *, E: float, nu: float, rho: float, d: float
     if e.shape != v.shape or v.ndim != 1:
         raise ValueError(f"eps has shape {e.shape}; valid: one value per impact velocity, shape {v.shape}")
     if np.any(~np.isfinite(e) | (e < 0) | (e > 1)):
-        raise ValueError(f"eps contains {e[~((e >= 0) & (e <= 1))][0]!r}; valid range: [0, 1]")
+        raise ValueError(f"eps contains {V.num(e[~((e >= 0) & (e <= 1))][0])}; valid range: [0, 1]")
     if sigma is not None:
         s = np.asarray(sigma, dtype=float)
         if s.shape != v.shape or np.any(~np.isfinite(s) | (s <= 0)):

@@ -346,3 +346,13 @@ def test_undamped_direct_integration_is_exactly_elastic(method):
     for b in (1e-12, 1e-3) if method in ("direct", "RK45") else (1e-3,):  # implicit solvers are slow at rtol 1e-13
         r = solve_reduced(b, method="DOP853" if method == "direct" else method)
         assert r.eps <= 1.0 and r.eps == 1.0 - r.one_minus_eps
+
+
+def test_fit_and_cohesion_messages_show_numbers_plainly():
+    from physics import cohesion
+
+    with pytest.raises(ValueError, match=r"^eps contains 1\.5; valid range") as ex:
+        fit_damping(np.array([1.0, 2.0]), np.array([0.5, 1.5]), **SPHERE)
+    with pytest.raises(ValueError, match=r"^v = 1000000000\.0 m/s gives beta") as ex2:
+        cohesion.cohesive_collide(np.array([1e9]), gamma=0.01, D=1e7, **dict(MCC, d=1e-6))
+    assert "np." not in str(ex.value) + str(ex2.value)
