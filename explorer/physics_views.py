@@ -62,6 +62,13 @@ def _table(rows) -> str:
     return f"<table class='hkk-readout'>{body}</table>"
 
 
+def gravity_search_max() -> float:
+    """The highest impact velocity the cutoff search tries [m/s] (a cutoff above it reads as this)."""
+    from physics.gravity import V_SEARCH_MAX
+
+    return V_SEARCH_MAX
+
+
 def _finite(a) -> np.ndarray:
     return np.asarray(a, dtype=float)
 
@@ -184,7 +191,8 @@ class GravityView(_PhysicsView):
         e1 = g.drop_eps[0] if len(g.drop_v) else float("nan")
         r1 = g.drop_eps_rebound[0] if len(g.drop_v) else float("nan")
         self.readout.object = _table([
-            ("cutoff velocity", g.v_cutoff, "m/s", "no rebound below"),
+            ("cutoff velocity", g.v_cutoff, "m/s", "no rebound below") if ok or g.v_cutoff == 0 else
+            ("cutoff velocity", gravity_search_max(), "m/s", "above: no rebound up to this"),
             ("\u03b4\u2080 (rest)", g.delta_0, "m", "m g = (4/3) E r^1/2 \u03b4\u2080^3/2"),
             ("drop height H", g.H, "m", "100 d"),
             ("first impact", first, "m/s", "\u221a(2 g H)"),

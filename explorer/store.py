@@ -304,8 +304,12 @@ def _gravity_view(E, nu, rho, D, d) -> GravityViewData:
     dr = gravity.drop(E=E, nu=nu, rho=rho, d=d, D=D, H=H)
     vc = dr.v_cutoff
     v_first = math.sqrt(2.0 * dr.g * H)
-    hi = max(GRAVITY_SPAN * vc, 2.0 * v_first)
-    lo = vc * (1.0 + 1e-4) if vc > 0 else hi / GRAVITY_SPAN
+    if math.isfinite(vc):
+        hi = max(GRAVITY_SPAN * vc, 2.0 * v_first)
+        lo = vc * (1.0 + 1e-4) if vc > 0 else hi / GRAVITY_SPAN
+    else:  # no rebound at any impact velocity up to gravity.V_SEARCH_MAX: span the drop's own velocity
+        hi = 2.0 * v_first
+        lo = hi / GRAVITY_SPAN
     v = np.geomspace(lo, hi, N_GRAVITY)
     gc = gravity.restitution_with_gravity(v, E=E, nu=nu, rho=rho, d=d, D=D)
     ok = np.asarray(gc.rebounds, bool) & np.isfinite(gc.eps)

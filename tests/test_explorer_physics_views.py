@@ -140,3 +140,13 @@ def test_app_wires_both_views_and_notes_say_where_they_are():
     dash.state.reset()  # gravity off, gamma 0: both hidden
     assert not root.gravity_view.panel.visible and not root.cohesion_view.panel.visible
     assert math.isfinite(root.gravity_view.cutoff.location)
+
+
+def test_gravity_view_of_a_sphere_that_never_rebounds():
+    """A tiny, strongly damped sphere: no rebound up to the search's top velocity is a readout, not an error."""
+    st = DashboardState(gravity=True, d=1e-7, D=1e7)
+    view = GravityView(st)
+    g = view.data
+    assert g is not None and g.v_cutoff == float("inf") and len(g.drop_v) == 0
+    assert not view.alert.visible and not view.cutoff.visible
+    assert "no rebound up to" in view.readout.object and "inf" not in view.readout.object.lower()
