@@ -84,6 +84,14 @@ def _restitution(args) -> int:
     if args.json:
         print(json.dumps(out))
         return 0
+    if args.csv:
+        from .tabular import to_csv
+
+        cols = {"v [m/s]": out["v"], "eps [-]": out["eps"], "tau [s]": out["tau"]}
+        if "captured" in out:
+            cols["captured"] = out["captured"]
+        print(to_csv(cols), end="")
+        return 0
     head = f"{'v [m/s]':>14} {'eps [-]':>18} {'tau [s]':>14}"
     if "captured" in out:
         head += "  captured"
@@ -143,7 +151,9 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--jkr-damping", choices=("eq10", "eq16", "critical"), default="eq10",
                    help="dissipation with cohesion: eq. 10 (D a ddelta, default), eq. 16, or the critically "
                    "damped spring of eq. 6 with eps = 0")
-    r.add_argument("--json", action="store_true", help='print {"v": [...], "eps": [...], "tau": [...]} (SI)')
+    fmt = r.add_mutually_exclusive_group()
+    fmt.add_argument("--json", action="store_true", help='print {"v": [...], "eps": [...], "tau": [...]} (SI)')
+    fmt.add_argument("--csv", action="store_true", help="print the table as CSV (header with units)")
     r.set_defaults(func=_restitution)
 
     t = sub.add_parser("tables", help="verify the data tables and show their provenance, or --rebuild them")

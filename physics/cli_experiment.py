@@ -58,6 +58,16 @@ def _drop(args) -> int:
     if args.json:
         print(json.dumps(r.to_dict()))
         return 0
+    if args.csv:
+        from .tabular import to_csv
+
+        print(to_csv({"n": list(range(1, len(r.rebounds) + 1)), "v [m/s]": [b.v for b in r.rebounds],
+                      "eps [-]": [b.eps for b in r.rebounds],
+                      "eps_rebound [-]": [b.eps_rebound for b in r.rebounds],
+                      "tau [s]": [b.tau for b in r.rebounds]},
+                     comments=[f"drop d={args.d:g} m H={r.H:g} m g={g:g} m/s^2; eps at separation, eps_rebound "
+                               "= sqrt(h/H) from the rebound", f"stopped: {r.stopped}"]), end="")
+        return 0
     print(f"# sphere d={args.d:g} m dropped from H={r.H:g} m onto a plane, g={g:g} m/s^2")
     print("# eps: at separation (contact force zero, sphere still deformed); eps_rebound: speed back at "
           "delta = 0 over the impact speed, sqrt(h/H), what a drop test measures")
@@ -116,9 +126,11 @@ def register(subparsers) -> None:
                    "is estimated and reported")
     p.add_argument("--h-min", type=float, default=None,
                    help="stop once a rebound rises less than this height [m]")
-    p.add_argument("--json", action="store_true",
-                   help='print {"rebounds": [{"v", "eps", "eps_rebound"}, ...], "v_cutoff", "delta_0", ...} (SI); '
-                   'eps at separation, eps_rebound from the rebound (sqrt(h/H))')
+    fmt = p.add_mutually_exclusive_group()
+    fmt.add_argument("--csv", action="store_true", help="print the rebound table as CSV (header with units)")
+    fmt.add_argument("--json", action="store_true",
+                     help='print {"rebounds": [{"v", "eps", "eps_rebound"}, ...], "v_cutoff", "delta_0", ...} (SI); '
+                     'eps at separation, eps_rebound from the rebound (sqrt(h/H))')
     p.set_defaults(func=_drop)
 
     f = subparsers.add_parser("fit", help="fit the damping constant D to ball-drop data (Sec. IV A)")

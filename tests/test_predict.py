@@ -82,3 +82,26 @@ def test_material_is_required_and_bad_input_is_one_line(capsys):
             rc = stop.code
         err = capsys.readouterr().err
         assert rc == 2 and err.count("\n") == 1 and "error:" in err
+
+
+def test_csv_of_the_table_printing_subcommands_parses_to_the_json(capsys):
+    """--csv on restitution and drop: the same numbers as --json, full precision, units in the header."""
+    import csv
+    import io
+
+    def rows(args):
+        assert main(args) == 0
+        return [r for r in csv.reader(io.StringIO(capsys.readouterr().out)) if r and not r[0].startswith("#")]
+
+    base = ["restitution", *MCC, "--d", "1e-4", "--D", "12000", "--v", "0.1", "1", "7"]
+    got = rows([*base, "--csv"])
+    assert got[0] == ["v [m/s]", "eps [-]", "tau [s]"]
+    assert main([*base, "--json"]) == 0
+    js = json.loads(capsys.readouterr().out)
+    assert [float(r[1]) for r in got[1:]] == js["eps"] and [float(r[2]) for r in got[1:]] == js["tau"]
+    drop = ["drop", *MCC, "--d", "1e-4", "--D", "12000"]
+    got = rows([*drop, "--csv"])
+    assert main([*drop, "--json"]) == 0
+    js = json.loads(capsys.readouterr().out)
+    assert got[0] == ["n", "v [m/s]", "eps [-]", "eps_rebound [-]", "tau [s]"]
+    assert [float(r[3]) for r in got[1:]] == [b["eps_rebound"] for b in js["rebounds"]]
