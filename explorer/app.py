@@ -14,6 +14,8 @@ import panel as pn
 if not __package__:  # `panel serve explorer/app.py` runs this file as a script, outside its package
     sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
+from explorer.dem_card import DemCard  # noqa: E402
+from explorer.downloads import DataDownloads  # noqa: E402
 from explorer.physics_views import CohesionView, GravityView  # noqa: E402
 from explorer.links import bind_location  # noqa: E402
 from explorer.state import DashboardState  # noqa: E402
@@ -123,6 +125,7 @@ def create_app(state: DashboardState | None = None) -> pn.viewable.Viewable:
     dash.anim_card = anim_card  # collapsed, the animation is not updated; opened, it catches up
     anim_card.param.watch(lambda e: dash.update_trace() if not e.new else None, "collapsed")
     gravity_view, cohesion_view = GravityView(state), CohesionView(state)  # shown only when switched on
+    downloads, dem_card = DataDownloads(state), DemCard(state)  # compute on click / while open
     tour_row = pn.Row(tour.panel, styles=_CARD, margin=(8, 6), sizing_mode="stretch_width")
     rule_row = pn.Row(dash.rule, styles=_CARD, margin=(8, 6), sizing_mode="stretch_width")
     dash.trace_card.styles = {**dash.trace_card.styles, **flex_item(PLOT_BASIS, 2, 1)}
@@ -140,13 +143,15 @@ def create_app(state: DashboardState | None = None) -> pn.viewable.Viewable:
         help_card.visible = not big
         # projector: the curves first (on the first screen of a 1024 x 768 projector), the tour below them
         first = [plots, rule_row, tour_row] if big else [tour_row, rule_row, plots]
-        main.objects = [dash.alert, *first, gravity_view.slot, cohesion_view.slot, trace_row, anim_card, help_card]
+        main.objects = [dash.alert, *first, gravity_view.slot, cohesion_view.slot, trace_row, anim_card,
+                        downloads.panel, dem_card.panel, help_card]
 
     state.param.watch(projector, "projector")
     projector()
     root.dashboard = dash  # for tests and the screenshot command
     root.tour = tour
     root.gravity_view, root.cohesion_view = gravity_view, cohesion_view
+    root.downloads, root.dem_card = downloads, dem_card
     return root
 
 

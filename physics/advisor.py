@@ -221,6 +221,8 @@ def allowed_reduced_step(beta: float, tol: float, criterion: str = "force", *, s
     """
     V.choice("scheme", scheme, SCHEMES)
     ok = lambda j: _err_j(beta, criterion, j, _budget, scheme) <= tol  # noqa: E731
+    if scheme == "velocity-verlet":
+        return _allowed_first_order(beta, tol, criterion, ok, _budget)
     # Coarse search by octaves for a passing pair (j, j + 8).
     j = 0
     while not (ok(j) and ok(j + _WINDOW)):
@@ -234,6 +236,34 @@ def allowed_reduced_step(beta: float, tol: float, criterion: str = "force", *, s
     while not all(ok(i) for i in range(j, j + _WINDOW + 1)):
         j += 1
     while j > 0 and ok(j - 1):
+        j -= 1
+    _, tau = _exact(beta, criterion)
+    return tau / _n(j)
+
+
+def _allowed_first_order(beta, tol, criterion, ok, budget) -> float:
+    """The ladder search for a first-order scheme whose worst-phase error is smooth in the step.
+
+    The error of LAMMPS's velocity Verlet is ``~ C(beta) h`` and, as a maximum over start phases,
+    does not oscillate: one run at 16 steps per collision predicts the ladder step for ``tol``, a walk
+    of single ladder steps settles it, and the step half as large is checked too (the window of the
+    leap-frog search, cut to its end points).
+    """
+    j0 = 2 * _LADDER_PER_OCTAVE  # 16 steps per collision
+    e0 = _err_j(beta, criterion, j0, budget, "velocity-verlet")
+    if math.isfinite(e0) and e0 > 0.0:
+        j = max(0, j0 + int(math.floor(_LADDER_PER_OCTAVE * math.log2(e0 / tol))))
+    else:
+        j = j0
+    while not (ok(j) and ok(j + _WINDOW)):
+        j += 1
+        if j + _WINDOW > _J_MAX:
+            best = min(e for (b, c, _, s), e in _ERR_CACHE.items()
+                       if b == beta and c == criterion and s == "velocity-verlet")
+            raise ValueError(f"tol = {tol:g} is out of reach: at beta = {beta:.3g} the velocity-verlet's eps "
+                             f"error is still {best:.2g} with {_n(_J_MAX):.3g} steps per collision; valid: "
+                             f"tol >= {2.0 * best:.2g} here")
+    while j > 0 and ok(j - 1) and ok(j - 1 + _WINDOW):
         j -= 1
     _, tau = _exact(beta, criterion)
     return tau / _n(j)

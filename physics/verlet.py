@@ -52,7 +52,11 @@ def _run(beta: float, h: float, criterion: str, phase: float, max_steps: int) ->
             touched = True
             r = math.sqrt(x)
             f = x * r + beta * r * ph
-            a = -(0.0 if limit and f < 0.0 else f)
+            if limit and f < 0.0:
+                # Clipped: from here a = 0, p stays p_half < 0, x falls and x + beta p with it, so
+                # the force stays clipped until delta = 0: the rebound speed is final at this step.
+                return -ph, n
+            a = -f
         else:
             if touched:  # contact over: from here the sphere flies at p_half
                 return -ph, n
@@ -89,7 +93,7 @@ def eps_velocity_verlet(beta: float, h: float, *, criterion: str = "force", phas
 
 
 def steps_velocity_verlet(beta: float, h: float, *, criterion: str = "force", phase: float = 0.0) -> int:
-    """Steps from the start to the first step after contact (one LAMMPS run of the collision)."""
+    """Steps from the start to the step after which the velocity is final (force clipped, or contact over)."""
     b, h, phase = _check(beta, h, criterion, phase)
     return _run(b, h, criterion, phase, MAX_STEPS)[1]
 
