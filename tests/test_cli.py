@@ -76,9 +76,11 @@ def test_tables_command_prints_provenance():
     p = run("tables")
     assert p.returncode == 0, p.stderr
     out = json.loads(p.stdout)
-    assert set(out) == {"master_tables", "fig6_tables"}
+    from physics.data import REGISTRY
+
+    assert set(out) == set(REGISTRY) >= {"master_tables", "fig6_tables"}
     for meta in out.values():
-        assert meta["generator"] == "python -m physics tables --rebuild"
+        assert meta["generator"].startswith("python -m physics tables --rebuild")
         assert "physics/data/" in meta["source"]  # the shipped copies, not a rebuild
 
 

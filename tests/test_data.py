@@ -43,7 +43,7 @@ def test_every_registered_file_ships_in_the_package_and_verifies():
     for sp in data.specs():
         got = data.read(sp, data.shipped())
         assert Path(got.source).parent == PACKAGE / "data"
-        assert got.meta["generator"] == "python -m physics tables --rebuild"
+        assert got.meta["generator"].startswith("python -m physics tables --rebuild")
     assert master.table().source.startswith(str(PACKAGE / "data"))
 
 

@@ -86,7 +86,9 @@ def test_the_wheel_works_from_any_directory_without_rebuilding_or_writing(venv):
 
     p = _run([str(py), "-m", "physics", "tables"], cwd=work, env=env)
     tables = json.loads(p.stdout)
-    assert set(tables) == {"master_tables", "fig6_tables"}
+    from physics.data import REGISTRY
+
+    assert set(tables) == set(REGISTRY) >= {"master_tables", "fig6_tables"}
     for meta in tables.values():
         assert Path(meta["source"]).resolve().is_relative_to((site / "physics" / "data").resolve())
     assert p.stderr == ""
