@@ -148,6 +148,9 @@ def create_app(state: DashboardState | None = None) -> pn.viewable.Viewable:
 
     state.param.watch(projector, "projector")
     projector()
+    if pn.state.curdoc is not None and pn.state.curdoc.session_context is not None:
+        views = (dash, gravity_view, cohesion_view)
+        pn.state.on_session_destroyed(lambda _ctx: [v.close() for v in views])
     root.dashboard = dash  # for tests and the screenshot command
     root.tour = tour
     root.gravity_view, root.cohesion_view = gravity_view, cohesion_view

@@ -19,11 +19,23 @@ def _configure_serve(p: argparse.ArgumentParser) -> None:
     p.add_argument("--port", type=int, default=5006, help="TCP port (default 5006; 0 picks a free one)")
     p.add_argument("--address", default="127.0.0.1", help="address to listen on (default 127.0.0.1)")
     p.add_argument("--show", action="store_true", help="open a browser tab")
+    p.add_argument("--num-procs", type=int, default=1, metavar="N",
+                   help="server processes sharing the port (default 1; 0: one per core); each has its own "
+                        "sessions and worker pool")
+    p.add_argument("--workers", type=int, default=None, metavar="N",
+                   help="worker processes per server process for the integrations (default 2)")
+    p.add_argument("--allow-websocket-origin", action="append", default=[], metavar="HOST[:PORT]",
+                   help="also accept pages served under this host (behind a reverse proxy); repeatable")
+    p.add_argument("--use-xheaders", action="store_true",
+                   help="trust X-Real-Ip / X-Forwarded-For / X-Scheme from a reverse proxy")
 
 
 def _run_serve(args: argparse.Namespace) -> int:
     import panel as pn
 
+    import os
+
+    from . import pool
     from .app import create_app
     from .csp import ContentSecurityPolicy
     from .transport import configure
@@ -32,10 +44,26 @@ def _run_serve(args: argparse.Namespace) -> int:
 
     if not 0 <= args.port <= 65535:
         return cliparse.fail("explorer serve", f"port = {args.port} is out of range; valid range: [0, 65535]")
+    if not 0 <= args.num_procs <= 64:
+        return cliparse.fail("explorer serve", f"num-procs = {args.num_procs} is out of range; valid range: [0, 64]")
+    if args.num_procs != 1 and args.port == 0:
+        return cliparse.fail("explorer serve", f"num-procs = {args.num_procs} needs a fixed --port (the processes "
+                                               "share it)")
+    if args.workers is not None:
+        try:
+            pool.configure(args.workers)
+        except ValueError as exc:
+            return cliparse.fail("explorer serve", str(exc))
     origins = [f"{h}:{args.port}" for h in {args.address, "localhost", "127.0.0.1"}]
-    pn.serve({"/": create_app}, port=args.port, address=args.address, show=args.show,
-             websocket_origin=origins, title="HKK collision explorer", print_url=True,
-             transforms=[ContentSecurityPolicy])
+    origins += args.allow_websocket_origin
+    # with N processes the server forks inside pn.serve: from here on this is one of them
+    server = pn.serve({"/": create_app}, port=args.port, address=args.address, show=args.show,
+                      websocket_origin=origins, title="HKK collision explorer", print_url=True,
+                      transforms=[ContentSecurityPolicy], num_procs=args.num_procs or os.cpu_count() or 1,
+                      use_xheaders=args.use_xheaders, start=False)
+    pool.start(wait=False)  # this process's workers start now, with the server, not on the first request
+    server.start()
+    server.io_loop.start()
     return 0
 
 

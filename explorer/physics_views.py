@@ -19,9 +19,9 @@ import panel as pn
 from bokeh.models import ColumnDataSource, DataRange1d, Legend, Range1d, Span
 from bokeh.plotting import figure
 
-from . import store
-from .state import DashboardState, format_html
-from .views import COLORS, CSS, _CARD, _bokeh_edit, _html
+from . import pool, store
+from .state import DashboardState, format_html, format_si
+from .views import COLORS, CSS, _CARD, _bokeh_edit, _html, _served_doc
 
 __all__ = ["GravityView", "CohesionView", "GRAVITY_CAPTION", "COHESION_CAPTION"]
 
@@ -84,6 +84,7 @@ class _PhysicsView:
         self.state = state
         self.stale = True
         self.computed = 0  # number of backend calls made (for tests)
+        self._job: pool.Latest | None = None  # this session's requests to the worker pool
         self.alert = _html("", visible=False, margin=(0, 6), sizing_mode="stretch_width")
         self.readout = _html("", width=360, margin=(4, 8))
         self.caption = _html("", css_classes=["hkk-note"], sizing_mode="stretch_width", margin=(0, 10))
@@ -116,9 +117,58 @@ class _PhysicsView:
         if self.panel.visible and self.stale:
             self.update()
 
+    def request(self) -> tuple:
+        """``(store function, keyword arguments)`` of this view's data."""
+        raise NotImplementedError
+
+    def show(self, data) -> None:
+        """Draw the data :meth:`request` returns."""
+        raise NotImplementedError
+
+    def update(self):
+        """Recompute and draw: in a server session in the worker pool (:mod:`explorer.pool`: the
+        event loop stays free, a newer request supersedes this one, the last good view stays shown
+        meanwhile with a busy indicator), elsewhere at once."""
+        fn, kw = self.request()
+        self.computed += 1
+        doc = _served_doc()
+        if doc is None:
+            try:
+                data = fn(**kw)
+            except Exception as exc:  # noqa: BLE001 - any backend failure: keep the last good view
+                self._error(exc)
+                return
+            self._show(data)
+            return
+        if self._job is None:
+            self._job = pool.Latest(doc, self._show, self._error, self._busy, self.title[4:].capitalize())
+        self._job.start(fn, **kw)
+
+    def close(self):
+        """The session is gone: drop pool requests still on the way."""
+        if self._job is not None:
+            self._job.close()
+
+    def _busy(self, flag: bool):
+        self.panel.loading = flag
+
+    @_bokeh_edit
+    def _show(self, data):
+        self.alert.visible = False
+        self.stale = False
+        self.show(data)
+
+    @_bokeh_edit
     def _error(self, exc: Exception):
-        self.alert.object = (f"<div class='hkk-alert'><b>{self.title} failed; showing the last good view.</b> "
-                             f"{html.escape(type(exc).__name__)}: {html.escape(str(exc))}</div>")
+        if isinstance(exc, pool.StillComputing):
+            self._notice(f"<b>{html.escape(str(exc))}.</b>")
+            return
+        self._notice(f"<b>{html.escape(self.title)} failed; showing the last good view.</b> "
+                     f"{html.escape(type(exc).__name__)}: {html.escape(str(exc))}")
+
+    def _notice(self, markup: str):
+        """Show a message (``markup``: escaped text only) above the view."""
+        self.alert.object = f"<div class='hkk-alert'>{markup}</div>"
         self.alert.visible = True
 
 
@@ -168,16 +218,11 @@ class GravityView(_PhysicsView):
         return bool(self.state.gravity)
 
     @_bokeh_edit
-    def update(self):
+    def request(self):
         st = self.state
-        try:
-            self.computed += 1
-            g = store.gravity_view(E=st.E, nu=st.nu, rho=st.rho, D=st.D, d=st.d)
-        except Exception as exc:  # noqa: BLE001 - any backend failure: keep the last good view
-            self._error(exc)
-            return
-        self.alert.visible = False
-        self.stale = False
+        return store.gravity_view, dict(E=st.E, nu=st.nu, rho=st.rho, D=st.D, d=st.d)
+
+    def show(self, g):
         self.src.data = {"v": _finite(g.v), "eps": _finite(g.eps)}
         self.src0.data = {"v": _finite(g.v0), "eps": _finite(g.eps0)}
         self.drop_src.data = {"v": _finite(g.drop_v), "eps": _finite(g.drop_eps),
@@ -187,7 +232,16 @@ class GravityView(_PhysicsView):
         if ok:
             self.cutoff.location = g.v_cutoff
         self.data = g
-        first = g.drop_v[0] if len(g.drop_v) else float("nan")
+        first = g.v_first
+        if g.drop_stopped != "rest":
+            st = self.state
+            more = (f"about {format_si(g.drop_remaining)} more follow" if math.isfinite(g.drop_remaining)
+                    else "more follow")
+            self._notice(
+                f"<b>The drop from H = 100 d is followed for its first {len(g.drop_v)} rebounds</b> (a nearly "
+                f"elastic sphere: D = {html.escape(format_si(st.D))} Pa s, d = {html.escape(format_si(st.d))} m); "
+                f"{more} (an estimate on the master curve), more than the dashboard integrates per request. "
+                "Raise D or d to follow it to rest, or run <code>python -m physics drop</code>.")
         e1 = g.drop_eps[0] if len(g.drop_v) else float("nan")
         r1 = g.drop_eps_rebound[0] if len(g.drop_v) else float("nan")
         self.readout.object = _table([
@@ -196,7 +250,8 @@ class GravityView(_PhysicsView):
             ("\u03b4\u2080 (rest)", g.delta_0, "m", "m g = (4/3) E r^1/2 \u03b4\u2080^3/2"),
             ("drop height H", g.H, "m", "100 d"),
             ("first impact", first, "m/s", "\u221a(2 g H)"),
-            ("rebounds", float(len(g.drop_v)), "", ""),
+            ("rebounds", float(len(g.drop_v)), "", "" if g.drop_stopped == "rest" else
+             f"+ ~{format_si(g.drop_remaining, 3)} estimated"),
             ("1st bounce \u03b5 at separation", e1, "", "force zero, still deformed"),
             ("1st bounce \u03b5 rebound", r1, "", "\u221a(h/H), what a drop test measures"),
         ])
@@ -250,19 +305,14 @@ class CohesionView(_PhysicsView):
         return self.state.gamma > 0
 
     @_bokeh_edit
-    def update(self):
+    def request(self):
         st = self.state
-        kw = dict(E=st.E, nu=st.nu, rho=st.rho, D=st.D, d=st.d, target=st.target)
-        try:
-            self.computed += 1
-            c = store.cohesion_curve(**kw, gamma=st.gamma)
-            f6 = store.fig6_curve(**kw)
-            e_now, v_star, d_c = store.fig6_point(**kw, gamma=st.gamma)
-        except Exception as exc:  # noqa: BLE001 - any backend failure: keep the last good view
-            self._error(exc)
-            return
-        self.alert.visible = False
-        self.stale = False
+        return store.cohesion_view, dict(E=st.E, nu=st.nu, rho=st.rho, D=st.D, d=st.d, target=st.target,
+                                         gamma=st.gamma)
+
+    def show(self, data):
+        st = self.state
+        c, f6, (e_now, v_star, d_c) = data
         cap = np.asarray(c.captured, bool)
         # the line only through rebounds (NaN gaps where captured); captured points at the bottom
         self.src.data = {"v": _finite(c.v), "eps": np.where(cap, np.nan, _finite(c.eps))}

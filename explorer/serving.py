@@ -12,7 +12,8 @@ import time
 import urllib.request
 from pathlib import Path
 
-__all__ = ["free_port", "served", "CHROMIUM", "CHROMIUM_ARGS", "launch_chromium", "wait_for_curves"]
+__all__ = ["free_port", "served", "CHROMIUM", "CHROMIUM_ARGS", "launch_chromium", "wait_for_curves",
+           "BokehClient", "rss_mb"]
 
 CHROMIUM = "/usr/bin/chromium"
 CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
@@ -85,3 +86,72 @@ def wait_for_curves(page, timeout: float = 30_000):
     """Wait until the eps_curve has data; returns it."""
     page.wait_for_function(f"() => {{ const c = ({CURVE_JS})(); return c && c.v.length > 0; }}", timeout=timeout)
     return page.evaluate(CURVE_JS)
+
+
+def rss_mb(pid: int) -> float:
+    """Resident memory [MB] of process ``pid`` (Linux ``/proc``)."""
+    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+        if line.startswith("VmRSS:"):
+            return int(line.split()[1]) / 1024
+    return float("nan")
+
+
+class BokehClient:
+    """One Bokeh client session of the served dashboard: what a browser sends, without rendering.
+
+    Use from one thread (each client has its own Tornado loop, run only inside :meth:`run_until`).
+    """
+
+    def __init__(self, url: str, arguments: dict | None = None):
+        import panel  # noqa: F401 - registers Panel's Bokeh models, which the pulled document holds
+        from bokeh.client import pull_session
+        from bokeh.document.events import MessageSentEvent
+        from bokeh.events import DocumentReady
+
+        self.session = pull_session(url=url, arguments=arguments)  # arguments: the page's query
+        self.doc = self.session.document
+        # A browser sends DocumentReady once it has rendered; Panel holds back model updates until then.
+        self.doc.callbacks.trigger_on_change(MessageSentEvent(self.doc, "bokeh_event", DocumentReady()))
+        self._conn = self.session._connection  # its loop processes the server's messages
+        self._waiting = False  # a message-reading coroutine left waiting by a timeout stop
+        self.run_until(lambda: False, 1.0)  # let the server take DocumentReady in
+
+    def run_until(self, pred, timeout: float) -> bool:
+        """Process the server's messages until ``pred()`` or ``timeout`` seconds; returns ``pred()``.
+
+        (ClientConnection's own ``_loop_until`` has no timeout, and a second reader must not start.)
+        """
+        if pred():
+            return True
+        conn, fired = self._conn, []
+
+        def on_timeout():
+            fired.append(1)
+            conn._loop.stop()
+
+        conn._until_predicate = pred
+        stop = conn._loop.call_later(timeout, on_timeout)
+        if not self._waiting:
+            conn._loop.add_callback(conn._next)
+        conn._loop.start()
+        conn._loop.remove_timeout(stop)
+        self._waiting = bool(fired)
+        return pred()
+
+    def slider(self, label_start: str):
+        """The Bokeh slider whose title starts with ``label_start`` (e.g. ``"E ["``)."""
+        return next(m for m in self.doc.models
+                    if type(m).__name__ == "Slider" and str(m.title).startswith(label_start))
+
+    @staticmethod
+    def release(slider, x: float) -> None:
+        """What the browser sends when a slider is let go at ``x`` (``value_throttled``)."""
+        slider.set_from_json("value_throttled", x)
+
+    def alerts(self) -> str:
+        """The texts of the page's visible alerts (messages), joined."""
+        return "\n".join(m.text for m in self.doc.models
+                         if isinstance(getattr(m, "text", None), str) and "hkk-alert" in m.text and m.visible)
+
+    def close(self) -> None:
+        self.session.close()

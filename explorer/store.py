@@ -2,8 +2,9 @@
 
 Every function here calls :mod:`physics` (``collide``, ``trace``, ``scaling.shift``,
 ``closed_forms``) and packs the answer for the views; nothing is computed here that the backend
-does not compute. Results are cached with :func:`panel.cache` (LRU, bounded, shared by all
-sessions of the process) under keys quantised to 12 significant figures.
+does not compute. Results are cached (LRU, bounded, shared by all sessions of the process) under
+keys quantised to 12 significant figures. The module imports no Panel: the dashboard's worker
+processes (:mod:`explorer.pool`) run these functions too.
 
 The eps(v) curve grid
 ---------------------
@@ -17,11 +18,11 @@ browser's in-drag rescaling (:mod:`explorer.clientside`) lands on the server's e
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
 import numpy as np
-import panel as pn
 
 import physics
 from physics import closed_forms, reduced, scaling, trace_table
@@ -31,7 +32,7 @@ from .presets import DEFAULT_PRESET, PRESETS
 
 __all__ = [
     "CurveData", "PointData", "TraceData", "CANONICAL_V", "curves", "point", "trace", "trace_from_table",
-    "curve_shift", "quantise", "gravity_view", "cohesion_curve", "fig6_curve", "fig6_point",
+    "curve_shift", "quantise", "gravity_view", "cohesion_curve", "fig6_curve", "fig6_point", "cohesion_view",
 ]
 
 #: Canonical impact velocities [m/s] of the MCC preset (free sphere, d = 100 um): beta from 1e-3 to 100
@@ -94,7 +95,7 @@ class CurveData:
     method: str
 
 
-@pn.cache(max_items=64, policy="LRU")
+@functools.lru_cache(maxsize=64)
 def _curves(E, nu, rho, D, d, target, criterion) -> CurveData:
     method, n = "table", N_TABLE
     col = _collision(E, nu, rho, D, d, target)
@@ -128,7 +129,7 @@ class PointData:
     delta_max: float
 
 
-@pn.cache(max_items=256, policy="LRU")
+@functools.lru_cache(maxsize=256)
 def _point(E, nu, rho, D, d, target, criterion, v) -> PointData:
     r = physics.collide(np.array([v]), target=target, E=E, nu=nu, rho=rho, d=d, D=D, criterion=criterion,
                         method="table")
@@ -198,7 +199,7 @@ def _table_trace(col: Collision, criterion: str, v: float, points: int) -> Trace
     )
 
 
-@pn.cache(max_items=32, policy="LRU")
+@functools.lru_cache(maxsize=32)
 def _trace(E, nu, rho, D, d, target, criterion, v, points) -> TraceData:
     tab = _table_trace(_collision(E, nu, rho, D, d, target), criterion, v, points)
     if tab is not None:
@@ -257,6 +258,11 @@ N_GRAVITY = 40
 GRAVITY_SPAN = 1e4
 #: Drop height of the rebound sequence, in diameters (Sec. IV B: H = 100 d).
 DROP_HEIGHT_D = 100.0
+#: Rebounds of that drop the dashboard integrates (~5 ms each): with the cutoff search and the
+#: N_GRAVITY impacts of the curve this bounds the view's cost before it starts (about a second on one
+#: core at most). A nearly elastic sphere (small D) bounces thousands of times: the list then ends
+#: here and the rest of the series is estimated (:func:`physics.gravity.drop`).
+DROP_MAX_REBOUNDS = 60
 #: Points of the cohesive eps(v) curve (~ms to tens of ms each, physics.cohesion).
 N_COHESION = 40
 #: Velocity window [m/s] of the cohesive eps(v) curve (the eps(v) plot's window), cut at BETA_MAX.
@@ -280,8 +286,14 @@ class GravityViewData:
     drop_v, drop_eps, drop_eps_rebound : ndarray
         Rebound sequence of a drop from ``H`` (:func:`physics.gravity.drop`) [m/s], [-]: each bounce's
         eps at separation and from the rebound (``sqrt(h/H)``).
-    H, v_cutoff, delta_0 : float
-        Drop height [m], cutoff velocity [m/s], equilibrium overlap [m].
+    H, v_first, v_cutoff, delta_0 : float
+        Drop height [m], first impact velocity ``sqrt(2 g H)`` [m/s], cutoff velocity [m/s],
+        equilibrium overlap [m].
+    drop_stopped : str
+        Why the rebound list ends (:class:`physics.gravity.DropResult`): ``"rest"`` (the whole
+        series) or ``"max_rebounds"`` (:data:`DROP_MAX_REBOUNDS` reached).
+    drop_remaining, drop_remaining_time : float
+        Rebounds still to come after the list and their flight time [s] (estimates; 0 at rest).
     """
 
     v: np.ndarray
@@ -292,16 +304,20 @@ class GravityViewData:
     drop_eps: np.ndarray
     drop_eps_rebound: np.ndarray
     H: float
+    v_first: float
     v_cutoff: float
     delta_0: float
+    drop_stopped: str
+    drop_remaining: float
+    drop_remaining_time: float
 
 
-@pn.cache(max_items=32, policy="LRU")
+@functools.lru_cache(maxsize=32)
 def _gravity_view(E, nu, rho, D, d) -> GravityViewData:
     from physics import gravity
 
     H = DROP_HEIGHT_D * d
-    dr = gravity.drop(E=E, nu=nu, rho=rho, d=d, D=D, H=H)
+    dr = gravity.drop(E=E, nu=nu, rho=rho, d=d, D=D, H=H, max_rebounds=DROP_MAX_REBOUNDS)
     vc = dr.v_cutoff
     v_first = math.sqrt(2.0 * dr.g * H)
     if math.isfinite(vc):
@@ -320,11 +336,13 @@ def _gravity_view(E, nu, rho, D, d) -> GravityViewData:
         v=v[ok], eps=np.asarray(gc.eps, float)[ok], v0=v0, eps0=np.asarray(r0.eps, float),
         drop_v=np.array([r.v for r in dr.rebounds], float), drop_eps=np.array([r.eps for r in dr.rebounds], float),
         drop_eps_rebound=np.array([r.eps_rebound for r in dr.rebounds], float),
-        H=H, v_cutoff=float(vc), delta_0=float(dr.delta_0))
+        H=H, v_first=v_first, v_cutoff=float(vc), delta_0=float(dr.delta_0), drop_stopped=dr.stopped,
+        drop_remaining=float(dr.remaining), drop_remaining_time=float(dr.remaining_time))
 
 
 def gravity_view(*, E, nu, rho, D, d) -> GravityViewData:
-    """Fig. 5a data of the current sphere on a plane with gravity (~0.3 s; cached)."""
+    """Fig. 5a data of the current sphere on a plane with gravity (0.3-1 s, bounded by
+    :data:`DROP_MAX_REBOUNDS`; cached)."""
     q = quantise
     return _gravity_view(q(E), q(nu), q(rho), q(D), q(d))
 
@@ -345,7 +363,7 @@ class CohesionCurveData:
     captured: np.ndarray
 
 
-@pn.cache(max_items=32, policy="LRU")
+@functools.lru_cache(maxsize=32)
 def _cohesion_curve(E, nu, rho, D, d, target, gamma) -> CohesionCurveData:
     from physics import cohesion, jkr
     from physics.geometry import target_geometry
@@ -382,7 +400,7 @@ class Fig6Data:
     gamma_c: float
 
 
-@pn.cache(max_items=32, policy="LRU")
+@functools.lru_cache(maxsize=32)
 def _fig6(E, nu, rho, D, d, target) -> Fig6Data:
     from physics import cohesion
 
@@ -405,7 +423,7 @@ def fig6_curve(*, E, nu, rho, D, d, target) -> Fig6Data:
     return _fig6(q(E), q(nu), q(rho), q(D), q(d), target)
 
 
-@pn.cache(max_items=256, policy="LRU")
+@functools.lru_cache(maxsize=256)
 def _fig6_point(E, nu, rho, D, d, target, gamma) -> tuple:
     from physics import cohesion
 
@@ -418,3 +436,9 @@ def fig6_point(*, E, nu, rho, D, d, target, gamma) -> tuple:
     """``(eps_max [-], v_star [m/s], d_c [m])`` at the current surface energy (cached)."""
     q = quantise
     return _fig6_point(q(E), q(nu), q(rho), q(D), q(d), target, q(gamma))
+
+
+def cohesion_view(*, E, nu, rho, D, d, target, gamma) -> tuple:
+    """Everything the cohesion view draws: ``(cohesion_curve, fig6_curve, fig6_point)`` (cached)."""
+    kw = dict(E=E, nu=nu, rho=rho, D=D, d=d, target=target)
+    return cohesion_curve(**kw, gamma=gamma), fig6_curve(**kw), fig6_point(**kw, gamma=gamma)

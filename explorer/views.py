@@ -23,7 +23,7 @@ from bokeh.plotting import figure
 
 import physics
 
-from . import clientside, store, transport
+from . import clientside, pool, store, transport
 from .animation import Animation
 from .presets import PRESETS
 from .state import UNITS, DashboardState, LinkReading, format_html, format_si, parse_entry
@@ -266,6 +266,7 @@ class Dashboard:
         st = self.state
         self._last_ref = None
         self._trace_pending = False
+        self._trace_job: pool.Latest | None = None  # the session's trace requests to the worker pool
         self._pending: set[str] = set()
         self._tau_fitted = False  # the tau axis starts as a placeholder: fitted on the first update
         # --- data sources (updated in place) --------------------------------------------------
@@ -334,10 +335,11 @@ class Dashboard:
         self.trace_fig = self._trace_figure()
         self.animation = Animation(None, st.target, d=st.d, link_figure=self.trace_fig, strip=False)
         self._install_clientside()
-        self.trace_card = pn.Card(pn.pane.Bokeh(self.trace_fig, margin=0, sizing_mode="stretch_width"),
+        self.trace_pane = pn.pane.Bokeh(self.trace_fig, margin=0, sizing_mode="stretch_width")
+        self.trace_card = pn.Card(self.trace_pane,
                                   title="Fig. 1 \u2014 one collision at v", collapsed=False, styles=_CARD,
                                   margin=(6, 6), header_background="#ffffff", sizing_mode="stretch_width")
-        self.trace_card.param.watch(lambda e: self.update_trace() if not e.new else None, "collapsed")
+        self.trace_card.param.watch(lambda e: self._schedule_trace() if not e.new else None, "collapsed")
         # --- wiring --------------------------------------------------------------------------
         st.param.watch(lambda *_e: self._request("curves"), ["E", "nu", "rho", "D", "d", "target", "criterion",
                                                            "preset"])
@@ -505,9 +507,12 @@ class Dashboard:
             parts.append(f"<b>Repeated link parameters</b>:{items(reading.notes)}")
         self._notice("link", "".join(parts))
 
-    def _error(self, where: str, exc: Exception):
-        self._notice("compute", f"<b>{html.escape(where)} failed; showing the last good state.</b> "
-                                f"{html.escape(type(exc).__name__)}: {html.escape(str(exc))}")
+    def _error(self, where: str, exc: Exception, kind: str = "compute"):
+        if isinstance(exc, pool.StillComputing):
+            self._notice(kind, f"<b>{html.escape(str(exc))}.</b>")
+            return
+        self._notice(kind, f"<b>{html.escape(where)} failed; showing the last good state.</b> "
+                           f"{html.escape(type(exc).__name__)}: {html.escape(str(exc))}")
 
     # ------------------------------------------------------------------ updates
     @_bokeh_edit
@@ -620,13 +625,37 @@ class Dashboard:
             # 98 ms at 60 ms; the trace's own p95 stayed ~190-200 ms).
             doc.add_timeout_callback(self._deferred_trace, TRACE_DELAY_MS)
 
-    async def _deferred_trace(self):
-        await transport.wait_writable(pn.state.curdoc)
+    def _deferred_trace(self):
+        """In a server session the trace integrates in the worker pool (:mod:`explorer.pool`): the
+        event loop keeps serving every other session meanwhile, a newer request supersedes this one,
+        and the last good trace stays shown until the new one arrives."""
         self._trace_pending = False
-        self.update_trace()
+        st = self.state
+        if self.trace_card.collapsed:
+            self.update_trace()  # computes nothing: marks the trace hidden
+            return
+        if self._trace_job is None:
+            self._trace_job = pool.Latest(pn.state.curdoc, self._show_trace, self._trace_failed,
+                                          self._trace_busy, "The collision trace")
+        self._trace_job.start(store.trace, **st.physical(), criterion=st.criterion, v=st.v)
+
+    def _trace_busy(self, flag: bool):
+        self.trace_pane.loading = flag
+
+    @_bokeh_edit
+    def _trace_failed(self, exc: Exception):
+        self._error("The collision trace", exc, kind="trace")
+        self._render_readout(None)
+
+    def close(self):
+        """The session is gone: drop pool requests still on the way (their results have no page)."""
+        if self._trace_job is not None:
+            self._trace_job.close()
 
     @_bokeh_edit
     def update_trace(self):
+        """Compute the trace here and show it: a table lookup, or an integration outside a server
+        session (tests, notebooks)."""
         st = self.state
         if self.trace_card.collapsed if hasattr(self, "trace_card") else False:
             self._render_readout(None)  # only visible views compute; the readout keeps the table values
@@ -636,9 +665,15 @@ class Dashboard:
         try:
             tr = store.trace(**st.physical(), criterion=st.criterion, v=st.v)
         except Exception as exc:  # noqa: BLE001
-            self._error("The collision trace", exc)
-            self._render_readout(None)
+            self._trace_failed(exc)
             return
+        self._show_trace(tr)
+
+    @_bokeh_edit
+    def _show_trace(self, tr):
+        st = self.state
+        if "trace" in self._notices:
+            self._notice("trace", "")
         self.trace_src.data = {"t": tr.t, "delta": tr.delta, "ddelta": tr.ddelta, "F_el": tr.F_el,
                                "F_dis": tr.F_dis, "F_total": tr.F_total}
         pt = getattr(self, "_point", None)
