@@ -85,8 +85,9 @@ def _watch_parent(server_pid: int) -> None:
     # the event loop first: on a busy machine an integration waits, not every session's messages
     os.nice(WORKER_NICENESS)
     from . import store
+    from .presets import DEFAULT_PRESET, PRESETS
 
-    store.table_method()  # load and verify the master tables once per worker
+    store.point(**PRESETS[DEFAULT_PRESET].parameters())  # load and verify the master tables once per worker
 
 
 def _executor() -> cf.ProcessPoolExecutor:

@@ -45,7 +45,14 @@ print(json.dumps(r))
 def test_explorer_serve_applies_the_tuning():
     out = _python("""
 import panel as pn
-pn.serve = lambda *a, **k: None  # the command up to the point where it would block serving
+class _Loop:
+    def start(self):  # the command up to the point where it would block serving
+        pass
+class _Server:
+    io_loop = _Loop()
+    def start(self):
+        pass
+pn.serve = lambda *a, **k: _Server()
 from explorer import cli
 assert cli.main(["serve", "--port", "0"]) == 0
 print(json.dumps(probe()))
