@@ -684,8 +684,8 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
         "&beta; only, so the curves are exact, not interpolated.</div>"
         f"<div class='hkk-sec'>Exported parameters</div><div class='hkk-note'>preset <b>{html.escape(pre.label)}</b>"
         f" (reference, grey)<table class='hkk-params'>{prows}</table></div>"
-        "<div class='hkk-sec'>Live dashboard</div><div class='hkk-note'>For gravity, cohesion and exact traces at "
-        "any v run <code>explorer serve</code> and open the address it prints with this query string:<br>"
+        "<div class='hkk-sec'>Live dashboard</div><div class='hkk-note'>For gravity and cohesion "
+        "run <code>explorer serve</code> and open the address it prints with this query string:<br>"
         f"<code style='word-break:break-all'>{html.escape(query)}</code></div>",
         width=330, name="about")
     left_out = _div(

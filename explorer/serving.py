@@ -9,6 +9,7 @@ import socket
 import subprocess
 import sys
 import time
+import urllib.error
 import urllib.request
 from pathlib import Path
 
@@ -53,6 +54,8 @@ def served(port: int | None = None, timeout: float = 300.0, *, with_process: boo
             try:
                 urllib.request.urlopen(url + "liveness", timeout=1)  # noqa: S310 - localhost
                 break
+            except urllib.error.HTTPError:
+                break  # any HTTP answer: the server is up (a busy machine may need seconds for a page)
             except Exception:  # noqa: BLE001
                 try:
                     urllib.request.urlopen(url + ready_path, timeout=5)  # noqa: S310

@@ -67,14 +67,14 @@ RTOL = 1e-13
 #: Lowest tabulated group; below it the first knot's trace is used.
 B_MIN = 1e-7
 #: Tabulated range of the group per (law, criterion): the master curves' range for HKK; for eq. 6
-#: ``b = (sqrt(5)/2) C(eps0) < sqrt(5)``; ``b <= 1.99`` is ``eps0 >= 0.002``, ``b <= 1.5`` is
-#: ``eps0 >= 0.06`` (towards ``sqrt(5)`` the overlap criterion's creep never ends and its eps and
-#: tau change too fast in ``ln b`` for the stencil).
+#: ``b = (sqrt(5)/2) C(eps0) < sqrt(5)``; ``b <= 0.7`` is ``eps0 >= 0.36``. Above, the largest total
+#: force moves from the elastic to the damping peak (a kink in ``max|F_total|`` near ``b = 0.8`` that
+#: the stencil would smear to 6e-6) and towards ``sqrt(5)`` the overlap criterion's creep never ends.
 RANGES = {
     ("hkk", "force"): (B_MIN, 1e7),
     ("hkk", "overlap"): (B_MIN, 1e3),
-    ("prescribed", "force"): (B_MIN, 1.99),
-    ("prescribed", "overlap"): (B_MIN, 1.5),
+    ("prescribed", "force"): (B_MIN, 0.7),
+    ("prescribed", "overlap"): (B_MIN, 0.7),
 }
 #: Knots per decade of ``b``: the overlap criterion's end, where the attraction nearly stops the
 #: separation (HKK ``b`` ~ 1 to 10, eq. 6 towards its upper end), needs twice the density.
