@@ -17,6 +17,7 @@ if not __package__:  # `panel serve explorer/app.py` runs this file as a script,
 from explorer.dem_card import DemCard  # noqa: E402
 from explorer.downloads import DataDownloads  # noqa: E402
 from explorer.physics_views import CohesionView, GravityView  # noqa: E402
+from explorer.size_map import SizeMap  # noqa: E402
 from explorer.links import bind_location  # noqa: E402
 from explorer.state import DashboardState  # noqa: E402
 from explorer.tour import TourPanel, apply_step  # noqa: E402
@@ -126,6 +127,7 @@ def create_app(state: DashboardState | None = None) -> pn.viewable.Viewable:
     anim_card.param.watch(lambda e: dash.update_trace() if not e.new else None, "collapsed")
     gravity_view, cohesion_view = GravityView(state), CohesionView(state)  # shown only when switched on
     downloads, dem_card = DataDownloads(state), DemCard(state)  # compute on click / while open
+    size_map = SizeMap(state)
     tour_row = pn.Row(tour.panel, styles=_CARD, margin=(8, 6), sizing_mode="stretch_width")
     rule_row = pn.Row(dash.rule, styles=_CARD, margin=(8, 6), sizing_mode="stretch_width")
     dash.trace_card.styles = {**dash.trace_card.styles, **flex_item(PLOT_BASIS, 2, 1)}
@@ -144,7 +146,7 @@ def create_app(state: DashboardState | None = None) -> pn.viewable.Viewable:
         # projector: the curves first (on the first screen of a 1024 x 768 projector), the tour below them
         first = [plots, rule_row, tour_row] if big else [tour_row, rule_row, plots]
         main.objects = [dash.alert, *first, gravity_view.slot, cohesion_view.slot, trace_row, anim_card,
-                        downloads.panel, dem_card.panel, help_card]
+                        size_map.panel, downloads.panel, dem_card.panel, help_card]
 
     state.param.watch(projector, "projector")
     projector()
@@ -154,7 +156,7 @@ def create_app(state: DashboardState | None = None) -> pn.viewable.Viewable:
     root.dashboard = dash  # for tests and the screenshot command
     root.tour = tour
     root.gravity_view, root.cohesion_view = gravity_view, cohesion_view
-    root.downloads, root.dem_card = downloads, dem_card
+    root.downloads, root.dem_card, root.size_map = downloads, dem_card, size_map
     return root
 
 
