@@ -41,7 +41,8 @@ from dataclasses import dataclass
 import numpy as np
 from bokeh.layouts import column, row
 from bokeh.models import (
-    Button, CheckboxGroup, ColumnDataSource, CustomJS, Div, Label, Range1d, RadioButtonGroup, Slider, Span, Toggle,
+    Arrow, Button, CheckboxGroup, ColumnDataSource, CustomJS, Div, FactorRange, Label, Range1d, RadioButtonGroup,
+    Slider, Span, Toggle, VeeHead,
 )
 from bokeh.plotting import figure
 
@@ -61,6 +62,10 @@ PRE, POST = 1.5, 1.5
 N_FRAMES = 400
 #: Frame of the drawing [px]; the data ranges keep one length unit per pixel in x and y.
 FRAME_W, FRAME_H = 600, 340
+
+#: The energy panel's bars (top to bottom) and their colours.
+ENERGY_NAMES = ("kinetic", "stored elastic", "dissipated")
+ENERGY_COLORS = ("#0072B2", "#009E73", "#D55E00")
 
 _COL = {"sphere": "#0072B2", "target": "#9aa5b1", "contact": "#D55E00", "residual": "#CC79A7", "ink": "#14213d"}
 
@@ -116,6 +121,12 @@ class AnimationFrames:
         ``T`` [s] when known.
     eps : float or None
         Restitution coefficient when known.
+    v1, v2 : ndarray
+        Velocity of the sphere and of the target over the impact speed [-] (the target's is 0 when
+        fixed; free bodies move in the centre-of-mass frame, each at half the relative speed).
+    kinetic, elastic, dissipated : ndarray or None
+        Energy as fractions of the initial kinetic energy at each frame (:mod:`physics.energy`),
+        when an energy trace was given.
     """
 
     t: np.ndarray
@@ -133,6 +144,11 @@ class AnimationFrames:
     target: str
     time_unit: float | None
     eps: float | None
+    v1: np.ndarray | None = None
+    v2: np.ndarray | None = None
+    kinetic: np.ndarray | None = None
+    elastic: np.ndarray | None = None
+    dissipated: np.ndarray | None = None
 
 
 def _normalised(trace, delta_max, t_end):
@@ -159,7 +175,8 @@ def _normalised(trace, delta_max, t_end):
 
 
 def animation_frames(trace, target: str, *, d: float, delta_max: float | None = None, t_end: float | None = None,
-                     magnification: float | None = None, n_frames: int = N_FRAMES) -> AnimationFrames:
+                     magnification: float | None = None, n_frames: int = N_FRAMES,
+                     energy=None) -> AnimationFrames:
     """Frames of the animation of one traced collision.
 
     Parameters
@@ -181,6 +198,8 @@ def animation_frames(trace, target: str, *, d: float, delta_max: float | None = 
         ``OVERLAP_DRAWN d / delta_max``.
     n_frames : int
         Number of uniform frames.
+    energy : physics.energy.EnergyTrace, optional
+        The same collision's energy (same reduced time); its fractions are sampled at the frames.
     """
     import physics
 
@@ -195,19 +214,27 @@ def animation_frames(trace, target: str, *, d: float, delta_max: float | None = 
     unit, uname = _length_unit(d)
     r = 0.5 * d / unit
     s0 = (dn[1] - dn[0]) / (t[1] - t[0])        # slope at first touch: L / delta_max (x = t - ... for small t)
-    s1 = (dn[-1] - dn[-2]) / (t[-1] - t[-2])    # slope at separation: -eps L / delta_max
+    # slope at separation: -eps L / delta_max (exact when eps is known, else from the last two samples)
+    s1 = -eps * s0 if eps is not None else (dn[-1] - dn[-2]) / (t[-1] - t[-2])
     tf = np.linspace(-PRE, te + POST, n_frames)
     inside = (tf >= 0) & (tf <= t[-1])
     delta_f = np.where(tf < 0, s0 * tf, np.where(inside, np.interp(tf, t, dn), dn[-1] + s1 * (tf - t[-1])))
     force_f = np.where(inside, np.interp(tf, t, fn), 0.0)
     rel = M * dmax * delta_f / unit
+    # relative speed over the impact speed: 1 on approach, -eps after separation (the slope of delta)
+    vrel = np.gradient(delta_f, tf) / s0
+    v1, v2 = (0.5 * vrel, -0.5 * vrel) if target in FREE_TARGETS else (vrel, np.zeros_like(vrel))
+    kin = el = dis = None
+    if energy is not None:
+        kin, el, dis = energy.at(tf)
     if target in FREE_TARGETS:
         x1, x2 = -r + 0.5 * rel, (r if target == "free-sphere" else 0.0) - 0.5 * rel
     else:
         x1, x2 = -r + rel, np.full_like(rel, r if target == "fixed-sphere" else 0.0)
     return AnimationFrames(t=tf, x1=x1, x2=x2, delta_n=np.where(inside, delta_f, np.nan), force_n=force_f,
                            rel=rel, t_end=te, delta_end_rel=float(np.interp(te, t, dn)), magnification=M,
-                           radius=r, unit=unit, unit_name=uname, target=target, time_unit=T, eps=eps)
+                           radius=r, unit=unit, unit_name=uname, target=target, time_unit=T, eps=eps,
+                           v1=v1, v2=v2, kinetic=kin, elastic=el, dissipated=dis)
 
 
 # ------------------------------------------------------------------------------------------------ JS
@@ -247,6 +274,21 @@ function hkk_draw(t) {
     }
   }
   const after = t >= tend;
+  // velocity arrows above each moving body, length proportional to its speed (the impact speed = r)
+  const ay = 1.35 * r, xc2 = flat ? x2 + 0.5 * m.box_len[0] : x2;
+  // speeds from the frames themselves (also frames computed in the browser), over the relative impact speed
+  const j = Math.min(i, n - 2), dt = F.t[j + 1] - F.t[j];
+  const v0 = ((F.x1[1] - F.x2[1]) - (F.x1[0] - F.x2[0])) / (F.t[1] - F.t[0]);
+  const va = (F.x1[j + 1] - F.x1[j]) / dt / v0, vb = (F.x2[j + 1] - F.x2[j]) / dt / v0;
+  const tip = (x, u) => Math.abs(u) > 0.02 ? x + r * u : NaN;
+  arrows.data = {x0: [x1, xc2], x1: [tip(x1, va), tip(xc2, vb)], y: [ay, ay]}; arrows.change.emit();
+  if (F.kin && F.kin.length === n) {
+    const e = [L(F.kin), L(F.el), L(F.dis)];
+    energy.data.value = e;
+    energy.data.text = e.map((x) => (100 * x).toFixed(1) + ' %');
+    energy.data.at = e.map((x) => Math.min(x, 0.86) + 0.01);
+    energy.change.emit();
+  }
   lens.data.x = after ? [] : xs; lens.data.y = after ? [] : ys; lens.change.emit();
   resid.data.x = after ? xs : []; resid.data.y = after ? ys : []; resid.change.emit();
   ghost.data.x = after ? [m.ghost_x[0]] : []; ghost.data.y = after ? [0] : []; ghost.data.r = after ? [r] : [];
@@ -354,7 +396,8 @@ class Animation:
 
     def __init__(self, trace=None, target: str = "free-sphere", *, d: float, link_figure=None, strip: bool = True,
                  **kw):
-        self.frames = ColumnDataSource(data={k: [] for k in ("t", "x1", "x2", "delta_n", "force_n")},
+        self.frames = ColumnDataSource(data={k: [] for k in ("t", "x1", "x2", "delta_n", "force_n", "kin", "el",
+                                                              "dis")},
                                        name="anim_frames")
         self.meta = ColumnDataSource(data=self._meta_data(None), name="anim_meta")
         self.sph = ColumnDataSource(data={"x": [0.0], "y": [0.0], "r": [1.0]}, name="anim_sphere")
@@ -367,9 +410,15 @@ class Animation:
         self.com = ColumnDataSource(data={"x": [], "y": [], "text": []}, name="anim_com")
         self.clock = ColumnDataSource(data={"t": [0.0, 0.0], "playing": [0, 0], "x": [0.0, 0.0], "y": [0.0, 0.0],
                                             "text": ["", ""]}, name="anim_clock")
+        self.arrows = ColumnDataSource(data={"x0": [], "x1": [], "y": []}, name="anim_arrows")
+        self.energy = ColumnDataSource(data={"name": list(ENERGY_NAMES), "value": [0.0, 0.0, 0.0],
+                                             "at": [0.01, 0.01, 0.01], "text": ["", "", ""],
+                                             "color": list(ENERGY_COLORS)}, name="anim_energy")
         self.cursor = ColumnDataSource(data={"t": [0.0], "dn": [float("nan")], "fn": [float("nan")],
                                              "y0": [-1.15], "y1": [1.15]}, name="anim_cursor")
         self.fig = self._drawing()
+        self.energy_fig = self._energy_bars()
+        self.energy_fig.visible = False  # shown once frames come with an energy trace (update)
         self.play = Toggle(label="\u25b6 Play", active=False, button_type="primary", width=96, name="anim_play")
         self.back = Button(label="\u25c0 step", width=70, name="anim_back")
         self.fwd = Button(label="step \u25b6", width=70, name="anim_fwd")
@@ -387,7 +436,7 @@ class Animation:
         controls = row(self.play, self.back, self.fwd, Div(text="speed", styles={"margin-top": "6px"}),
                        self.speed, self.loop, styles={"flex-wrap": "wrap", "row-gap": "4px"},
                        sizing_mode="stretch_width", name="anim_controls")
-        parts = [self.fig, controls, self.slider]
+        parts = [self.fig, self.energy_fig, controls, self.slider]
         if self.strip is not None:
             parts.append(self.strip)
         parts.append(self.caption)
@@ -433,6 +482,28 @@ class Animation:
                                   text_color="#52606d",
                                   background_fill_color="white", background_fill_alpha=0.8, name="anim_values")
         f.add_layout(self.values_label)
+        # velocity arrows (over the impact speed: an arrow as long as the radius is the impact speed)
+        f.add_layout(Arrow(end=VeeHead(size=12, fill_color=_COL["ink"], line_color=_COL["ink"]), source=self.arrows,
+                           x_start="x0", y_start="y", x_end="x1", y_end="y", line_width=2.5, line_color=_COL["ink"],
+                           name="anim_velocity"))
+        return f
+
+    def _energy_bars(self):
+        """Kinetic, stored elastic and dissipated energy over the initial kinetic energy, at the clock's time."""
+        f = figure(height=150, sizing_mode="stretch_width", min_width=260, max_width=2 * FRAME_W,
+                   x_range=Range1d(0, 1.0), y_range=FactorRange(*reversed(ENERGY_NAMES)), tools="",
+                   toolbar_location=None, title="Energy / initial kinetic energy", name="anim_energy_fig",
+                   background_fill_color="#ffffff", border_fill_color="#ffffff", outline_line_color="#d9dee3")
+        f.hbar(y="name", right="value", left=0, height=0.62, source=self.energy, fill_color="color",
+               line_color=None, name="anim_energy_bars")
+        f.text(x="at", y="name", text="text", source=self.energy, text_baseline="middle", text_font_size="10pt",
+               text_color=_COL["ink"], name="anim_energy_text")
+        self.eps2_span = Span(location=0, dimension="height", line_color=_COL["ink"], line_dash="dashed",
+                              line_width=1.5, name="anim_eps2")
+        f.add_layout(self.eps2_span)
+        f.xaxis.axis_label = "fraction of the initial kinetic energy [-]"
+        f.ygrid.visible = False
+        f.title.text_font_size = "10pt"
         return f
 
     def _strip(self):
@@ -461,7 +532,7 @@ class Animation:
                     line_width=2, name="anim_trace_marker")
 
     def _install_js(self):
-        args = dict(fig=self.fig, frames=self.frames, meta=self.meta, sph=self.sph, tsph=self.tsph, box=self.box, lens=self.lens,
+        args = dict(fig=self.fig, arrows=self.arrows, energy=self.energy, frames=self.frames, meta=self.meta, sph=self.sph, tsph=self.tsph, box=self.box, lens=self.lens,
                     resid=self.resid, ghost=self.ghost, clock=self.clock, cursor=self.cursor, play=self.play,
                     slider=self.slider, speedw=self.speed, loopw=self.loop, back=self.back, fwd=self.fwd)
         code = f"const SPEEDS = {list(SPEEDS)};\n" + _CONTROL_JS
@@ -529,7 +600,15 @@ class Animation:
             self.com.data = {"x": [xc], "y": [-0.86 * half_y], "text": ["centre of mass (frame at rest)"]}
         else:
             self.com.data = {"x": [], "y": [], "text": []}
-        self.frames.data = {"t": fr.t, "x1": fr.x1, "x2": fr.x2, "delta_n": fr.delta_n, "force_n": fr.force_n}
+        none = np.zeros(0)
+        self.frames.data = {"t": fr.t, "x1": fr.x1, "x2": fr.x2, "delta_n": fr.delta_n, "force_n": fr.force_n,
+                            **{k: (a if a is not None else none) for k, a in
+                               (("kin", fr.kinetic), ("el", fr.elastic), ("dis", fr.dissipated))}}
+        self.energy_fig.visible = fr.kinetic is not None
+        if fr.kinetic is not None and fr.eps is not None:
+            self.eps2_span.location = fr.eps**2
+            self.energy_fig.title.text = (f"Energy / initial kinetic energy: at separation \u03b5\u00b2 = "
+                                          f"{fr.eps ** 2:.3f} is left as kinetic (dashed)")
         self.meta.data = self._meta_data(fr)
         t_now = float(np.clip(self.clock.data["t"][0], fr.t[0], fr.t[-1]))
         self.clock.data = {"t": [t_now, t_now], "playing": [0, 0],
@@ -554,7 +633,8 @@ class Animation:
         self.caption.text = (f"Reduced time t/T{' (T: the time unit, upper right)' if fr.time_unit else ''}; "
                              f"{who}. Overlap and gap drawn {fr.magnification:g}\u00d7 "
                              f"(orange: in contact; hatched: the residual deformation after separation, "
-                             f"dashed: outline at separation). Keys: space play/pause, \u2190 \u2192 step.")
+                             f"dashed: outline at separation). Arrows: each body's velocity (as long as the "
+                             f"radius at the impact speed). Keys: space play/pause, \u2190 \u2192 step.")
         return fr
 
 

@@ -493,8 +493,8 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
     from . import animation, clientside, store
     from .presets import PRESETS
     from .state import DashboardState, format_si
-    from .layout import MAIN_BASIS, PLOT_BASIS, SIDEBAR_BASIS, WRAP, flex_item
-    from .views import COLORS, V_WINDOW, target_icon
+    from .layout import MAIN_BASIS, PLOT_BASIS, SIDEBAR_BASIS, WRAP, dodge_legend, flex_item
+    from .views import COLORS, REF_WIDTH, V_WINDOW, target_icon
 
     p = resolve_parameters(preset, **params)
     pre = PRESETS[p["preset"]]
@@ -533,7 +533,7 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
     eps_fig = _figure(x_axis_type="log", y_axis_type="log", x_range=Range1d(*V_WINDOW), y_range=Range1d(3e-4, 1.6),
                       title="Restitution coefficient \u03b5(v)  (eq. 1)", x_axis_label="impact velocity v [m/s]",
                       y_axis_label="\u03b5 [-]")
-    ref_e = eps_fig.line("v0", "eps", source=src, line_color=COLORS["reference"][0], line_width=6, line_alpha=0.45,
+    ref_e = eps_fig.line("v0", "eps", source=src, line_color=COLORS["reference"][0], line_width=REF_WIDTH[0], line_alpha=0.45,
                          name="eps_reference")
     small = eps_fig.line("v", "eps_small", source=src, line_color=COLORS["guide"][0], line_dash="dashed",
                          line_width=2, name="eps_small_guide")
@@ -549,16 +549,17 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
     eps_fig.add_layout(shift_label)
     eps_fig.add_tools(HoverTool(renderers=[cur_e], mode="vline", tooltips=[
         ("v", "@v{0.000e} m/s"), ("\u03b5", "@eps{0.0000}"), ("\u03c4", "@tau{0.000e} s"), ("\u03b2", "@beta{0.000e}")]))
-    eps_fig.add_layout(Legend(items=[
+    eps_fig.add_layout(eps_legend := Legend(items=[
         ("current", [cur_e]), ("reference (preset)", [ref_e]),
         ("small v: 1\u2212\u03b5 \u2248 C\u2081\u03b2 \u221d v^1/5", [small]),
         ("large v: \u03b5 \u221d v^\u22121/3 (F=0) or v^\u22121 (\u03b4=0)", [large]), ("traced v", [mk_e])],
         location="bottom_left", background_fill_alpha=0.85, label_text_font_size="9.5pt", spacing=0, padding=6))
+    dodge_legend(eps_fig, eps_legend, marker, "v", "eps")  # never over the traced point
 
     tau_fig = _figure(x_axis_type="log", y_axis_type="log", x_range=eps_fig.x_range, y_range=Range1d(1e-9, 1e-3),
                       title="Collision time \u03c4(v)",
                       x_axis_label="impact velocity v [m/s]", y_axis_label="\u03c4 [s]")
-    ref_t = tau_fig.line("v0", "tau0", source=src, line_color=COLORS["reference"][0], line_width=6, line_alpha=0.45,
+    ref_t = tau_fig.line("v0", "tau0", source=src, line_color=COLORS["reference"][0], line_width=REF_WIDTH[0], line_alpha=0.45,
                          name="tau_reference")
     el = tau_fig.line("v", "tau_el", source=src, line_color=COLORS["elastic"][0], line_dash="dashed", line_width=2,
                       name="tau_elastic")
@@ -568,11 +569,12 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
     tau_fig.add_layout(Arrow(source=arrow_tau, name="tau_arrow", **head))
     tau_fig.add_tools(HoverTool(renderers=[cur_t], mode="vline", tooltips=[
         ("v", "@v{0.000e} m/s"), ("\u03c4", "@tau{0.000e} s"), ("\u03b5", "@eps{0.0000}")]))
-    tau_fig.add_layout(Legend(items=[("current", [cur_t]), ("reference (preset)", [ref_t]),
-                                     ("elastic (eq. 4, this target): \u03c4 \u221d v^\u22121/5", [el]),
-                                     ("traced v", [mk_t])],
-                              location="bottom_left", background_fill_alpha=0.85, label_text_font_size="9.5pt",
-                              spacing=0, padding=6))
+    tau_fig.add_layout(tau_legend := Legend(items=[("current", [cur_t]), ("reference (preset)", [ref_t]),
+                                                   ("elastic (eq. 4, this target): \u03c4 \u221d v^\u22121/5", [el]),
+                                                   ("traced v", [mk_t])],
+                                            location="bottom_left", background_fill_alpha=0.85,
+                                            label_text_font_size="9.5pt", spacing=0, padding=6))
+    dodge_legend(tau_fig, tau_legend, marker, "v", "tau")
 
     trace_fig = _figure(title="Fig. 1 \u2014 overlap, rate and forces (each / its max)",
                         x_axis_label="reduced time t / T", y_axis_label="normalised [-]", y_range=Range1d(-1.15, 1.15),

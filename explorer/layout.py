@@ -20,7 +20,7 @@ How it adapts
 from __future__ import annotations
 
 __all__ = ["VIEWPORT_META", "SIDEBAR_BASIS", "MAIN_BASIS", "PLOT_BASIS", "SECTION_WIDTH", "flex_item",
-           "served_template", "WRAP"]
+           "served_template", "WRAP", "dodge_legend", "LEGEND_DODGE_JS"]
 
 #: The viewport tag of every page.
 VIEWPORT_META = '<meta name="viewport" content="width=device-width, initial-scale=1">'
@@ -51,3 +51,43 @@ def served_template():
 
     return BASE_TEMPLATE.environment.from_string(
         "{% extends base %}{% block preamble %}{{ super() }}" + VIEWPORT_META + "{% endblock %}")
+
+
+#: JS: put ``legend`` in the first frame corner (``corners``, in order of preference) where it does not
+#: cover the traced point (``src``'s first row, columns ``x`` and ``y``). The legend's size, the frame
+#: and the scales are read from the plot's view, so it holds at any width and font size.
+LEGEND_DODGE_JS = """
+const view = Bokeh.index.find_one(fig);
+if (!view || !src.data[x] || src.data[x].length === 0) { return; }
+const lv = view.renderer_views.get(legend);
+if (!lv || !lv.bbox || !(lv.bbox.width > 0)) { return; }
+const fr = view.frame, fb = fr.bbox;
+const px = fr.x_scale.compute(src.data[x][0]), py = fr.y_scale.compute(src.data[y][0]);
+if (!isFinite(px) || !isFinite(py)) { return; }
+const w = lv.bbox.width, h = lv.bbox.height, m = legend.margin, r = pad;
+const at = {top_left: [fb.x + m, fb.y + m], top_right: [fb.x + fb.width - w - m, fb.y + m],
+            bottom_left: [fb.x + m, fb.y + fb.height - h - m], bottom_right: [fb.x + fb.width - w - m, fb.y + fb.height - h - m]};
+const covers = (c) => { const [x0, y0] = at[c]; return px > x0 - r && px < x0 + w + r && py > y0 - r && py < y0 + h + r; };
+let best = corners.find((c) => !covers(c));
+if (best === undefined) { best = corners[0]; }
+if (legend.location !== best) { legend.location = best; }
+"""
+
+
+def dodge_legend(fig, legend, src, x: str, y: str, corners=("bottom_left", "top_right", "bottom_right", "top_left"),
+                 pad: float = 9.0) -> None:
+    """Keep ``legend`` off the traced point of ``fig`` (the first row of ``src``), in the browser.
+
+    Runs when the point moves, the plot is resized, or the axes change; ``pad`` [px] is the point's
+    radius plus a margin.
+    """
+    from bokeh.models import CustomJS
+
+    cb = CustomJS(args=dict(fig=fig, legend=legend, src=src, x=x, y=y, corners=list(corners), pad=pad),
+                  code=LEGEND_DODGE_JS)
+    src.js_on_change("data", cb)
+    for attr in ("inner_width", "inner_height"):
+        fig.js_on_change(attr, cb)
+    for rng in (fig.x_range, fig.y_range):
+        rng.js_on_change("start", cb)
+        rng.js_on_change("end", cb)

@@ -27,12 +27,14 @@ import numpy as np
 import physics
 from physics import closed_forms, reduced, scaling, trace_table
 from physics.api import Collision, Material
+from physics.energy import EnergyTrace, energy_fractions
 
 from .presets import DEFAULT_PRESET, PRESETS
 
 __all__ = [
     "CurveData", "PointData", "TraceData", "CANONICAL_V", "curves", "point", "trace", "trace_from_table",
-    "curve_shift", "quantise", "gravity_view", "cohesion_curve", "fig6_curve", "fig6_point", "cohesion_view",
+    "curve_shift", "quantise", "energy", "ENERGY_RTOL", "gravity_view", "cohesion_curve", "fig6_curve",
+    "fig6_point", "cohesion_view",
 ]
 
 #: Canonical impact velocities [m/s] of the MCC preset (free sphere, d = 100 um): beta from 1e-3 to 100
@@ -236,6 +238,21 @@ def trace(*, E, nu, rho, D, d, target, criterion="force", v, points=400) -> Trac
 def curve_shift(base: Collision, new: Collision) -> scaling.CurveShift:
     """The backend's exact Table II shift from ``base`` to ``new``."""
     return scaling.shift(base, new)
+
+
+#: Solver tolerance of the animation's energy panel: its three fractions then sum to 1 to ~1e-10
+#: (drawn as bars), at a tenth of the cost of the engine's 1e-13.
+ENERGY_RTOL = 1e-10
+
+
+@pn.cache(max_items=32, policy="LRU")
+def _energy(beta, criterion, points) -> EnergyTrace:
+    return energy_fractions(beta, criterion=criterion, points=points, rtol=ENERGY_RTOL)
+
+
+def energy(*, beta: float, criterion: str = "force", points: int = 400) -> EnergyTrace:
+    """Kinetic, stored elastic and dissipated energy in time at the reduced group ``beta`` (cached)."""
+    return _energy(quantise(beta), criterion, int(points))
 
 
 def target_factors() -> dict[str, float]:

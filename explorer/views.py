@@ -25,10 +25,11 @@ import physics
 
 from . import clientside, pool, store, transport
 from .animation import Animation
+from .layout import dodge_legend
 from .presets import PRESETS
 from .state import UNITS, DashboardState, LinkReading, format_html, format_si, parse_entry
 
-__all__ = ["Dashboard", "COLORS", "target_icon", "tau_axis_range"]
+__all__ = ["Dashboard", "COLORS", "REF_WIDTH", "target_icon", "tau_axis_range"]
 
 #: Palette (Okabe-Ito: safe for colour-blind readers); projector mode uses the second entry.
 COLORS = {
@@ -43,6 +44,10 @@ LABELS = {
     "rho": ("\u03c1", "density"), "gamma": ("\u03b3", "surface energy"), "v": ("v", "impact velocity"),
     "nu": ("\u03bd", "Poisson's ratio"),
 }
+
+#: Line width [px] of the reference (preset) curve, normal and projector mode: about three times the
+#: current curve's, so that a current curve lying on it leaves a visible band on either side.
+REF_WIDTH = (9, 14)
 
 #: Delay [ms] between sending the curves and integrating the trace (see Dashboard._schedule_trace):
 #: about the time the browser needs to receive and paint the curves.
@@ -365,7 +370,8 @@ class Dashboard:
         f = self._base_fig(x_axis_type="log", y_axis_type="log", x_range=Range1d(*V_WINDOW),
                            y_range=Range1d(3e-4, 1.6), title="Restitution coefficient \u03b5(v)  (eq. 1)",
                            x_axis_label="impact velocity v [m/s]", y_axis_label="\u03b5 [-]")
-        ref = f.line("v", "eps", source=self.ref_src, line_color=COLORS["reference"][0], line_width=6,
+        # the reference is drawn wide beneath the current curve: it stays visible where the two coincide
+        ref = f.line("v", "eps", source=self.ref_src, line_color=COLORS["reference"][0], line_width=REF_WIDTH[0],
                      line_alpha=0.45, name="eps_reference")
         small = f.line("v", "eps_small", source=self.src, line_color=COLORS["guide"][0], line_dash="dashed",
                        line_width=2, name="eps_small_guide")
@@ -390,6 +396,7 @@ class Dashboard:
                                   location="bottom_left", background_fill_alpha=0.85, label_text_font_size="9.5pt",
                                   spacing=0, padding=6)
         f.add_layout(self._eps_legend)
+        dodge_legend(f, self._eps_legend, self.marker_src, "v", "eps")  # never over the traced point
         return f
 
     def _tau_figure(self):
@@ -398,7 +405,7 @@ class Dashboard:
         f = self._base_fig(x_axis_type="log", y_axis_type="log", x_range=self.eps_fig.x_range,
                            y_range=Range1d(1e-9, 1e-3), title="Collision time \u03c4(v)", x_axis_label="impact velocity v [m/s]",
                            y_axis_label="\u03c4 [s]")
-        ref = f.line("v", "tau", source=self.ref_src, line_color=COLORS["reference"][0], line_width=6,
+        ref = f.line("v", "tau", source=self.ref_src, line_color=COLORS["reference"][0], line_width=REF_WIDTH[0],
                      line_alpha=0.45, name="tau_reference")
         el = f.line("v", "tau_el", source=self.src, line_color=COLORS["elastic"][0], line_dash="dashed",
                     line_width=2, name="tau_elastic")
@@ -417,6 +424,7 @@ class Dashboard:
                                   location="bottom_left", background_fill_alpha=0.85, label_text_font_size="9.5pt",
                                   spacing=0, padding=6)
         f.add_layout(self._tau_legend)
+        dodge_legend(f, self._tau_legend, self.marker_src, "v", "tau")
         return f
 
     def _trace_figure(self):
@@ -563,8 +571,19 @@ class Dashboard:
                             f"u = {format_si(sh.tau_factor, 4)}; backend: {cur.method})</span>")
         p0 = PRESETS[st.preset]
         self.source_note.object = (f"<b>{p0.label}</b>: E, \u03bd, \u03c1 from {p0.source}. "
-                                   f"D: {p0.D_source}.")
+                                   f"D: {p0.D_source}. {self._default_v_text(p0)}")
         self.update_point()
+
+    @staticmethod
+    @functools.lru_cache(maxsize=8)
+    def _default_v_text(p0) -> str:
+        """What the preset's traced velocity shows: its eps (the backend's), and eps at 1 m/s."""
+        par = p0.parameters()
+        v0 = par.pop("v")
+        eps0 = store.point(**par, criterion="force", v=v0).eps
+        eps1 = store.point(**par, criterion="force", v=1.0).eps
+        return (f"Traced v at start: {format_html(v0, 3)} m/s, where \u03b5 = {eps0:.2f} (a visible bounce; "
+                f"at 1 m/s \u03b5 = {format_html(eps1, 2)}).")
 
     @_bokeh_edit
     def update_point(self):
@@ -692,7 +711,8 @@ class Dashboard:
         anim_on = anim_card is None or not anim_card.collapsed
         if anim_on:  # a collapsed animation computes and sends nothing
             try:
-                self.animation.update(tr, st.target, d=st.d)
+                self.animation.update(tr, st.target, d=st.d, energy=store.energy(beta=pt.beta, criterion=st.criterion)
+                                      if pt is not None else None)
             except ValueError as exc:
                 self._error("The animation", exc)
         self.trace_base.data = {"beta": [pt.beta if pt is not None else math.nan], "T": [tr.time_unit],
@@ -778,5 +798,5 @@ class Dashboard:
         for key in ("delta", "ddelta", "F_total", "F_el", "F_dis"):
             self.trace_fig.select_one({"name": f"trace_{key}"}).glyph.line_width = 4.5 if big else 2.5
         for rn, f in (("eps_reference", self.eps_fig), ("tau_reference", self.tau_fig)):
-            f.select_one({"name": rn}).glyph.line_alpha = 0.6 if big else 0.45
+            f.select_one({"name": rn}).glyph.update(line_alpha=0.6 if big else 0.45, line_width=REF_WIDTH[k])
 

@@ -86,6 +86,9 @@ class ReducedTrace:
         Elastic and dissipative force per unit mass (unit ``L / T^2``), repulsive positive.
     t_end : float
         Reduced end time.
+    w : ndarray or None
+        Work done by the damping force per unit mass since first touch (unit ``v^2``), integrated
+        alongside the motion (``w' = b x^alpha x'^2``); the initial kinetic energy is ``1/2``.
     """
 
     t: np.ndarray
@@ -94,6 +97,7 @@ class ReducedTrace:
     f_el: np.ndarray
     f_dis: np.ndarray
     t_end: float
+    w: np.ndarray | None = None
 
     @property
     def f_total(self) -> np.ndarray:
@@ -304,11 +308,12 @@ def solve_reduced(
         ys = sol.sol(ss)
         X = np.maximum(ys[0], 0.0)
         P = ys[1] - mu * ys[0] if gform else ys[1]
-        X[-1], P[-1] = x_end, p_end
+        W = np.array(ys[2], dtype=float)
+        X[-1], P[-1], W[-1] = x_end, p_end, w_end
         # forces per unit mass in reduced (unscaled) units: x^(3/2) and b x^alpha x'
         x = X / q
         tr = ReducedTrace(
-            t=ss**m / q, x=x, p=P, f_el=x**1.5, f_dis=b * x**al * P, t_end=s_end**m / q
+            t=ss**m / q, x=x, p=P, f_el=x**1.5, f_dis=b * x**al * P, t_end=s_end**m / q, w=W
         )
     at = None
     if dense:

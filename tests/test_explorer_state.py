@@ -24,7 +24,7 @@ from explorer.state import URL_PARAMETERS, DashboardState, format_si, parse_entr
 
 def test_default_state_is_the_papers_mcc():
     st = DashboardState()
-    assert (st.E, st.nu, st.rho, st.D, st.d, st.target, st.v) == (6e9, 0.3, 1560.0, 12000.0, 1e-4, "free-sphere", 1.0)
+    assert (st.E, st.nu, st.rho, st.D, st.d, st.target, st.v) == (6e9, 0.3, 1560.0, 12000.0, 1e-4, "free-sphere", 2e-6)
     assert st.criterion == "force" and st.gamma == 0.0 and not st.gravity
     assert st.collision() == Collision(physics.MCC, d=1e-4, target="free-sphere")
 

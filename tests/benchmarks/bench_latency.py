@@ -80,8 +80,9 @@ SERVER_CURVES = """async ([id, x, E]) => { const doc = Bokeh.documents[0]; const
 
 #: Collapse (or open) the Fig. 1 card, whose trace is computed only while it is open.
 FIG1_CARD = """(collapsed) => { const doc = Bokeh.documents[0];
-  // the Fig. 1 card is the first Card of the layout (then the animation and the help cards)
-  const card = [...doc.all_models].find(m => String(m.type).endsWith('Card') && !m.collapsed);
+  // the Fig. 1 card: the Card that holds the trace figure
+  const card = [...doc.all_models].find(m => String(m.type).endsWith('Card') && !m.collapsed
+    && m.children.some(c => c.renderers && c.renderers.some(r => r.name === 'trace_delta')));
   if (!card) return false; card.setv({collapsed}); return true; }"""
 
 
@@ -92,9 +93,19 @@ def pct(xs, q):
     return xs[lo] + (xs[hi] - xs[lo]) * (k - lo)
 
 
-def measure(p) -> dict[str, list[float]]:
-    """One run: a fresh server and page, N changes per path. Returns name -> latencies [ms]."""
-    with served() as url:
+def _serve_tree(tree: Path):
+    """``served(command=...)``: ``panel serve TREE/explorer/app.py`` (that tree's code first on sys.path)."""
+    return lambda port: [sys.executable, "-m", "panel", "serve", str(tree / "explorer" / "app.py"), "--port",
+                         str(port), "--liveness", "--allow-websocket-origin", f"127.0.0.1:{port}"]
+
+
+def measure(p, tree: Path | None = None) -> dict[str, list[float]]:
+    """One run: a fresh server and page, N changes per path. Returns name -> latencies [ms].
+
+    ``tree``: serve that checkout's ``explorer/app.py`` with ``panel serve`` instead of ``explorer serve``.
+    """
+    with served(command=_serve_tree(tree) if tree else None, timeout=180) as url:
+        url = url + "app" if tree else url
         browser = launch_chromium(p)
         page = browser.new_page(viewport={"width": 1500, "height": 1100})
         page.goto(url)
@@ -177,6 +188,35 @@ def floor(p) -> int:
     return 0
 
 
+def against(p, checkout: Path, repeat: int) -> int:
+    """This tree and another checkout (e.g. the previous layout), runs alternating, in one run.
+
+    Writes ``results/latency-layout.md``: the same paths as the main table, side by side.
+    """
+    runs = {"this tree": [], str(checkout): []}
+    for _ in range(repeat):  # both served the same way: panel serve TREE/explorer/app.py
+        runs["this tree"].append(measure(p, ROOT))
+        runs[str(checkout)].append(measure(p, checkout))
+    names = list(runs["this tree"][0])
+    load = os.getloadavg()
+    lines = ["# Dashboard latency, two layouts in one run", "",
+             f"Measured {datetime.datetime.now().isoformat(timespec='minutes')}, {os.cpu_count()} cores shared "
+             f"(load average {load[0]:.2f} at the end), by `python3 tests/benchmarks/bench_latency.py --against "
+             f"OTHER --repeat {repeat}`: runs alternate between this tree and OTHER (a checkout of the previous "
+             "revision), each a fresh server and page at 1500 x 1100, 50 changes per path and run, pooled.", "",
+             "| path | this tree p50 / p95 [ms] | other p50 / p95 [ms] |", "|---|---|---|"]
+    for name in names:
+        cells = []
+        for key in runs:
+            xs = [t for r in runs[key] for t in r[name]]
+            cells.append(f"{statistics.median(xs):.1f} / {pct(xs, 0.95):.1f}" if xs else "not measured")
+        lines.append(f"| {name} | {cells[0]} | {cells[1]} |")
+    text = "\n".join(lines) + "\n"
+    (ROOT / "tests" / "benchmarks" / "results" / "latency-layout.md").write_text(text)
+    print(text)
+    return 0
+
+
 def main() -> int:
     from playwright.sync_api import sync_playwright
 
@@ -184,6 +224,9 @@ def main() -> int:
         with sync_playwright() as p:
             return floor(p)
     repeat = int(sys.argv[sys.argv.index("--repeat") + 1]) if "--repeat" in sys.argv else 1
+    if "--against" in sys.argv:
+        with sync_playwright() as p:
+            return against(p, Path(sys.argv[sys.argv.index("--against") + 1]).resolve(), repeat)
     with sync_playwright() as p:
         runs = [measure(p) for _ in range(repeat)]
     if any(t < 0 for r in runs for xs in r.values() for t in xs):

@@ -191,3 +191,34 @@ def test_export_fits_the_screen(sized, export_page_file, size):
     page.wait_for_function(EXPORT_READY)
     _check(page, f"export {size}")
     assert page.foreign == []
+
+
+#: JS: for the eps and tau plots, the traced point's canvas position and its legend's box.
+LEGEND_JS = r"""() => {
+  const doc = Bokeh.documents[0], out = {};
+  for (const [name, col] of [['eps_curve', 'eps'], ['tau_curve', 'tau']]) {
+    const r = doc.get_model_by_name(name);
+    const p = Array.from(doc.all_models).find((m) => m.renderers && m.toolbar && m.renderers.includes(r));
+    const v = Bokeh.index.find_one(p);
+    const mk = doc.get_model_by_name(name.replace('curve', 'marker')).data_source.data;
+    const lg = p.center.find((m) => m.type === 'Legend');
+    const b = v.renderer_views.get(lg).bbox;
+    out[name] = {x: v.frame.x_scale.compute(mk.v[0]), y: v.frame.y_scale.compute(mk[col][0]),
+                 box: [b.x, b.y, b.x + b.width, b.y + b.height], location: lg.location};
+  }
+  return out;
+}"""
+
+
+@pytest.mark.parametrize("query", ["", "?d=1e-6&v=1e-5", "?d=1e-6&v=1e-5&projector=true"])
+def test_legends_keep_off_the_traced_point(sized, server_url, query):
+    """At v = 10 um/s a 1 um sphere's point sits in the lower left corner, where the legends start."""
+    page = sized(1366, 768)
+    page.goto(server_url + query)
+    wait_for_curves(page)
+    page.wait_for_timeout(800)
+    for name, g in page.evaluate(LEGEND_JS).items():
+        x0, y0, x1, y1 = g["box"]
+        assert not (x0 - 7 < g["x"] < x1 + 7 and y0 - 7 < g["y"] < y1 + 7), f"{name}: legend covers the point {g}"
+    if query:
+        assert page.evaluate(LEGEND_JS)["eps_curve"]["location"] != "bottom_left"  # it had to move
