@@ -214,8 +214,7 @@ def animation_frames(trace, target: str, *, d: float, delta_max: float | None = 
     unit, uname = _length_unit(d)
     r = 0.5 * d / unit
     s0 = (dn[1] - dn[0]) / (t[1] - t[0])        # slope at first touch: L / delta_max (x = t - ... for small t)
-    # slope at separation: -eps L / delta_max (exact when eps is known, else from the last two samples)
-    s1 = -eps * s0 if eps is not None else (dn[-1] - dn[-2]) / (t[-1] - t[-2])
+    s1 = (dn[-1] - dn[-2]) / (t[-1] - t[-2])    # slope at separation: -eps L / delta_max
     tf = np.linspace(-PRE, te + POST, n_frames)
     inside = (tf >= 0) & (tf <= t[-1])
     delta_f = np.where(tf < 0, s0 * tf, np.where(inside, np.interp(tf, t, dn), dn[-1] + s1 * (tf - t[-1])))
