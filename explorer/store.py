@@ -245,7 +245,7 @@ def curve_shift(base: Collision, new: Collision) -> scaling.CurveShift:
 ENERGY_RTOL = 1e-10
 
 
-@pn.cache(max_items=32, policy="LRU")
+@functools.lru_cache(maxsize=32)
 def _energy(beta, criterion, points) -> EnergyTrace:
     return energy_fractions(beta, criterion=criterion, points=points, rtol=ENERGY_RTOL)
 
