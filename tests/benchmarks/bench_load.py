@@ -30,7 +30,7 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
 from bench_latency import FIND, pct  # noqa: E402 - the sibling benchmark's slider lookup and percentile
-from explorer.serving import CHROMIUM, CHROMIUM_ARGS, served  # noqa: E402
+from explorer.serving import CHROMIUM, CHROMIUM_ARGS, BokehClient, free_port, served  # noqa: E402
 
 MOVE = """async ([id, x, E]) => { const doc = Bokeh.documents[0]; const m = doc.get_model_by_id(id);
   const base = doc.get_model_by_name('curve_base');
@@ -141,7 +141,7 @@ def run_bokeh(url, proc, sessions, seconds):
 
     def sample():
         while not done.is_set():
-            mem.append((time.monotonic(), rss_mb(proc.pid)))
+            mem.append((time.monotonic(), server_rss(proc)[0]))
             done.wait(1.0)
 
     sampler = threading.Thread(target=sample, daemon=True)
@@ -179,22 +179,65 @@ async def run(url, proc, sessions, seconds):
     return lat, failures, mem, wall
 
 
+def server_rss(proc) -> tuple[float, float]:
+    """(server processes, pool workers) resident memory [MB]: the process tree of ``explorer serve``;
+    the forkserver and the workers it forks are told apart by their command line."""
+    def children(pid):
+        out = []
+        for t in Path(f"/proc/{pid}/task").iterdir():
+            out += [int(c) for c in (t / "children").read_text().split()]
+        return out
+
+    server = workers = 0.0
+    todo = [proc.pid]
+    while todo:
+        pid = todo.pop()
+        try:
+            cmd = Path(f"/proc/{pid}/cmdline").read_bytes()
+            mb = rss_mb(pid)
+            todo += children(pid)
+        except (FileNotFoundError, ProcessLookupError):
+            continue
+        if b"multiprocessing" in cmd:
+            workers += mb
+        else:
+            server += mb
+    return server, workers
+
+
+#: Bokeh destroys a session whose page has gone after 15 s, checking every 17 s: wait for two checks.
+SESSION_CLEANUP_S = 40.0
+
+
+def run_procs(procs: int, sessions: int, seconds: float) -> dict:
+    """One server with ``--num-procs procs``: warm-up, idle memory, the load, memory after all close."""
+    port = free_port()
+    argv = [sys.executable, "-m", "explorer.cli", "serve", "--port", str(port), "--num-procs", str(procs)]
+    with served(port, timeout=180, with_process=True, command=lambda _p: argv) as (url, proc):
+        for _ in range(2 * procs):  # warm-up: every server process builds a page once (imports, caches)
+            BokehClient(url).close()
+        time.sleep(SESSION_CLEANUP_S)
+        idle = server_rss(proc)
+        lat, failures, mem, wall = run_bokeh(url, proc, sessions, seconds)
+        time.sleep(SESSION_CLEANUP_S)
+        after = server_rss(proc)
+    return dict(procs=procs, lat=lat, failures=failures, mem=mem, wall=wall, idle=idle, after=after)
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--sessions", type=int, default=20)
+    ap.add_argument("--sessions", type=int, default=40)
     ap.add_argument("--seconds", type=float, default=60.0)
     ap.add_argument("--clients", choices=("bokeh", "browser"), default="bokeh")
+    ap.add_argument("--num-procs", default="1,2", help="server processes to compare, e.g. 1,2 (Bokeh clients)")
     a = ap.parse_args()
+    if a.clients == "bokeh":
+        return main_bokeh(a)
     with served(with_process=True) as (url, proc):
         idle = rss_mb(proc.pid)
-        if a.clients == "bokeh":
-            lat, failures, mem, wall = run_bokeh(url, proc, a.sessions, a.seconds)
-        else:
-            lat, failures, mem, wall = asyncio.run(run(url, proc, a.sessions, a.seconds))
-    who = ("Bokeh client sessions (`bokeh.client`, one thread each, no rendering) in one process"
-           if a.clients == "bokeh" else "headless Chromium pages")
-    where = ("The clients run on the same 2 cores as the server (light: no rendering)." if a.clients == "bokeh"
-             else "The browsers run on the same 2 cores as the server.")
+        lat, failures, mem, wall = asyncio.run(run(url, proc, a.sessions, a.seconds))
+    who = "headless Chromium pages"
+    where = "The browsers run on the same 2 cores as the server."
     rss = [m for _, m in mem]
     half = rss[len(rss) // 2:]
     lines = [
@@ -220,6 +263,50 @@ def main() -> int:
     out.write_text(text)
     print(text)
     return 1 if failures else 0
+
+
+
+def main_bokeh(a) -> int:
+    runs = [run_procs(int(n), a.sessions, a.seconds) for n in a.num_procs.split(",")]
+    lines = [
+        "# Dashboard under load: Bokeh client sessions, one server process against several",
+        "",
+        f"Measured {datetime.datetime.now().isoformat(timespec='minutes')} on {platform.machine()}, "
+        f"{os.cpu_count()} cores, by `python3 tests/benchmarks/bench_load.py --sessions {a.sessions} "
+        f"--seconds {a.seconds:g} --num-procs {a.num_procs}`: {a.sessions} Bokeh client sessions (`bokeh.client`, "
+        "one thread each, no rendering, in one process on the same 2 cores) against `explorer serve "
+        "--num-procs N`, each releasing the E slider at a random value every 0.3-1 s for the given time; "
+        "latency from the release to the exact curves arriving in that session. Memory: the server "
+        "processes (and, apart, the integration workers), idle after a warm-up, and after every session "
+        f"has closed and Bokeh has destroyed them ({SESSION_CLEANUP_S:g} s later). **The machine was shared "
+        f"with other jobs during the run** (load average {os.getloadavg()[0]:.1f} at the end on 2 cores): "
+        "absolute numbers are noisy, compare the columns, measured one after the other in one run.",
+        "",
+        "| measure | " + " | ".join(f"--num-procs {r['procs']}" for r in runs) + " |",
+        "|---|" + "---|" * len(runs),
+    ]
+
+    def row(name, fn):
+        lines.append(f"| {name} | " + " | ".join(fn(r) for r in runs) + " |")
+
+    row("slider releases served", lambda r: f"{len(r['lat'])} in {r['wall']:.0f} s ({len(r['failures'])} timed out)")
+    row("releases per second", lambda r: f"{len(r['lat']) / r['wall']:.1f}")
+    row("latency p50 / p95 / max [ms]", lambda r: f"{statistics.median(r['lat']):.0f} / {pct(r['lat'], 0.95):.0f} / "
+        f"{max(r['lat']):.0f}" if r["lat"] else "-")
+    row("server RSS idle (after warm-up) [MB]", lambda r: f"{r['idle'][0]:.0f}")
+    row("server RSS peak under load [MB]", lambda r: f"{max(m for _, m in r['mem']):.0f}")
+    row("server RSS after all sessions closed [MB]", lambda r: f"{r['after'][0]:.0f} "
+        f"({100 * (r['after'][0] / r['idle'][0] - 1):+.0f} % of idle)")
+    row("pool workers RSS idle / after [MB]", lambda r: f"{r['idle'][1]:.0f} / {r['after'][1]:.0f}")
+    lines += ["", "Server RSS over time [MB] (every 10 s from the first session):", ""]
+    for r in runs:
+        pts = r["mem"][::10]
+        lines.append(f"- `--num-procs {r['procs']}`: " + ", ".join(f"{m:.0f}" for _, m in pts))
+    text = "\n".join(lines) + "\n"
+    out = ROOT / "tests" / "benchmarks" / "results" / "load.md"
+    out.write_text(text)
+    print(text)
+    return 1 if any(r["failures"] for r in runs) else 0
 
 
 if __name__ == "__main__":
