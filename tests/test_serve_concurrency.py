@@ -7,6 +7,7 @@ against a real ``explorer serve`` subprocess.
 from __future__ import annotations
 
 import math
+import os
 import threading
 import time
 
@@ -83,7 +84,11 @@ def test_costly_request_does_not_block_another_session(server):
             if p95 < 0.3 and t_a < 2.0:
                 break
         else:
-            pytest.fail(f"B's release latencies [ms] while A computes, and A's wait [s], per round: {seen}")
+            msg = f"B's release latencies [ms] while A computes, and A's wait [s], per round: {seen}"
+            load = os.getloadavg()[0]
+            if load > 3 * (os.cpu_count() or 1):  # other jobs hold the cores: the bounds are not measurable
+                pytest.skip(f"load average {load:.1f} on {os.cpu_count()} cores; {msg}")
+            pytest.fail(msg)
     finally:
         a.close()
         b.close()
