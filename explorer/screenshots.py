@@ -3,7 +3,8 @@
 ``dashboard.png``, ``dashboard-projector.png`` (projector mode), ``dashboard-physics.png`` (the
 ball-drop and cohesion views on, 1 mm spheres, gamma = 10 mJ/m^2), ``animation.png`` (the
 animated collision, paused just after separation), ``tour-fig3.png`` and ``tour-table3.png`` (two
-guided-tour steps). Serves the dashboard on a free localhost port and photographs it with Debian's
+guided-tour steps), and the first screen at each size of :data:`SCREENS` (``screen-WxH.png``;
+``--screens`` writes only those). Serves the dashboard on a free localhost port and photographs it with Debian's
 Chromium.
 """
 
@@ -23,8 +24,34 @@ def _card(page, title: str):
     return page.locator(".card").filter(has=page.get_by_text(title, exact=False)).last
 
 
+#: The screens a lecture or a student uses: (width, height, query, file name); the first screen only.
+SCREENS = ((1920, 1080, "", "screen-1920x1080.png"), (1366, 768, "", "screen-1366x768.png"),
+           (1280, 720, "", "screen-1280x720.png"), (1024, 768, "", "screen-1024x768.png"),
+           (1024, 768, "?projector=true", "screen-1024x768-projector.png"), (390, 844, "", "screen-390x844.png"))
+
+
+def screens(url: str, browser, out) -> None:
+    """The dashboard's first screen at each of :data:`SCREENS` (the default view)."""
+    for w, h, query, name in SCREENS:
+        page = browser.new_page(viewport={"width": w, "height": h}, device_scale_factor=1)
+        page.goto(url + query)
+        wait_for_curves(page)
+        page.wait_for_timeout(1500)
+        page.screenshot(path=str(out / name))
+        print(out / name)
+        page.close()
+
+
 def main() -> int:
     from playwright.sync_api import sync_playwright
+
+    if "--screens" in sys.argv:  # only the SCREENS pictures
+        out = ROOT / "assets"
+        with served(timeout=240) as url, sync_playwright() as p:
+            browser = launch_chromium(p)
+            screens(url, browser, out)
+            browser.close()
+        return 0
 
     out = ROOT / "assets"
     out.mkdir(exist_ok=True)
@@ -58,6 +85,7 @@ def main() -> int:
             page.wait_for_timeout(1500)
             page.screenshot(path=str(out / f"tour-{key}.png"), clip={"x": 0, "y": 0, "width": 1500, "height": 1000})
             print(out / f"tour-{key}.png")
+        screens(url, browser, out)
         browser.close()
     return 0
 
