@@ -3,6 +3,7 @@ benchmarks). Not imported by the app itself."""
 
 from __future__ import annotations
 
+import asyncio
 import contextlib
 import os
 import socket
@@ -99,6 +100,22 @@ def rss_mb(pid: int) -> float:
     return float("nan")
 
 
+@contextlib.contextmanager
+def _own_loop():
+    """Run a client's own Tornado loop even where the calling thread already runs another one.
+
+    Playwright's sync API (the browser tests, in the same pytest process) leaves its asyncio loop
+    marked as running in the main thread, and asyncio refuses to start a second loop there; the
+    client's loop is only ever run to completion inside this block, so the mark is set aside meanwhile.
+    """
+    outer = asyncio._get_running_loop()
+    asyncio._set_running_loop(None)
+    try:
+        yield
+    finally:
+        asyncio._set_running_loop(outer)
+
+
 class BokehClient:
     """One Bokeh client session of the served dashboard: what a browser sends, without rendering.
 
@@ -111,7 +128,8 @@ class BokehClient:
         from bokeh.document.events import MessageSentEvent
         from bokeh.events import DocumentReady
 
-        self.session = pull_session(url=url, arguments=arguments)  # arguments: the page's query
+        with _own_loop():
+            self.session = pull_session(url=url, arguments=arguments)  # arguments: the page's query
         self.doc = self.session.document
         # A browser sends DocumentReady once it has rendered; Panel holds back model updates until then.
         self.doc.callbacks.trigger_on_change(MessageSentEvent(self.doc, "bokeh_event", DocumentReady()))
@@ -136,7 +154,8 @@ class BokehClient:
         stop = conn._loop.call_later(timeout, on_timeout)
         if not self._waiting:
             conn._loop.add_callback(conn._next)
-        conn._loop.start()
+        with _own_loop():
+            conn._loop.start()
         conn._loop.remove_timeout(stop)
         self._waiting = bool(fired)
         return pred()
