@@ -18,9 +18,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _validate as V
+from . import laws as _laws
 from .geometry import TARGETS, ContactGeometry, target_geometry
-from .reduced import ADAPTIVE_METHODS, CRITERIA, LAWS, length_scale, prescribed_group, time_scale
-from .reduced import beta as _beta
+from .reduced import ADAPTIVE_METHODS, CRITERIA, length_scale, time_scale
 
 __all__ = [
     "Material",
@@ -39,7 +39,13 @@ __all__ = [
 #: ``table``: cached master curves (default); ``direct``: adaptive DOP853 integration; the SciPy
 #: names select that adaptive solver; ``verlet`` is the paper's fixed-step scheme (needs ``dt``).
 METHODS = ("table", "direct") + ADAPTIVE_METHODS + ("verlet",)
-DAMPINGS = tuple(LAWS)
+
+
+def __getattr__(name):
+    # The registered damping laws, read when asked (a law registered later is included).
+    if name == "DAMPINGS":
+        return _laws.names()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 @dataclass(frozen=True)
@@ -74,8 +80,10 @@ class Material:
 class Collision:
     """A sphere of diameter ``d`` [m] of ``material`` hitting a Table I ``target``.
 
-    ``damping`` selects the dissipative law: ``hkk`` (eq. 5, uses ``material.D``) or ``prescribed``
-    (eq. 6, uses ``eps0``).
+    ``damping`` names the dissipative law of :data:`physics.laws.LAWS`; the law reads its own
+    parameters: ``material.D`` (``hkk``), ``eta0`` (``velocity`` [kg/s], ``mass_velocity`` [1/s],
+    ``viscoelastic`` [1/(m s)], LAMMPS's coefficients) or ``eps0`` (``prescribed``, ``tsuji``,
+    ``coeff_restitution``).
     """
 
     material: Material
@@ -83,15 +91,31 @@ class Collision:
     target: str = "plane"
     damping: str = "hkk"
     eps0: float | None = None
+    eta0: float | None = None
 
     def __post_init__(self):
         object.__setattr__(self, "d", V.material("d", self.d))
         V.choice("target", self.target, TARGETS)
-        V.choice("damping", self.damping, LAWS)
-        if self.damping == "prescribed":
-            if self.eps0 is None:
-                raise ValueError("eps0 = None is not valid with damping='prescribed'; valid range: [0, 1]")
-            object.__setattr__(self, "eps0", V.in_range("eps0", self.eps0, 0.0, 1.0))
+        law = _laws.get(self.damping)
+        vals = law.check(self.values_given)
+        for name in ("eps0", "eta0"):
+            if name in vals:
+                object.__setattr__(self, name, vals[name])
+
+    @property
+    def values_given(self) -> dict:
+        """Every damping parameter by its API name (``None`` where not given)."""
+        return {"D": self.material.D, "eps0": self.eps0, "eta0": self.eta0}
+
+    @property
+    def law(self) -> "_laws.DampingLaw":
+        """The damping law (:class:`physics.laws.DampingLaw`)."""
+        return _laws.get(self.damping)
+
+    @property
+    def values(self) -> dict:
+        """The law's own parameters by name, validated."""
+        return self.law.check(self.values_given)
 
     @functools.cached_property
     def geometry(self) -> ContactGeometry:
@@ -99,10 +123,8 @@ class Collision:
         return target_geometry(self.target, E=m.E, nu=m.nu, rho=m.rho, d=self.d)
 
     def group(self, v):
-        """The dimensionless group at impact velocity ``v`` [m/s]: ``beta`` (HKK) or ``b`` (eq. 6)."""
-        if self.damping == "hkk":
-            return _beta(self.geometry, self.material.D, v)
-        return np.full(np.shape(v), prescribed_group(self.eps0))
+        """The law's dimensionless group at impact velocity ``v`` [m/s] (``beta`` for HKK)."""
+        return np.broadcast_to(self.law.group(self.geometry, self.values, v), np.shape(v)).astype(float)
 
 
 @dataclass(frozen=True)
@@ -137,8 +159,9 @@ class CollisionResult:
     damping: str
 
 
-def _collision(target, E, nu, rho, d, D, damping, eps0) -> Collision:
-    return Collision(Material(E=E, nu=nu, rho=rho, D=D), d=d, target=target, damping=damping, eps0=eps0)
+def _collision(target, E, nu, rho, d, D, damping, eps0, eta0=None) -> Collision:
+    return Collision(Material(E=E, nu=nu, rho=rho, D=D), d=d, target=target, damping=damping, eps0=eps0,
+                     eta0=eta0)
 
 
 @functools.lru_cache(maxsize=4096)
@@ -152,12 +175,13 @@ def _solve_cached(group: float, law: str, criterion: str, method: str, dt: float
 
 def _reduced_arrays(group: np.ndarray, law: str, criterion: str, method: str, dt):
     """(eps, 1-eps, tau*, x_max*) arrays for the groups."""
-    if method == "table" and law == "hkk":
+    if method == "table":
         from . import master  # loaded lazily: the first call reads the asset once per process
 
-        return master.lookup(group, criterion)
-    if method == "table":  # eq. 6: the group does not depend on v; one cached solve answers all
-        method = "direct"
+        form = _laws.get(law).form
+        if form.table is not None:
+            return master.lookup(group, criterion, form=form.name)
+        method = "direct"  # a group free of v: one cached solve answers all
     flat = group.ravel()
     _check_direct_regime(flat, law, criterion, method)
     exact = _verlet_precheck(flat, law, criterion, dt) if method == "verlet" else None
@@ -212,7 +236,7 @@ TAU_DIRECT_MAX = {"DOP853": 1e10, "direct": 1e10, "RK45": 1e10, "LSODA": 1e7, "R
 
 def _check_direct_regime(flat: np.ndarray, law: str, criterion: str, method: str, *,
                          alternative: str = "method = 'table' (exact asymptote eps = 5.158 beta^-5)") -> None:
-    if law != "hkk" or flat.size == 0:
+    if _laws.get(law).form.name != "sqrt" or flat.size == 0:
         return
     top = float(np.max(flat))
     if criterion == "overlap" and top > OVERLAP_DIRECT_MAX:
@@ -234,10 +258,12 @@ def _check_direct_regime(flat: np.ndarray, law: str, criterion: str, method: str
 
 
 def _refuse_never_separating(col: Collision, criterion: str) -> None:
-    if col.damping == "prescribed" and col.eps0 == 0.0 and criterion == "overlap":
+    if col.law.never_separates(col.values, criterion):
+        vals = ", ".join(f"{k} = {v!r}" for k, v in col.values.items())
         raise ValueError(
-            "eps0 = 0.0 with criterion = 'overlap': a critically damped spring never returns to zero "
-            "overlap; valid: eps0 in (0, 1] for 'overlap', or criterion = 'force'"
+            f"{vals} with criterion = 'overlap' (damping = {col.damping!r}): the overlap never returns to "
+            "zero (a critically damped spring); valid: a less damped parameter for 'overlap', or "
+            "criterion = 'force'"
         )
 
 
@@ -254,6 +280,7 @@ def collide(
     method: str = "table",
     damping: str = "hkk",
     eps0: float | None = None,
+    eta0: float | None = None,
     dt: float | None = None,
 ) -> CollisionResult:
     """Restitution coefficient, collision time and maximum overlap of head-on collisions.
@@ -274,15 +301,20 @@ def collide(
     d : float
         Sphere diameter [m].
     D : float
-        Kuwabara-Kono damping constant [Pa s] (eq. 5); ignored with ``damping="prescribed"``.
+        Kuwabara-Kono damping constant [Pa s] (eq. 5), read by ``damping="hkk"``.
     criterion : {"force", "overlap"}
         End of the collision (Sec. III C): total force zero (correct) or overlap zero.
     method : str
         One of :data:`METHODS`. ``table`` uses the cached master curves (HKK); ``direct`` integrates.
-    damping : {"hkk", "prescribed"}
-        Eq. 5 or eq. 6.
+    damping : str
+        A law of :data:`physics.laws.LAWS`: ``hkk`` (eq. 5), ``prescribed`` (eq. 6), or LAMMPS's
+        ``velocity``, ``mass_velocity``, ``viscoelastic``, ``tsuji``, ``coeff_restitution``.
     eps0 : float, optional
-        The restitution coefficient eq. 6 is built for (``damping="prescribed"``).
+        The restitution coefficient the law is built for (``prescribed``, ``tsuji``,
+        ``coeff_restitution``), ``0 <= eps0 <= 1``.
+    eta0 : float, optional
+        LAMMPS's damping coefficient in SI units: [kg/s] (``velocity``), [1/s] (``mass_velocity``),
+        [1/(m s)] (``viscoelastic``).
     dt : float, optional
         Reduced fixed time step for ``method="verlet"`` (unit ``T = k^(-2/5) v^(-1/5)``).
     """
@@ -294,7 +326,7 @@ def collide(
             raise ValueError("dt = None with method = 'verlet'; valid range: 0 < dt <= 1.597 (reduced "
                              "step, unit T = k^(-2/5) v^(-1/5))")
         dt = V.positive("dt", dt)
-    col = _collision(target, E, nu, rho, d, D, damping, eps0)
+    col = _collision(target, E, nu, rho, d, D, damping, eps0, eta0)
     _refuse_never_separating(col, criterion)
     group = np.asarray(col.group(v), dtype=float)
     eps, ome, tau_r, xm_r = _reduced_arrays(group, damping, criterion, method, dt)
@@ -319,11 +351,12 @@ def restitution(
     method: str = "table",
     damping: str = "hkk",
     eps0: float | None = None,
+    eta0: float | None = None,
     dt: float | None = None,
 ) -> np.ndarray:
     """Restitution coefficient ``eps(v)`` [-] (eq. 1). Parameters as :func:`collide`."""
     return collide(v, target=target, E=E, nu=nu, rho=rho, d=d, D=D, criterion=criterion, method=method,
-                   damping=damping, eps0=eps0, dt=dt).eps
+                   damping=damping, eps0=eps0, eta0=eta0, dt=dt).eps
 
 
 def collision_time(
@@ -339,11 +372,12 @@ def collision_time(
     method: str = "table",
     damping: str = "hkk",
     eps0: float | None = None,
+    eta0: float | None = None,
     dt: float | None = None,
 ) -> np.ndarray:
     """Collision time ``tau(v)`` [s], ending at ``criterion``. Parameters as :func:`collide`."""
     return collide(v, target=target, E=E, nu=nu, rho=rho, d=d, D=D, criterion=criterion, method=method,
-                   damping=damping, eps0=eps0, dt=dt).tau
+                   damping=damping, eps0=eps0, eta0=eta0, dt=dt).tau
 
 
 def max_deformation(
@@ -359,11 +393,12 @@ def max_deformation(
     method: str = "table",
     damping: str = "hkk",
     eps0: float | None = None,
+    eta0: float | None = None,
     dt: float | None = None,
 ) -> np.ndarray:
     """Maximum overlap ``delta_max(v)`` [m]. Parameters as :func:`collide`."""
     return collide(v, target=target, E=E, nu=nu, rho=rho, d=d, D=D, criterion=criterion, method=method,
-                   damping=damping, eps0=eps0, dt=dt).delta_max
+                   damping=damping, eps0=eps0, eta0=eta0, dt=dt).delta_max
 
 
 @dataclass(frozen=True)
@@ -413,6 +448,7 @@ def trace(
     criterion: str = "force",
     damping: str = "hkk",
     eps0: float | None = None,
+    eta0: float | None = None,
     points: int = 400,
     rtol: float = 1e-13,
 ) -> Trace:
@@ -427,7 +463,7 @@ def trace(
     V.choice("criterion", criterion, CRITERIA)
     if not (isinstance(points, (int, np.integer)) and 2 <= points <= 100_000):
         raise ValueError(f"points = {points!r} is out of range; valid range: integers in [2, 100000]")
-    col = _collision(target, E, nu, rho, d, D, damping, eps0)
+    col = _collision(target, E, nu, rho, d, D, damping, eps0, eta0)
     _refuse_never_separating(col, criterion)
     group = float(np.asarray(col.group(vv)))
     if not (isinstance(rtol, (float, int)) and 1e-14 <= rtol <= 1e-3):

@@ -2,7 +2,7 @@
 
 Subcommands
 -----------
-restitution   eps and tau at given impact velocities (HKK, eq. 6, or cohesive with ``--gamma``)
+restitution   eps and tau at given impact velocities (any law of :mod:`physics.laws`, or cohesive with ``--gamma``)
 tables        verify the data tables (rebuilding stale ones into the user's cache) or ``--rebuild`` them
 drop, fit     ball drop with gravity and fitting D to data (see :mod:`physics.cli_experiment`)
 dem           the LAMMPS input of a collision, its time step and eps (see :mod:`physics.cli_dem`)
@@ -21,6 +21,7 @@ import sys
 import numpy as np
 
 from . import cliparse
+from . import laws
 from .data import REGISTRY
 from .geometry import TARGETS
 from .reduced import CRITERIA
@@ -62,6 +63,11 @@ def _restitution(args) -> int:
     if args.gamma is not None:
         from . import cohesion
 
+        if args.damping is not None and not laws.get(args.damping).cohesion:
+            paired = ", ".join(n for n, lw in laws.LAWS.items() if lw.cohesion)
+            raise ValueError(f"damping = {args.damping!r} has no cohesive (JKR) pairing defined; valid with "
+                             f"--gamma: {paired}")
+
         if args.criterion is not None:
             raise ValueError(
                 f"criterion = {args.criterion!r} does not apply with --gamma; a JKR contact ends by "
@@ -78,7 +84,7 @@ def _restitution(args) -> int:
     else:
         if args.dt is not None and args.method != "verlet":
             raise ValueError(f"dt = {args.dt:g} applies only with --method verlet (method = {args.method!r})")
-        res = api.collide(args.v, method=args.method, damping=args.damping, eps0=args.eps0,
+        res = api.collide(args.v, method=args.method, damping=args.damping or laws.DEFAULT, eps0=args.eps0, eta0=args.eta0,
                           criterion=args.criterion or "force", dt=args.dt, **common)
         out = {"v": list(map(float, res.v)), "eps": list(map(float, res.eps)), "tau": list(map(float, res.tau))}
     if args.json:
@@ -99,7 +105,7 @@ def _restitution(args) -> int:
         print(f"# target={args.target} JKR gamma={args.gamma:g} J/m^2 ({args.adhesion_convention}) "
               f"break-at={args.break_at} damping={args.jkr_damping}")
     else:
-        print(f"# target={args.target} criterion={args.criterion or 'force'} damping={args.damping}")
+        print(f"# target={args.target} criterion={args.criterion or 'force'} damping={args.damping or laws.DEFAULT}")
     print(head)
     for i, v in enumerate(out["v"]):
         tau = out["tau"][i]
@@ -141,8 +147,14 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--dt", type=float, default=None,
                    help="fixed step of --method verlet, reduced (unit T = k^-2/5 v^-1/5; 3.218/dt steps per "
                    "elastic collision), 0 < dt <= 1.597")
-    r.add_argument("--damping", choices=("hkk", "prescribed"), default="hkk", help="eq. 5 (hkk) or eq. 6")
-    r.add_argument("--eps0", type=float, default=None, help="eps that eq. 6 is built for (--damping prescribed)")
+    r.add_argument("--damping", choices=laws.names(), default=None,
+                   help="damping law: " + "; ".join(f"{n} ({laws.LAWS[n].reference})" for n in laws.names()))
+    r.add_argument("--eps0", type=float, default=None,
+                   help="restitution coefficient the law is built for (" + ", ".join(
+                       n for n, lw in laws.LAWS.items() if "eps0" in lw.param_names) + ")")
+    r.add_argument("--eta0", type=float, default=None,
+                   help="LAMMPS's damping coefficient in SI: " + ", ".join(
+                       f"{n} [{p.unit}]" for n, lw in laws.LAWS.items() for p in lw.params if p.name == "eta0"))
     r.add_argument("--gamma", type=float, default=None, help="surface energy [J/m^2]: JKR cohesion (Sec. V)")
     r.add_argument("--adhesion-convention", choices=("surface-energy", "work-of-adhesion"),
                    default="surface-energy", help="w = 2 gamma (surface-energy) or w = gamma")

@@ -54,6 +54,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from . import _validate as V
+from . import laws as _laws
 from .api import Collision, Material
 from .geometry import ContactGeometry
 from .reduced import beta as _beta, length_scale, time_scale
@@ -182,15 +183,16 @@ def _integrate(b: float, G: float, *, rtol: float, settle: bool = False, s_end: 
     bb = b * q**-1.5
     Gq = G / q
 
+    kernel = _laws.FORMS["sqrt"].kernel  # the HKK form's kernel (physics.laws), with gravity added
+
     def rhs(s, y):
-        x, p = y[0], y[1]
-        xp = x if x > 0.0 else 0.0
+        p = y[1]
         ts = 2.0 * s
-        r = math.sqrt(xp)
-        f = a * xp * r + bb * r * p
+        fe, fd = kernel(y[0], p, a, bb)
+        f = fe + fd
         if settle and f < 0.0:
             f = 0.0
-        return [ts * p, ts * (Gq - f), ts * bb * r * p * p]
+        return [ts * p, ts * (Gq - f), ts * fd * p]
 
     def end(s, y):
         # contact force divided by sqrt(x): positive at first touch (x = 0, p = 1)
@@ -388,8 +390,7 @@ class DropResult:
 
 def _contact_at(col: Collision, v: float, g: float, rtol: float) -> GravityContact:
     geom = col.geometry
-    return solve_contact_gravity(float(_beta(geom, col.material.D, v)), float(gravity_group(geom, v, g)),
-                                 rtol=rtol)
+    return solve_contact_gravity(float(col.group(v)), float(gravity_group(geom, v, g)), rtol=rtol)
 
 
 def cutoff_velocity(*, E: float, nu: float, rho: float, d: float, D: float,

@@ -4,7 +4,8 @@ The problem (see :mod:`physics.reduced`) is
 
 .. math:: x'' = -x^{3/2} - b\\,x^{\\alpha}\\,x', \\qquad x(0) = 0,\\; x'(0) = 1,
 
-with ``alpha = 1/2`` (HKK, eq. 5) or ``1/4`` (eq. 6). The end of the collision is a named choice,
+with the exponent ``alpha`` of the law's reduced form (:class:`physics.laws.ReducedForm`: 1/2 for
+HKK, eq. 5; 1/4 for eq. 6; 0 for a constant dashpot). The end of the collision is a named choice,
 recorded in every result (:data:`CRITERIA`):
 
 ``force``
@@ -17,8 +18,11 @@ recorded in every result (:data:`CRITERIA`):
 
 Numerics (measured in ``tests/test_integrate.py`` and ``tests/benchmarks``):
 
-* The force is not smooth in ``t`` at first touch (``x ~ t - (4/15) b t^(5/2)``); with ``t = s^m``,
-  ``m = 1/alpha``, the solution is analytic in ``s``, so high-order solvers keep their order.
+* The force is not smooth in ``t`` at first touch (``x ~ t - (4/15) b t^(5/2)`` for HKK); with
+  ``t = s^m`` (:attr:`physics.laws.ReducedForm.m`: the least ``m`` making ``m alpha`` and ``3m/2``
+  integers, so 2 for HKK and for the constant dashpot, 4 for eq. 6) the solution is analytic in
+  ``s``, so high-order solvers keep their order. The dashpot's force jumps to ``b`` at first touch
+  (``x'' = -b`` there) but is smooth in ``x'``; only Hertz's ``x^(3/2)`` needs the substitution.
 * Large damping shrinks the collision: with ``q = max(1, b)^(1/(1+alpha))`` the state is integrated as
   ``X = q x``, ``S = q t``, which keeps every quantity of order one (for HKK the pressed depth is
   ``(3/(2b))^(2/3)``).
@@ -41,8 +45,9 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from . import _validate as V
+from . import laws as _laws
 from .closed_forms import TAU_ELASTIC, X_MAX_ELASTIC
-from .reduced import ADAPTIVE_METHODS, CRITERIA, LAWS
+from .reduced import ADAPTIVE_METHODS, CRITERIA
 
 __all__ = [
     "CRITERIA",
@@ -55,6 +60,7 @@ __all__ = [
     "DT_STABLE",
     "MIN_STEPS_PER_COLLISION",
     "MAX_FIXED_STEPS",
+    "NeverSeparates",
     "TAU_ELASTIC",
 ]
 
@@ -148,11 +154,18 @@ class ReducedCollision:
     at: object = field(default=None, repr=False, compare=False)
 
 
-def _check(group, law, criterion):
+class NeverSeparates(ValueError):
+    """The overlap never returns to zero (criterion ``overlap``): the damping holds the bodies."""
+
+
+def _check(group, law, criterion, form=None):
     g = V.nonnegative("group", group)
-    V.choice("law", law, LAWS)
     V.choice("criterion", criterion, CRITERIA)
-    return g, LAWS[law]
+    if form is not None:
+        V.choice("form", form, _laws.FORMS)
+        return g, _laws.FORMS[form]
+    V.choice("law", law, _laws.LAWS)
+    return g, _laws.LAWS[law].form
 
 
 def solve_reduced(
@@ -164,6 +177,7 @@ def solve_reduced(
     rtol: float = 1e-13,
     trace_points: int = 0,
     dense: bool = False,
+    form: str | None = None,
 ) -> ReducedCollision:
     """Integrate one reduced collision with an adaptive SciPy solver and event location.
 
@@ -171,7 +185,8 @@ def solve_reduced(
     ----------
     group : float
         ``b >= 0`` (``beta`` of :func:`physics.reduced.beta` for HKK).
-    law : {"hkk", "prescribed"}
+    law : str
+        A name of :data:`physics.laws.LAWS`; its reduced form is integrated.
     criterion : {"force", "overlap"}
     method : {"DOP853", "RK45", "LSODA", "Radau"}
     rtol : float
@@ -180,8 +195,13 @@ def solve_reduced(
         If positive, also return a :class:`ReducedTrace` sampled at this many times.
     dense : bool
         Also return the continuous solution ``at(t)`` (:attr:`ReducedCollision.at`).
+    form : str, optional
+        A key of :data:`physics.laws.FORMS` to integrate instead of ``law``'s (the table builder's
+        way: a form is shared by several laws).
     """
-    b, lw = _check(group, law, criterion)
+    b, lw = _check(group, law, criterion, form)
+    if form is not None:
+        law = form
     V.choice("method", method, ADAPTIVE_METHODS)
     if b == 0.0:
         criterion_eff = "overlap"  # with no damping both criteria are the same event
@@ -195,7 +215,7 @@ def solve_reduced(
     # For strong damping the end condition x + b x' = 0 is a near-cancellation (x' -> -x/b), which
     # makes tau ill-conditioned. With G = x' + (a/bb) X as a state variable (HKK, force criterion)
     # the end is G = 0 exactly and eps = (a/bb) X_end carries no cancellation.
-    gform = lw.name == "hkk" and criterion_eff == "force" and b > 1.0
+    gform = lw.linear_end and criterion_eff == "force" and b > 1.0
     mu = a / bb if gform else 0.0
 
     if gform:
@@ -226,18 +246,20 @@ def solve_reduced(
         def turn(s, y):
             return y[1] - mu * y[0]
     else:
+        kernel = lw.kernel
+
         def rhs(s, y):
-            x, p = y[0], y[1]
-            xp = x if x > 0.0 else 0.0
+            p = y[1]
             ts = m * s ** (m - 1)
-            d = bb * xp**al * p
-            return [ts * p, -ts * (a * xp * math.sqrt(xp) + d), ts * d * p]
+            fe, d = kernel(y[0], p, a, bb)
+            return [ts * p, -ts * (fe + d), ts * d * p]
 
         def jac(s, y):
             x, p = y[0], y[1]
             ts = m * s ** (m - 1)
             if x <= 0.0:
-                return [[0.0, ts, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]]
+                return [[0.0, ts, 0.0], [0.0, -ts * bb if al == 0.0 else 0.0, 0.0],
+                        [0.0, 2.0 * ts * bb * p if al == 0.0 else 0.0, 0.0]]
             xa = x**al
             return [
                 [0.0, ts, 0.0],
@@ -273,6 +295,12 @@ def solve_reduced(
         kwargs["jac"] = jac
         kwargs["atol"] = 1e-30
     sol = solve_ivp(rhs, (0.0, S_max ** (1.0 / m)), [0.0, 1.0, 0.0], **kwargs)
+    if sol.status == 0 and criterion_eff == "overlap" and sol.y[1, -1] < 0.0 and sol.y[0, -1] > 0.0:
+        raise NeverSeparates(
+            f"group = {b!r} with criterion = 'overlap' and damping = {law!r}: the overlap does not return "
+            f"to zero (the damping holds the bodies, x = {sol.y[0, -1] / q:.3g} L still creeping at the "
+            f"bound t = {S_max / q:.3g} T); valid: criterion = 'force', or a smaller group"
+        )
     if sol.status != 1 or len(sol.t_events[0]) == 0:
         raise RuntimeError(
             f"collision did not end within the integration bound (group={b!r}, law={law}, "
@@ -313,7 +341,7 @@ def solve_reduced(
         # forces per unit mass in reduced (unscaled) units: x^(3/2) and b x^alpha x'
         x = X / q
         tr = ReducedTrace(
-            t=ss**m / q, x=x, p=P, f_el=x**1.5, f_dis=b * x**al * P, t_end=s_end**m / q, w=W
+            t=ss**m / q, x=x, p=P, f_el=x**1.5, f_dis=lw.dissipative(x, P, b), t_end=s_end**m / q, w=W
         )
     at = None
     if dense:
@@ -385,8 +413,8 @@ def solve_fixed_step(
     x_max, t_max = 0.0, 0.0
 
     def acc_parts(x):
-        xp = x if x > 0.0 else 0.0
-        return xp * math.sqrt(xp), b * xp**al
+        # the kernel at unit rate: the damping is linear in the rate, so (f_el, coefficient)
+        return lw.kernel(x, 1.0, 1.0, b)
 
     def endf(x, p):
         xp = x if x > 0.0 else 0.0

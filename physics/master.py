@@ -107,23 +107,7 @@ def write(values: dict, path: Path, *, seconds: float | None = None) -> dict:
     knots of :func:`_grid`. The splines are stored as Taylor coefficients on each knot interval, so
     a lookup is a Horner evaluation in NumPy and loading needs no SciPy.
     """
-    from scipy.interpolate import make_interp_spline
-
-    arrays = {}
-    for c in ("force", "overlap"):
-        u = _grid(c)
-        vals = values[c]
-        arrays[f"{c}_u"] = u
-        for j, f in enumerate(_FIELDS):
-            arrays[f"{c}_{f}"] = vals[:, j]
-            spl = make_interp_spline(u, vals[:, j], k=SPLINE_ORDER)
-            coef = np.empty((SPLINE_ORDER + 1, u.size - 1))
-            fact = 1.0
-            for kk in range(SPLINE_ORDER + 1):
-                if kk:
-                    fact *= kk
-                coef[kk] = spl.derivative(kk)(u[:-1]) / fact if kk else spl(u[:-1])
-            arrays[f"{c}_{f}_poly"] = coef
+    arrays = _spline_arrays({c: _grid(c) for c in ("force", "overlap")}, values)
     return data.write(path, arrays, {
         "format": FORMAT,
         "what": "HKK master curves: ln(1-eps), ln eps, ln tau*, ln x_max* vs u = ln beta",
@@ -136,6 +120,27 @@ def write(values: dict, path: Path, *, seconds: float | None = None) -> dict:
         "spline_order": SPLINE_ORDER,
         "seconds": None if seconds is None else round(seconds, 1),
     })
+
+
+def _spline_arrays(grids: dict, values: dict) -> dict:
+    """Knot values and the quintic splines' Taylor coefficients per interval, per criterion."""
+    from scipy.interpolate import make_interp_spline
+
+    arrays = {}
+    for c, u in grids.items():
+        vals = values[c]
+        arrays[f"{c}_u"] = u
+        for j, f in enumerate(_FIELDS):
+            arrays[f"{c}_{f}"] = vals[:, j]
+            spl = make_interp_spline(u, vals[:, j], k=SPLINE_ORDER)
+            coef = np.empty((SPLINE_ORDER + 1, u.size - 1))
+            fact = 1.0
+            for kk in range(SPLINE_ORDER + 1):
+                if kk:
+                    fact *= kk
+                coef[kk] = spl.derivative(kk)(u[:-1]) / fact if kk else spl(u[:-1])
+            arrays[f"{c}_{f}_poly"] = coef
+    return arrays
 
 
 @dataclass(frozen=True)
@@ -272,12 +277,176 @@ def table() -> Table:
     return load()
 
 
-def lookup(beta, criterion: str = "force"):
-    """``(eps, one_minus_eps, tau*, x_max*)`` at ``beta`` from the process-wide table."""
+def lookup(beta, criterion: str = "force", *, form: str = "sqrt"):
+    """``(eps, one_minus_eps, tau*, x_max*)`` at the group ``beta`` of reduced form ``form``
+    (:data:`physics.laws.FORMS`; default HKK's) from the process-wide table of that form.
+
+    Beyond a generic form's table the groups are integrated directly (:func:`FormTable.lookup`).
+    """
     from . import _validate as V
+    from . import laws
 
     V.choice("criterion", criterion, ("force", "overlap"))
-    return table().lookup(beta, criterion)
+    V.choice("form", form, laws.FORMS)
+    name = laws.FORMS[form].table
+    if name is None:
+        raise ValueError(f"form = {form!r} has no master table; valid: "
+                         f"{', '.join(k for k, f in laws.FORMS.items() if f.table)}")
+    if name == SPEC.name:
+        return table().lookup(beta, criterion)
+    return form_table(form).lookup(beta, criterion)
+
+
+# ------------------------------------------------------------------ the other reduced forms
+#
+# A form of :mod:`physics.laws` with a ``table`` gets the same grid (100 knots per decade in
+# ``ln b``, quintic splines of the logarithms) from ``BETA_MIN`` to its ``table_max``. Below the table
+# the small-damping limit ``1 - eps = C1(alpha) b (1 + c b)`` takes over (``C1`` in closed form:
+# :attr:`physics.laws.ReducedForm.small_damping`); above it each group is integrated directly
+# (DOP853, rtol 1e-13, bounded by the integrator), so no asymptote is assumed where none is derived.
+
+
+def _form(form_or_table: str):
+    from . import laws
+
+    for f in laws.FORMS.values():
+        if form_or_table in (f.name, f.table):
+            return f
+    raise ValueError(f"table = {form_or_table!r} is not a reduced form's table; valid: "
+                     f"{', '.join(f.table for f in laws.FORMS.values() if f.table)}")
+
+
+def _form_grid(form, criterion: str) -> np.ndarray:
+    lo, hi = math.log10(BETA_MIN), math.log10(form.group_max(criterion))
+    n = int(round((hi - lo) * KNOTS_PER_DECADE)) + 1
+    return np.linspace(lo, hi, n) * math.log(10.0)
+
+
+def _solve_form_knot(args):
+    from .integrate import solve_reduced
+
+    u, criterion, form = args
+    r = solve_reduced(math.exp(u), form=form, criterion=criterion, rtol=RTOL)
+    return math.log(r.one_minus_eps), math.log(r.eps), math.log(r.tau), math.log(r.x_max)
+
+
+def build_form(form_name: str, path: Path, progress=sys.stderr, *, workers: int | None = None) -> Path:
+    """Integrate every knot of ``form_name``'s tables and write them, with provenance, at ``path``."""
+    t0 = time.perf_counter()
+    form = _form(form_name)
+    grids = {c: _form_grid(form, c) for c in ("force", "overlap")}
+    jobs = [(u, c, form.name) for c in grids for u in grids[c]]
+    solved = data.run_pool(_solve_form_knot, jobs, label=f"{form.table}, knots", workers=workers,
+                           progress=progress)
+    values, k = {}, 0
+    for c, u in grids.items():
+        values[c] = np.array(solved[k: k + u.size])
+        k += u.size
+    return write_form(form, values, path, seconds=time.perf_counter() - t0)
+
+
+def write_form(form, values: dict, path: Path, *, seconds: float | None = None) -> Path:
+    """Write a generic form's table (the layout of :func:`write`)."""
+    arrays = _spline_arrays({c: _form_grid(form, c) for c in ("force", "overlap")}, values)
+    data.write(path, arrays, {
+        "format": FORMAT,
+        "what": f"master curves of x'' = -x^(3/2) - b x^{form.alpha:g} x': ln(1-eps), ln eps, ln tau*, "
+                "ln x_max* vs u = ln b",
+        "form": form.name,
+        "alpha": form.alpha,
+        "generator": GENERATOR,
+        "solver": f"scipy.integrate.solve_ivp DOP853, rtol={RTOL}, atol=1e-40, t = s^{form.m} substitution",
+        "beta_min": BETA_MIN,
+        "beta_max": dict(form.table_max),
+        "knots_per_decade": KNOTS_PER_DECADE,
+        "spline_order": SPLINE_ORDER,
+        "seconds": None if seconds is None else round(seconds, 1),
+    })
+    return path
+
+
+@functools.lru_cache(maxsize=None)
+def form_spec(name: str) -> data.Spec:
+    """The :class:`physics.data.Spec` of the master table called ``name`` (a form's ``table``)."""
+    form = _form(name)
+    return data.Spec(
+        name=form.table, expect={"format": FORMAT, "knots_per_decade": KNOTS_PER_DECADE, "form": form.name,
+                                 "alpha": form.alpha, "beta_max": dict(form.table_max)},
+        columns=_COLUMNS, build=functools.partial(build_form, form.name),
+        what=f"the master tables of the {form.name} form", cpu_seconds=60.0)
+
+
+@dataclass(frozen=True)
+class FormTable:
+    """The loaded master curves of a generic reduced form (see above)."""
+
+    form: object
+    curves: dict
+    meta: dict
+    source: str = ""
+
+    def lookup(self, beta, criterion: str = "force"):
+        """``(eps, one_minus_eps, tau*, x_max*)`` arrays at the groups ``beta`` (``>= 0``)."""
+        from .integrate import solve_reduced
+
+        cv = self.curves[criterion]
+        b = np.asarray(beta, dtype=float)
+        if np.any(~np.isfinite(b) | (b < 0.0)):
+            raise ValueError(f"group contains {float(b[~np.isfinite(b) | (b < 0)].flat[0])!r}; valid range: "
+                             "0 <= group < inf")
+        out = [np.empty_like(b) for _ in range(4)]
+        eps, ome, tau, xm = out
+        with np.errstate(divide="ignore"):
+            u = np.log(b)
+        lo = u < cv.u_lo
+        hi = u > cv.u_hi
+        mid = ~(lo | hi)
+        if np.any(mid):
+            um = u[mid]
+            ome[mid] = np.exp(cv.splines["ln_ome"](um))
+            eps[mid] = np.exp(cv.splines["ln_eps"](um))
+            tau[mid] = np.exp(cv.splines["ln_tau"](um))
+            xm[mid] = np.exp(cv.splines["ln_xmax"](um))
+        if np.any(lo):
+            bl = b[lo]
+            e = cv.edge_lo
+            ome[lo] = self.form.small_damping * bl * (1.0 + e["c2"] * bl)
+            eps[lo] = 1.0 - ome[lo]
+            tau[lo] = TAU_ELASTIC + e["dtau"] * bl
+            xm[lo] = X_MAX_ELASTIC + e["dx"] * bl
+        if np.any(hi):
+            idx = np.flatnonzero(hi.ravel())
+            for i in idx:
+                r = solve_reduced(float(b.flat[i]), form=self.form.name, criterion=criterion, rtol=RTOL)
+                eps.flat[i], ome.flat[i], tau.flat[i], xm.flat[i] = r.eps, r.one_minus_eps, r.tau, r.x_max
+        return eps, ome, tau, xm
+
+
+def load_form(form_name: str, directory=None, *, rebuild: bool = True) -> FormTable:
+    """Read and verify a generic form's table (where :func:`load` looks)."""
+    form = _form(form_name)
+    sp = form_spec(form.table)
+    got = data.read(sp, Path(directory)) if directory is not None else data.load(sp, rebuild=rebuild)
+    curves = {}
+    for c in ("force", "overlap"):
+        arr = got.arrays
+        uu = arr[f"{c}_u"]
+        spl = {f: _Poly(uu, arr[f"{c}_{f}_poly"]) for f in _FIELDS}
+        b_lo = math.exp(uu[0])
+        first = {f: float(arr[f"{c}_{f}"][0]) for f in _FIELDS}
+        edge_lo = {
+            "c2": (math.exp(first["ln_ome"]) / (form.small_damping * b_lo) - 1.0) / b_lo,
+            "dtau": (math.exp(first["ln_tau"]) - TAU_ELASTIC) / b_lo,
+            "dx": (math.exp(first["ln_xmax"]) - X_MAX_ELASTIC) / b_lo,
+        }
+        curves[c] = _Curve(c, float(uu[0]), float(uu[-1]), spl, edge_lo, {})
+    return FormTable(form=form, curves=curves, meta=got.meta, source=got.source)
+
+
+@functools.lru_cache(maxsize=None)
+def form_table(form_name: str) -> FormTable:
+    """The process-wide table of a generic form, loaded on first use."""
+    return load_form(form_name)
 
 
 def sample(criterion: str = "force", per_decade: int = 20, beta_range=(1e-7, None)):

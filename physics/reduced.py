@@ -23,7 +23,7 @@ and VI); :func:`beta` carries the exact prefactor. Dimensions: ``[c] = m^-1/2 s^
 
 The prescribed-restitution law of eq. 6 reduces the same way to
 ``x'' = -x^{3/2} - b x^{1/4} x'`` with ``b = (sqrt(5)/2) C(eps0)``, independent of ``v``, size and
-material: it is the second entry of :data:`LAWS`.
+material. Every damping law, with its reduced form and group, is a unit of :mod:`physics.laws`.
 
 This module owns the scales; nothing else converts between reduced and SI units.
 """
@@ -31,49 +31,18 @@ This module owns the scales; nothing else converts between reduced and SI units.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-
 import numpy as np
 
 from .forces import prescribed_damping_coefficient
 from .geometry import ContactGeometry
 
-__all__ = ["CRITERIA", "ADAPTIVE_METHODS", "ReducedLaw", "LAWS", "beta", "length_scale", "time_scale", "prescribed_group"]
+__all__ = ["CRITERIA", "ADAPTIVE_METHODS", "beta", "length_scale", "time_scale", "prescribed_group"]
 
 
 #: End-of-contact criteria (Sec. III C): total force zero (correct) or overlap zero (Figs. 2, 3).
 CRITERIA = ("force", "overlap")
 #: SciPy adaptive solvers usable for one collision (see :mod:`physics.integrate`).
 ADAPTIVE_METHODS = ("DOP853", "RK45", "LSODA", "Radau")
-
-
-@dataclass(frozen=True)
-class ReducedLaw:
-    """A dissipative law in reduced form: ``x'' = -x^{3/2} - b x^alpha x'``.
-
-    Attributes
-    ----------
-    name : str
-        Registry key (``hkk`` or ``prescribed``).
-    alpha : float
-        Exponent of the overlap in the damping term (1/2 for eq. 5, 1/4 for eq. 6).
-    m : int
-        ``1/alpha``: the substitution ``t = s^m`` makes the solution analytic at first touch (the
-        force is not smooth in ``t`` there: ``x ~ t - (4/15) b t^(5/2)`` for HKK).
-    equation : str
-        The paper's equation number of the dissipative force.
-    """
-
-    name: str
-    alpha: float
-    m: int
-    equation: str
-
-
-LAWS: dict[str, ReducedLaw] = {
-    "hkk": ReducedLaw("hkk", 0.5, 2, "eq. 5"),
-    "prescribed": ReducedLaw("prescribed", 0.25, 4, "eq. 6"),
-}
 
 
 def length_scale(geom: ContactGeometry, v):

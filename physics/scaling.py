@@ -17,7 +17,9 @@ other exactly:
 ``s > 1`` moves a curve right along ``v``; ``u > 1`` moves ``tau`` up. For ``E* -> alpha E*`` this
 gives ``s = alpha^3, u = 1/alpha``; ``D* -> alpha D*``: ``s = alpha^-5, u = alpha``; ``d``:
 ``s = alpha^5, u = 1``; ``rho``: ``s = alpha^2, u = 1``: every row of Table II, derived rather than
-typed in. The plane-to-free-sphere change multiplies ``E*`` and ``D*`` by ``sqrt 2`` (Table I):
+typed in. Every law of :mod:`physics.laws` maps the same way through its own group
+``b ~ v^n`` (``n = (4 alpha - 1)/5``): ``s = (b(1)/b'(1))^(1/n)``; a law with ``n = 0`` (eq. 6 and
+its kin) has flat eps(v) curves, and a change of its parameter is no shift. The plane-to-free-sphere change multiplies ``E*`` and ``D*`` by ``sqrt 2`` (Table I):
 ``s = 2^(3/2) 2^(-5/2) = 1/2``, the "left shift by 2" of Sec. III D.
 """
 
@@ -31,7 +33,7 @@ from .api import Collision
 __all__ = ["CurveShift", "shift", "shift_by_parameter", "describe_factor", "PARAMETERS"]
 
 #: The parameters a shift is broken down by, in display order, with their units.
-PARAMETERS = {"E": "Pa", "D": "Pa s", "d": "m", "rho": "kg/m^3", "nu": "", "target": ""}
+PARAMETERS = {"E": "Pa", "D": "Pa s", "eta0": "", "eps0": "", "d": "m", "rho": "kg/m^3", "nu": "", "target": ""}
 
 
 def describe_factor(f: float, *, axis: str = "h") -> str:
@@ -85,15 +87,27 @@ class CurveShift:
 
 
 def _factors(base: Collision, new: Collision):
-    if base.damping != "hkk" or new.damping != "hkk":
-        raise ValueError("damping = 'prescribed' has no Table II shift (its eps does not depend on v)")
+    law = base.law
+    if new.damping != base.damping:
+        raise ValueError(f"damping = {base.damping!r} and {new.damping!r}: curves of different laws are not "
+                         "shifts of each other")
     gb, gn = base.geometry, new.geometry
-    cb, cn = gb.c(base.material.D), gn.c(new.material.D)
-    if (cb == 0.0) != (cn == 0.0):
-        raise ValueError("D = 0 on one side only: an elastic and a damped curve are not shifts of each other")
+    bb = float(law.group(gb, base.values, 1.0))
+    bn = float(law.group(gn, new.values, 1.0))
+    if (bb == 0.0) != (bn == 0.0):
+        names = "/".join(law.param_names)
+        raise ValueError(f"{names} = 0 on one side only: an elastic and a damped curve are not shifts of each other")
     kb, kn = gb.k, gn.k
-    # Elastic (D = 0): eps = 1 everywhere and tau = TAU_ELASTIC T(v): all of the change is vertical.
-    s = (cb / cn) ** 5 * (kn / kb) ** 3 if cb > 0.0 else 1.0
+    n = law.v_exponent
+    if n == 0.0:
+        # a group free of v: eps(v) is flat; only an unchanged group leaves it in place
+        if abs(bb - bn) > 1e-12 * max(bb, bn):
+            raise ValueError(f"damping = {law.name!r}: its eps(v) is flat at a level set by "
+                             f"{', '.join(law.param_names)}; a change of level is no Table II shift")
+        s = 1.0
+    else:
+        # eps'(v) = eps(v/s) needs b'(v) = b(v/s): s^n = b(1)/b'(1). Elastic: no horizontal change.
+        s = (bb / bn) ** (1.0 / n) if bb > 0.0 else 1.0
     u = (kb / kn) ** 0.4 * s**-0.2
     w = (kb / kn) ** 0.4 * s**0.8
     return s, u, w
@@ -102,7 +116,9 @@ def _factors(base: Collision, new: Collision):
 def _label(base: Collision, new: Collision) -> str:
     mb, mn = base.material, new.material
     bits = []
-    for name, b, n in (("E", mb.E, mn.E), ("D", mb.D, mn.D), ("d", base.d, new.d), ("rho", mb.rho, mn.rho)):
+    vb, vn = base.values, new.values
+    pairs = [("E", mb.E, mn.E)] + [(p, vb[p], vn[p]) for p in base.law.param_names]
+    for name, b, n in pairs + [("d", base.d, new.d), ("rho", mb.rho, mn.rho)]:
         if b != n:
             bits.append(f"{name} x{_num(n / b)}" if b > 0 else f"{name} {n:g}")
     if mb.nu != mn.nu:
@@ -129,9 +145,14 @@ def shift_by_parameter(base: Collision, new: Collision) -> dict[str, CurveShift]
     out: dict[str, CurveShift] = {}
     cur = base
     mb, mn = base.material, new.material
+    law_steps = {
+        "D": ("D", lambda c: replace(c, material=replace(c.material, D=mn.D)), mb.D != mn.D),
+        "eta0": ("eta0", lambda c: replace(c, eta0=new.eta0), base.eta0 != new.eta0),
+        "eps0": ("eps0", lambda c: replace(c, eps0=new.eps0), base.eps0 != new.eps0),
+    }
     steps = [
         ("E", lambda c: replace(c, material=replace(c.material, E=mn.E)), mb.E != mn.E),
-        ("D", lambda c: replace(c, material=replace(c.material, D=mn.D)), mb.D != mn.D),
+        *(law_steps[p] for p in base.law.param_names),
         ("d", lambda c: replace(c, d=new.d), base.d != new.d),
         ("rho", lambda c: replace(c, material=replace(c.material, rho=mn.rho)), mb.rho != mn.rho),
         ("nu", lambda c: replace(c, material=replace(c.material, nu=mn.nu)), mb.nu != mn.nu),

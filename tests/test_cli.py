@@ -79,6 +79,7 @@ def test_tables_command_prints_provenance():
     from physics.data import REGISTRY
 
     assert set(out) == set(REGISTRY) >= {"master_tables", "fig6_tables"}
+    assert "dashpot_tables" in out  # one per tabulated law form
     for meta in out.values():
         assert meta["generator"].startswith("python -m physics tables --rebuild")
         assert "physics/data/" in meta["source"]  # the shipped copies, not a rebuild

@@ -40,8 +40,9 @@ __all__ = ["CACHE_ENV", "REGISTRY", "Loaded", "Spec", "StaleDataError", "build",
 #: Environment variable that overrides the cache directory.
 CACHE_ENV = "HKK_EXPLORER_CACHE"
 
-#: Every data file read at run time: name -> ``"module:attribute"`` of its :class:`Spec` (imported
-#: when asked for, so a module can register a file without this package importing it).
+#: Every data file read at run time: name -> ``"module:attribute"`` of its :class:`Spec`, or of a
+#: function ``name -> Spec`` (imported when asked for, so a module can register a file without this
+#: package importing it). The damping laws add their forms' master tables (:mod:`physics.laws`).
 REGISTRY = {
     "master_tables": "physics.master:SPEC",
     "fig6_tables": "physics.cohesion:FIG6_SPEC",
@@ -96,7 +97,9 @@ def spec(name: str) -> Spec:
     if name not in REGISTRY:
         raise ValueError(f"data file = {name!r} is not valid; valid values: {', '.join(REGISTRY)}")
     module, attr = REGISTRY[name].split(":")
-    return getattr(importlib.import_module(module), attr)
+    got = getattr(importlib.import_module(module), attr)
+    # a factory serves several files (one master table per reduced form): it is called with the name
+    return got if isinstance(got, Spec) else got(name)
 
 
 def specs() -> list[Spec]:
