@@ -175,6 +175,17 @@ def _solve_cached(group: float, law: str, criterion: str, method: str, dt: float
 
 def _reduced_arrays(group: np.ndarray, law: str, criterion: str, method: str, dt):
     """(eps, 1-eps, tau*, x_max*) arrays for the groups."""
+    from .integrate import NeverSeparates
+
+    try:
+        return _reduced_arrays_unchecked(group, law, criterion, method, dt)
+    except NeverSeparates as err:
+        raise ValueError(f"damping = {law!r} with criterion = 'overlap': the overlap does not return to zero at "
+                         f"the largest group here ({float(np.max(group)):.6g}; the damping holds the bodies); "
+                         "valid: criterion = 'force', or velocities with a smaller group") from err
+
+
+def _reduced_arrays_unchecked(group: np.ndarray, law: str, criterion: str, method: str, dt):
     if method == "table":
         from . import master  # loaded lazily: the first call reads the asset once per process
 
@@ -202,14 +213,15 @@ def _verlet_precheck(flat, law, criterion, dt):
     """Converged eps for the groups (to measure the scheme's error), after refusing a bad ``dt``."""
     from .integrate import check_fixed_step
 
-    if law == "hkk":
+    form = _laws.get(law).form
+    if form.table is not None:
         from . import master
 
-        eps, _, tau, _ = master.lookup(flat, criterion)
-    else:  # eq. 6: one group for every velocity
-        r = _solve_cached(float(flat[0]), law, criterion, "direct", None) if flat.size else None
-        eps = np.full(flat.size, r.eps if r else 1.0)
-        tau = np.full(flat.size, r.tau if r else 1.0)
+        eps, _, tau, _ = master.lookup(flat, criterion, form=form.name)
+    else:  # a group free of v (eq. 6 and its kin): the cache answers repeated groups
+        rs = [_solve_cached(float(b), law, criterion, "direct", None) for b in flat]
+        eps = np.array([r.eps for r in rs], dtype=float)
+        tau = np.array([r.tau for r in rs], dtype=float)
     check_fixed_step(dt, tau)
     return np.asarray(eps, dtype=float)
 
@@ -471,7 +483,14 @@ def trace(
     _check_direct_regime(np.array([group]), damping, criterion, "DOP853", alternative="a smaller v")
     from .integrate import solve_reduced
 
-    r = solve_reduced(group, law=damping, criterion=criterion, rtol=float(rtol), trace_points=int(points))
+    from .integrate import NeverSeparates
+
+    try:
+        r = solve_reduced(group, law=damping, criterion=criterion, rtol=float(rtol), trace_points=int(points))
+    except NeverSeparates as err:
+        raise ValueError(f"v = {vv!r} m/s with damping = {damping!r} and criterion = 'overlap': the overlap does "
+                         "not return to zero (the damping holds the bodies); valid: criterion = 'force', or "
+                         "another v") from err
     geom = col.geometry
     L = float(length_scale(geom, vv))
     T = float(time_scale(geom, vv))

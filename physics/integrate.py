@@ -217,8 +217,32 @@ def solve_reduced(
     # the end is G = 0 exactly and eps = (a/bb) X_end carries no cancellation.
     gform = lw.linear_end and criterion_eff == "force" and b > 1.0
     mu = a / bb if gform else 0.0
+    # The same for any alpha <= 1/2 with an explicit solver: G = x' + (a/bb) X^(3/2 - alpha), the
+    # force over bb X^alpha, obeys G' = -bb X^alpha G + (a/bb)(3/2 - alpha) X^(1/2 - alpha) x'.
+    hform = (not gform and criterion_eff == "force" and b > 1.0 and al <= 0.5
+             and method in ("DOP853", "RK45"))
+    if hform:
+        mu = a / bb
+        ex = 1.5 - al
+        kernel = lw.kernel
 
-    if gform:
+        def rhs(s, y):
+            x, G = y[0], y[1]
+            xp = x if x > 0.0 else 0.0
+            ts = m * s ** (m - 1)
+            p = G - mu * xp**ex
+            _, d = kernel(xp, 1.0, 0.0, bb)  # bb X^alpha
+            return [ts * p, ts * (mu * ex * xp ** (0.5 - al) * p - d * G), ts * d * p * p]
+
+        def end(s, y):
+            return y[1]
+
+        def turn(s, y):
+            x = y[0] if y[0] > 0.0 else 0.0
+            return y[1] - mu * x**ex
+
+        jac = None
+    elif gform:
         def rhs(s, y):
             x, G = y[0], y[1]
             xp = x if x > 0.0 else 0.0
@@ -310,6 +334,8 @@ def solve_reduced(
     x_end, p_end, w_end = sol.y_events[0][0]
     if gform:
         p_end = -mu * x_end
+    elif hform:
+        p_end = -mu * max(x_end, 0.0) ** ex
     if criterion_eff == "overlap":
         x_end = 0.0
     x_end = max(x_end, 0.0)
@@ -335,7 +361,7 @@ def solve_reduced(
         ss = np.linspace(0.0, s_end**m, int(trace_points)) ** (1.0 / m)
         ys = sol.sol(ss)
         X = np.maximum(ys[0], 0.0)
-        P = ys[1] - mu * ys[0] if gform else ys[1]
+        P = ys[1] - mu * ys[0] if gform else (ys[1] - mu * np.maximum(ys[0], 0.0) ** ex if hform else ys[1])
         W = np.array(ys[2], dtype=float)
         X[-1], P[-1], W[-1] = x_end, p_end, w_end
         # forces per unit mass in reduced (unscaled) units: x^(3/2) and b x^alpha x'
@@ -350,7 +376,7 @@ def solve_reduced(
         def at(t):
             ss = np.clip(q * np.asarray(t, dtype=float), 0.0, s_end**m) ** (1.0 / m)
             ys = dsol(np.ravel(ss))
-            P = ys[1] - mu * ys[0] if gform else ys[1]
+            P = ys[1] - mu * ys[0] if gform else (ys[1] - mu * np.maximum(ys[0], 0.0) ** ex if hform else ys[1])
             return np.maximum(ys[0], 0.0).reshape(ss.shape) / q, P.reshape(ss.shape)
     return ReducedCollision(
         group=b, law=law, criterion=criterion, method=method, eps=float(eps),

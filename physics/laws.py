@@ -174,6 +174,18 @@ class ReducedForm:
         a = self.alpha
         return 0.8 * X_MAX_ELASTIC ** (1.0 + a) * float(_beta_fn(2.0 * (1.0 + a) / 5.0, 1.5))
 
+    def small_damping_exponent(self, criterion: str) -> float:
+        """``p`` of the first correction in ``1 - eps = C1 b (1 + c b^p)`` as ``b -> 0``.
+
+        The path's own correction is ``O(b)``. The force criterion also cuts the path where
+        ``x^(3/2 - alpha) = b eps``, i.e. at ``x_end ~ b^(1/(3/2 - alpha))``, and the work not done
+        below it is ``b x_end^(1 + alpha)``: relative order ``b^((1 + alpha)/(3/2 - alpha))``, which
+        leads for the dashpot (``b^(2/3)``) and ties for eq. 6 (``b^1``); HKK's ``b^(3/2)`` follows.
+        """
+        if criterion == "overlap":
+            return 1.0
+        return min(1.0, (1.0 + self.alpha) / (1.5 - self.alpha))
+
     def kernel(self, x: float, p: float, a: float, b: float) -> tuple[float, float]:
         """The one scalar kernel every integrator calls: ``(a x^(3/2), b x^alpha p)``, the elastic and
         dissipative reduced forces per unit mass (``x`` clipped at 0; ``a = 1`` unscaled, ``q^(-5/2)``
@@ -200,8 +212,9 @@ class ReducedForm:
 FORMS: dict[str, ReducedForm] = {
     "sqrt": ReducedForm("sqrt", 0.5, table="master_tables"),
     "quarter": ReducedForm("quarter", 0.25),
-    # overlap: the dashpot holds the bodies above b = DASHPOT_CAPTURE; tabulated up to b = 1 (eps = 0.041)
-    "dashpot": ReducedForm("dashpot", 0.0, table="dashpot_tables", table_max=(("force", 1e4), ("overlap", 1.0))),
+    # overlap: the dashpot holds the bodies above b = DASHPOT_CAPTURE, where eps -> 0 steeply; tabulated up
+    # to b = 0.5 (eps = 0.357), where the quintic spline still keeps 1e-9; integrated beyond
+    "dashpot": ReducedForm("dashpot", 0.0, table="dashpot_tables", table_max=(("force", 1e4), ("overlap", 0.5))),
 }
 
 
@@ -319,6 +332,10 @@ def register(law: DampingLaw) -> DampingLaw:
 
     if not isinstance(law, DampingLaw):
         raise TypeError("register() takes a DampingLaw")
+    known = FORMS.get(law.form.name)
+    if known is not None and known != law.form:
+        raise ValueError(f"form {law.form.name!r} of law {law.name!r} differs from the registered form of that name")
+    FORMS[law.form.name] = law.form
     if law.form.table is not None and law.form.table not in data.REGISTRY:
         data.REGISTRY[law.form.table] = "physics.master:form_spec"
     for p in law.params:
@@ -330,8 +347,15 @@ def register(law: DampingLaw) -> DampingLaw:
 
 
 def unregister(name: str) -> None:
-    """Remove a law (tests register toy laws and remove them again)."""
-    LAWS.pop(name, None)
+    """Remove a law, and its form and table if no other law uses them (tests register toy laws)."""
+    from . import data
+
+    law = LAWS.pop(name, None)
+    if law is None or any(lw.form.name == law.form.name for lw in LAWS.values()):
+        return
+    FORMS.pop(law.form.name, None)
+    if law.form.table is not None and data.REGISTRY.get(law.form.table) == "physics.master:form_spec":
+        data.REGISTRY.pop(law.form.table)
 
 
 def get(name: str) -> DampingLaw:

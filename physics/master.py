@@ -301,7 +301,8 @@ def lookup(beta, criterion: str = "force", *, form: str = "sqrt"):
 #
 # A form of :mod:`physics.laws` with a ``table`` gets the same grid (100 knots per decade in
 # ``ln b``, quintic splines of the logarithms) from ``BETA_MIN`` to its ``table_max``. Below the table
-# the small-damping limit ``1 - eps = C1(alpha) b (1 + c b)`` takes over (``C1`` in closed form:
+# the small-damping limit ``1 - eps = C1(alpha) b (1 + c b^p)`` takes over (``p`` from
+# :meth:`physics.laws.ReducedForm.small_damping_exponent`) (``C1`` in closed form:
 # :attr:`physics.laws.ReducedForm.small_damping`); above it each group is integrated directly
 # (DOP853, rtol 1e-13, bounded by the integrator), so no asymptote is assumed where none is derived.
 
@@ -410,9 +411,9 @@ class FormTable:
         if np.any(lo):
             bl = b[lo]
             e = cv.edge_lo
-            ome[lo] = self.form.small_damping * bl * (1.0 + e["c2"] * bl)
+            ome[lo] = self.form.small_damping * bl * (1.0 + e["c2"] * bl ** e["p"])
             eps[lo] = 1.0 - ome[lo]
-            tau[lo] = TAU_ELASTIC + e["dtau"] * bl
+            tau[lo] = TAU_ELASTIC + e["dtau"] * bl ** e["p"]  # the end moves as the cut does
             xm[lo] = X_MAX_ELASTIC + e["dx"] * bl
         if np.any(hi):
             idx = np.flatnonzero(hi.ravel())
@@ -434,9 +435,11 @@ def load_form(form_name: str, directory=None, *, rebuild: bool = True) -> FormTa
         spl = {f: _Poly(uu, arr[f"{c}_{f}_poly"]) for f in _FIELDS}
         b_lo = math.exp(uu[0])
         first = {f: float(arr[f"{c}_{f}"][0]) for f in _FIELDS}
+        p = form.small_damping_exponent(c)
         edge_lo = {
-            "c2": (math.exp(first["ln_ome"]) / (form.small_damping * b_lo) - 1.0) / b_lo,
-            "dtau": (math.exp(first["ln_tau"]) - TAU_ELASTIC) / b_lo,
+            "p": p,
+            "c2": (math.exp(first["ln_ome"]) / (form.small_damping * b_lo) - 1.0) / b_lo**p,
+            "dtau": (math.exp(first["ln_tau"]) - TAU_ELASTIC) / b_lo**p,
             "dx": (math.exp(first["ln_xmax"]) - X_MAX_ELASTIC) / b_lo,
         }
         curves[c] = _Curve(c, float(uu[0]), float(uu[-1]), spl, edge_lo, {})
