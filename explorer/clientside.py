@@ -187,7 +187,7 @@ function hkk_trace_sample(P, npts) {
 def trace_spec(law: str = "hkk", criterion: str = "force") -> dict:
     """The grid of one trace table as the browser's :data:`TRACE_JS` reads it (plain numbers)."""
     from physics import trace_table as TT
-    from physics.reduced import LAWS
+    from physics.laws import LAWS
 
     u = TT.table().arrays(law, criterion)["u"]
     return {"u0": float(u[0]), "h": float(u[1] - u[0]), "n": int(u.size), "order": TT.ORDER, "nodes": TT.NODES,

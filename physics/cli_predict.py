@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 
+from . import laws
 from .geometry import TARGETS
 from .reduced import CRITERIA
 
@@ -50,7 +51,8 @@ def register(subparsers) -> None:
     p.add_argument("--nu", type=float, required=True, help="Poisson's ratio [-], 0 <= nu < 0.5")
     p.add_argument("--rho", type=float, required=True, help="density [kg/m^3]")
     p.add_argument("--target", choices=list(TARGETS), default="plane", help="Table I collision type")
-    p.add_argument("--damping", choices=("hkk", "prescribed"), default="hkk", help="eq. 5 (hkk) or eq. 6")
+    p.add_argument("--damping", choices=laws.names(), default=laws.DEFAULT,
+                   help="damping law (physics.laws); a law with a flat eps(v) predicts the same eps")
     p.add_argument("--criterion", choices=CRITERIA, default="force", help="end of contact (Sec. III C)")
     how = p.add_mutually_exclusive_group(required=True)
     how.add_argument("--v", type=float, default=None, help="impact velocity of both collisions [m/s]")

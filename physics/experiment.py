@@ -31,6 +31,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from . import _validate as V
+from . import laws as _laws
 from .api import restitution
 from .geometry import TARGETS, sphere_mass, target_geometry
 from .gravity import STANDARD_GRAVITY, drop, gravity_group, restitution_with_gravity, solve_contact_gravity
@@ -245,7 +246,7 @@ def size_prediction(eps: float, *, d: float, d_new: float, E: float, nu: float, 
     nu = V.poisson("nu", nu)
     rho = V.positive("rho", rho, "kg/m^3")
     V.choice("target", target, TARGETS)
-    V.choice("damping", damping, ("hkk", "prescribed"))
+    law = _laws.get(damping)
     V.choice("criterion", criterion, CRITERIA)
     e = V.in_range("eps", eps, 0.0, 1.0, lo_open=True, hi_open=True)
     h = V.positive("h_over_d", h_over_d)
@@ -257,12 +258,15 @@ def size_prediction(eps: float, *, d: float, d_new: float, E: float, nu: float, 
         v = v_new = V.velocity("v", v)
     common = dict(eps_in=e, d=d, d_new=d_new, v=v, v_new=v_new, target=target, damping=damping,
                   criterion=criterion, height_rule=rule, gravity=bool(gravity))
-    if gravity and (target != "plane" or damping != "hkk" or criterion != "force"):
-        raise ValueError(f"gravity = True is valid only with target = 'plane', damping = 'hkk' and criterion = "
-                         f"'force' (a ball drop, physics.gravity); got target = {target!r}, damping = "
+    if gravity and (target != "plane" or damping != _laws.DEFAULT or criterion != "force"):
+        raise ValueError(f"gravity = True is valid only with target = 'plane', damping = {_laws.DEFAULT!r} and "
+                         f"criterion = 'force' (a ball drop, physics.gravity); got target = {target!r}, damping = "
                          f"{damping!r}, criterion = {criterion!r}")
-    if damping == "prescribed":
+    if not law.pure_shift:  # a group free of v and size: eps is the same at every size
         return SizePrediction(eps_out=e, D=None, beta_in=None, beta_out=None, **common)
+    if law.form.name != "sqrt" or law.param_names != ("D",):
+        valid = ", ".join(n for n, lw in _laws.LAWS.items() if not lw.pure_shift or lw.param_names == ("D",))
+        raise ValueError(f"damping = {damping!r}: a size prediction is implemented for {valid}")
     b_in = beta_of_eps(e, criterion=criterion, method=method)
     geo = target_geometry(target, E=E, nu=nu, rho=rho, d=d)
     geo_new = target_geometry(target, E=E, nu=nu, rho=rho, d=d_new)

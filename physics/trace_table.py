@@ -56,7 +56,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import data
-from .reduced import CRITERIA, LAWS
+from .laws import LAWS
+from .reduced import CRITERIA
 
 __all__ = ["TraceTable", "TracePoint", "load", "build", "table", "lookup", "SPEC", "FORMAT", "RANGES",
            "KNOTS_PER_DECADE", "NODES", "ORDER", "FIELDS", "CURVES", "SCALARS"]

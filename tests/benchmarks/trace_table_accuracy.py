@@ -28,7 +28,7 @@ def _direct(b: float, law: str, criterion: str):
     from scipy.optimize import minimize_scalar
 
     from physics.integrate import solve_reduced
-    from physics.reduced import LAWS
+    from physics.laws import LAWS
 
     lw = LAWS[law]
     r = solve_reduced(b, law=law, criterion=criterion, rtol=1e-12, dense=True)
