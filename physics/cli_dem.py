@@ -8,14 +8,15 @@ from __future__ import annotations
 
 import json
 
+from . import laws
 from .advisor import TOL_RANGE
 from .dem import DEM_TARGETS, ENGINES
 from .reduced import CRITERIA
 
 __all__ = ["register", "table"]
 
-#: LAMMPS damping models that reproduce eq. 5 exactly (with hertz/material).
-DAMPINGS = ("viscoelastic",)
+#: LAMMPS damping models of the law registry (the dem command says why all but one differ from eq. 5).
+DAMPINGS = tuple(n for n in laws.names() if laws.get(n).reference.startswith("LAMMPS"))
 
 
 def table(r) -> dict:
@@ -29,7 +30,8 @@ def _dem(args) -> int:
     from .tabular import to_csv
 
     r = dem_run(engine=args.engine, target=args.target, E=args.E, nu=args.nu, rho=args.rho, d=args.d, D=args.D,
-                eps=args.eps, v_at=args.v_at, v_range=args.v_range, tol=args.tol, criterion=args.criterion)
+                eps=args.eps, v_at=args.v_at, v_range=args.v_range, tol=args.tol, criterion=args.criterion,
+                damping=args.damping)
     if args.json:
         print(json.dumps(r.to_dict()))
         return 0
@@ -71,7 +73,7 @@ def register(subparsers) -> None:
     p.add_argument("--v-range", type=float, nargs=2, default=None, metavar=("VMIN", "VMAX"),
                    help="velocities [m/s] the time step must hold for (default v-at/10 .. 10 v-at)")
     p.add_argument("--damping", choices=DAMPINGS, default="viscoelastic",
-                   help="the engine's damping model (viscoelastic is eq. 5)")
+                   help="the engine's damping model (viscoelastic is eq. 5; the others: why not)")
     p.add_argument("--tol", type=float, default=1e-3,
                    help=f"relative error allowed on eps ({TOL_RANGE[0]:g} .. {TOL_RANGE[1]:g})")
     p.add_argument("--criterion", choices=CRITERIA, default="force",

@@ -49,11 +49,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _validate as V
+from . import laws
 from .experiment import beta_of_eps, eps_of_beta
-from .geometry import TARGETS, sphere_mass, target_geometry
+from .geometry import TARGETS, target_geometry
 from .reduced import CRITERIA, beta as _beta, time_scale
 
-__all__ = ["ENGINES", "DEM_TARGETS", "DemRun", "dem_run", "damping_coefficient", "engine_note"]
+__all__ = ["ENGINES", "DEM_TARGETS", "DemRun", "dem_run", "damping_coefficient", "check_damping", "engine_note"]
 
 #: Engines and whether this model maps onto one of their documented normal force models exactly.
 ENGINES = {
@@ -87,16 +88,32 @@ def _check_target(target: str) -> None:
                          "(granular particles in LAMMPS and LIGGGHTS are spheres: no flat face of a free body)")
 
 
-def damping_coefficient(*, target: str, d: float, rho: float, D: float) -> float:
-    """LAMMPS's ``damp`` of ``damping viscoelastic`` (LIGGGHTS's ``gamman``) for eq. 5: ``D / m_eff`` [1/(m s)].
+def check_damping(damping: str) -> None:
+    """Refuse a LAMMPS damping model (:mod:`physics.laws`) that cannot reproduce eq. 5, saying why."""
+    lammps_laws = [n for n in laws.names() if laws.get(n).reference.startswith("LAMMPS")]
+    V.choice("damping", damping, lammps_laws)
+    law, hkk = laws.get(damping), laws.get("hkk")
+    if law.form != hkk.form:
+        raise ValueError(f"damping = {damping!r} ({law.doc}) has the overlap exponent {law.alpha:g} in its damping "
+                         f"force where eq. 5 has {hkk.alpha:g}: no coefficient of it reproduces HKK (its eps(v) "
+                         f"has another shape); use damping = 'viscoelastic'")
 
-    ``m_eff`` is the sphere's mass ``pi d^3 rho / 6`` on a wall or a frozen partner and half of it for
-    two free spheres of one size (Table I).
+
+def damping_coefficient(*, target: str, E: float, nu: float, rho: float, d: float, D: float,
+                        damping: str = "viscoelastic") -> float:
+    """The coefficient LAMMPS reads for ``damping`` (``damp`` of ``viscoelastic``, LIGGGHTS's ``gamman``)
+    that gives eq. 5's force with ``D`` [Pa s].
+
+    Both kernels come from the law registry (:mod:`physics.laws`) and are linear in their parameter, so
+    the coefficient is their ratio: for ``viscoelastic`` ``D / m_eff`` [1/(m s)], with ``m_eff`` the
+    sphere's mass on a wall or a frozen partner and half of it for two free spheres of one size.
     """
     _check_target(target)
-    m = sphere_mass(V.positive("d", d, "m"), V.positive("rho", rho, "kg/m^3"))
+    check_damping(damping)
+    geom = target_geometry(target, E=E, nu=nu, rho=rho, d=d)
     D = V.nonnegative("D", D, "Pa s")
-    return D / (m / 2.0 if target == "free-sphere" else m)
+    law = laws.get(damping)
+    return laws.get("hkk").coefficient(geom, {"D": D}) / law.coefficient(geom, {law.params[0].name: 1.0})
 
 
 @dataclass(frozen=True)
@@ -253,7 +270,8 @@ def _lammps_input(target, criterion, rho, d, v, lines, steps) -> str:
 
 def dem_run(*, engine: str = "lammps", target: str, E: float, nu: float, rho: float, d: float,
             D: float | None = None, eps: float | None = None, v_at: float | None = None,
-            v_range: tuple | None = None, tol: float = 1e-3, criterion: str = "force") -> DemRun:
+            v_range: tuple | None = None, tol: float = 1e-3, criterion: str = "force",
+            damping: str = "viscoelastic") -> DemRun:
     """The engine's input for this collision, its time step and the eps it will give.
 
     Parameters
@@ -276,6 +294,9 @@ def dem_run(*, engine: str = "lammps", target: str, E: float, nu: float, rho: fl
         Bound on ``|eps_engine / eps - 1|`` (:data:`physics.advisor.TOL_RANGE`).
     criterion : {"force", "overlap"}
         ``limit_damping`` on (the force criterion) or off.
+    damping : str
+        The LAMMPS damping model (:func:`check_damping`): ``viscoelastic`` is eq. 5; one that cannot
+        reproduce it raises ``ValueError`` saying what differs.
     """
     from .advisor import advise_step, TOL_RANGE
     from .verlet import eps_velocity_verlet, steps_velocity_verlet, velocity_verlet_error
@@ -284,6 +305,7 @@ def dem_run(*, engine: str = "lammps", target: str, E: float, nu: float, rho: fl
     if engine == "mercurydpm":
         raise ValueError(f"engine = 'mercurydpm' has {ENGINES['mercurydpm']}")
     _check_target(target)
+    check_damping(damping)
     E = V.material("E", E)
     nu = V.poisson("nu", nu)
     rho = V.material("rho", rho)
@@ -314,7 +336,7 @@ def dem_run(*, engine: str = "lammps", target: str, E: float, nu: float, rho: fl
     D = V.material("D", D)
     if D == 0.0:
         raise ValueError("D = 0.0 is out of range; valid range: D > 0 Pa s (an elastic contact needs no damping)")
-    coeff = damping_coefficient(target=target, d=d, rho=rho, D=D)
+    coeff = damping_coefficient(target=target, E=E, nu=nu, rho=rho, d=d, D=D, damping=damping)
     adv = advise_step(E=E, nu=nu, rho=rho, D=D, d_min=d, d_max=d, v_min=lo, v_max=hi, target=target, tol=tol,
                       criterion=criterion, scheme="velocity-verlet")
     dt = adv.dt

@@ -55,7 +55,7 @@ def test_dem_card_follows_the_state():
     ref = dem_run(target="plane", E=st.E, nu=st.nu, rho=st.rho, d=1e-3, D=5000.0, v_at=1.0, tol=1e-3)
     assert card.code.value == ref.lines and "fix wall all wall/gran granular hertz/material" in card.code.value
     st.d = 2e-3
-    assert f"{damping_coefficient(target='plane', d=2e-3, rho=st.rho, D=5000.0):.10g}" in card.code.value
+    assert f"{damping_coefficient(target='plane', E=st.E, nu=st.nu, rho=st.rho, d=2e-3, D=5000.0):.10g}" in card.code.value
     st.target = "free-sphere"
     assert "pair_style granular" in card.code.value and "d^-3" in card.summary.object
     lines = card.code.value

@@ -99,6 +99,9 @@ def test_engines_without_an_exact_mapping_say_what_differs(capsys):
     lig = _dem_engine(capsys, "liggghts")
     assert "model hertz/stiffness" in lig["lines"] and "limitForce on" in lig["lines"]
     assert f"gamman peratomtypepair 1 {lig['coeff']:.10g}" in lig["lines"]
+    rc = main(["dem", *MCC, "--d", "1e-3", "--D", "5000", "--v-at", "1", "--damping", "tsuji"])
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1 and "exponent 0.25" in err and "viscoelastic" in err
     with pytest.raises(ValueError, match="free-cylinder"):
         dem.dem_run(target="free-cylinder", E=6e9, nu=0.3, rho=1560.0, d=1e-3, D=1.0, v_at=1.0)
     with pytest.raises(ValueError, match="not both"):
