@@ -27,7 +27,7 @@ import numpy as np
 import physics
 from physics import closed_forms, reduced, scaling, trace_table
 from physics.api import Collision, Material
-from physics.energy import EnergyTrace, energy_fractions
+from physics.energy import EnergyTrace, energy_fractions, table_energy
 
 from .presets import DEFAULT_PRESET, PRESETS
 
@@ -240,19 +240,35 @@ def curve_shift(base: Collision, new: Collision) -> scaling.CurveShift:
     return scaling.shift(base, new)
 
 
-#: Solver tolerance of the animation's energy panel: its three fractions then sum to 1 to ~1e-10
-#: (drawn as bars), at a tenth of the cost of the engine's 1e-13.
+#: Solver tolerance of the animation's energy panel beyond the trace tables' range: its three
+#: fractions then sum to 1 to ~1e-10 (drawn as bars), at a tenth of the cost of the engine's 1e-13.
 ENERGY_RTOL = 1e-10
 
 
 @functools.lru_cache(maxsize=32)
 def _energy(beta, criterion, points) -> EnergyTrace:
+    if trace_from_table(criterion=criterion, beta=beta):
+        return table_energy(beta, criterion=criterion, points=points)
     return energy_fractions(beta, criterion=criterion, points=points, rtol=ENERGY_RTOL)
 
 
 def energy(*, beta: float, criterion: str = "force", points: int = 400) -> EnergyTrace:
-    """Kinetic, stored elastic and dissipated energy in time at the reduced group ``beta`` (cached)."""
+    """Kinetic, stored elastic and dissipated energy in time at the reduced group ``beta`` (cached).
+
+    Within the trace tables' range a lookup (:func:`physics.energy.table_energy`, ~1 ms), beyond it
+    an integration (:func:`physics.energy.energy_fractions`, ~15 ms): in a server session that one
+    runs in the worker pool with the trace, :func:`trace_with_energy`.
+    """
     return _energy(quantise(beta), criterion, int(points))
+
+
+def trace_with_energy(*, E, nu, rho, D, d, target, criterion="force", v, points=400):
+    """``(trace, energy)`` of one collision at ``v`` [m/s]: :func:`trace` and :func:`energy` in one
+    call, so that a worker-pool job computes both off the server's event loop."""
+    beta = float(_collision(quantise(E), quantise(nu), quantise(rho), quantise(D), quantise(d), target)
+                 .group(quantise(v)))
+    return (trace(E=E, nu=nu, rho=rho, D=D, d=d, target=target, criterion=criterion, v=v, points=points),
+            energy(beta=beta, criterion=criterion))
 
 
 def target_factors() -> dict[str, float]:

@@ -654,9 +654,10 @@ class Dashboard:
             self.update_trace()  # computes nothing: marks the trace hidden
             return
         if self._trace_job is None:
-            self._trace_job = pool.Latest(pn.state.curdoc, self._show_trace, self._trace_failed,
+            self._trace_job = pool.Latest(pn.state.curdoc, lambda got: self._show_trace(*got), self._trace_failed,
                                           self._trace_busy, "The collision trace")
-        self._trace_job.start(store.trace, **st.physical(), criterion=st.criterion, v=st.v)
+        # the animation's energy integrates in the same job: nothing integrates on the event loop
+        self._trace_job.start(store.trace_with_energy, **st.physical(), criterion=st.criterion, v=st.v)
 
     def _trace_busy(self, flag: bool):
         self.trace_pane.loading = flag
@@ -689,7 +690,9 @@ class Dashboard:
         self._show_trace(tr)
 
     @_bokeh_edit
-    def _show_trace(self, tr):
+    def _show_trace(self, tr, energy=None):
+        """Show a trace and its animation; ``energy`` (:func:`explorer.store.energy`) as computed with
+        it in the worker pool, else looked up here (a table lookup in a server session)."""
         st = self.state
         if "trace" in self._notices:
             self._notice("trace", "")
@@ -711,8 +714,9 @@ class Dashboard:
         anim_on = anim_card is None or not anim_card.collapsed
         if anim_on:  # a collapsed animation computes and sends nothing
             try:
-                self.animation.update(tr, st.target, d=st.d, energy=store.energy(beta=pt.beta, criterion=st.criterion)
-                                      if pt is not None else None)
+                if energy is None and pt is not None:
+                    energy = store.energy(beta=pt.beta, criterion=st.criterion)
+                self.animation.update(tr, st.target, d=st.d, energy=energy)
             except ValueError as exc:
                 self._error("The animation", exc)
         self.trace_base.data = {"beta": [pt.beta if pt is not None else math.nan], "T": [tr.time_unit],

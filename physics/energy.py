@@ -21,6 +21,11 @@ the Hertz potential ``(2/5) k delta^(5/2)`` of the elastic force ``k delta^(3/2)
 
 Before first touch the bodies approach at constant speed (``K = 1``); after separation ``K``,
 ``U`` and ``Q`` keep their values at separation.
+
+Without gravity and cohesion the same fractions are a lookup: :func:`table_energy` reads ``K`` and
+``U`` from the trace table's normalised columns (:mod:`physics.trace_table`: ``x' = p`` and
+``x = x_max y^m``) and integrates ``Q = 2 b x_max^alpha \\int y p^2 dt`` over each contact phase's own
+coordinate (Simpson panels, cubic Hermite in between, since ``dQ/dc`` is known at every point).
 """
 
 from __future__ import annotations
@@ -29,9 +34,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import trace_table as TT
 from .integrate import solve_reduced
+from .reduced import LAWS
 
-__all__ = ["EnergyTrace", "energy_fractions"]
+__all__ = ["EnergyTrace", "energy_fractions", "table_energy", "table_energy_at", "PANELS"]
+
+#: Simpson panels per contact phase of :func:`table_energy`'s dissipation quadrature.
+PANELS = 128
 
 
 @dataclass(frozen=True)
@@ -102,3 +112,77 @@ def energy_fractions(group: float, *, criterion: str = "force", law: str = "hkk"
     return EnergyTrace(t=tr.t, kinetic=tr.p**2, elastic=0.8 * tr.x**2.5, dissipated=2.0 * tr.w,
                        t_end=float(tr.t_end), eps=float(r.eps), group=float(r.group), criterion=criterion,
                        law=law)
+
+
+def _dissipation_rate(point: TT.TracePoint, phase: int, c: np.ndarray) -> np.ndarray:
+    """``dQ/dc = 2 b x_max^alpha y p^2 dt/dc`` on the coordinate ``c`` of a contact phase (0: compression)."""
+    m = LAWS[point.law].m
+    y, p = TT.barycentric(point.nodes[phase], c)
+    y = np.maximum(y, 0.0)
+    if phase == 0:  # t = t_max w^m
+        dt = m * point.t_max * c ** (m - 1)
+    else:  # t = t_max + t_max (exp(lam h) - 1), h = 1 - (1 - z_F z)^m
+        lam, zF = TT.map_params(point.t_max, point.tau - point.t_max, point.t_v - point.t_max, m)
+        h = 1.0 - (1.0 - zF * c) ** m
+        dt = point.t_max * lam * np.exp(lam * h) * m * zF * (1.0 - zF * c) ** (m - 1)
+    return 2.0 * point.group * point.x_max ** LAWS[point.law].alpha * y * p**2 * dt
+
+
+def _dissipated_knots(point: TT.TracePoint, panels: int):
+    """Per phase, ``(Q, dQ/dc)`` at the panel ends ``c = k/panels``: composite Simpson, cumulative."""
+    c = np.arange(panels + 1) / panels
+    mid = (np.arange(panels) + 0.5) / panels
+    out, q0 = [], 0.0
+    for phase in (0, 1):
+        g, gm = _dissipation_rate(point, phase, c), _dissipation_rate(point, phase, mid)
+        q = q0 + np.concatenate([[0.0], np.cumsum((g[:-1] + 4.0 * gm + g[1:]) / (6.0 * panels))])
+        out.append((q, g))
+        q0 = float(q[-1])
+    return out
+
+
+def table_energy_at(point: TT.TracePoint, t, *, panels: int = PANELS) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(kinetic, elastic, dissipated)`` of a table trace at reduced times ``0 <= t <= tau``.
+
+    Parameters
+    ----------
+    point : physics.trace_table.TracePoint
+        The looked-up trace (:func:`physics.trace_table.lookup`).
+    t : array_like
+        Reduced times ``t/T`` [-] within the contact.
+    panels : int
+        Simpson panels per phase (the quadrature's error falls as ``panels^-4``).
+    """
+    m = LAWS[point.law].m
+    t = np.asarray(t, float)
+    cur = point.at(t)
+    a, c = TT.phase_coordinates(t.ravel(), point.t_max, point.tau - point.t_max, point.t_v - point.t_max, m)
+    knots = _dissipated_knots(point, panels)
+    q = np.empty(c.size)
+    for phase, sel in ((0, a), (1, ~a)):
+        Q, g = knots[phase]
+        cc = c[sel] * panels
+        k = np.minimum(np.floor(cc).astype(int), panels - 1)
+        s = cc - k
+        hh = 1.0 / panels
+        # cubic Hermite: the values and slopes of Q at both panel ends
+        q[sel] = ((2 * s**3 - 3 * s**2 + 1) * Q[k] + (s**3 - 2 * s**2 + s) * hh * g[k]
+                  + (-2 * s**3 + 3 * s**2) * Q[k + 1] + (s**3 - s**2) * hh * g[k + 1])
+    x = point.x_max * cur["x"]
+    return cur["p"] ** 2, 0.8 * x**2.5, q.reshape(t.shape)
+
+
+def table_energy(group: float, *, criterion: str = "force", law: str = "hkk", points: int = 400) -> EnergyTrace:
+    """:func:`energy_fractions` of the reduced collision ``group`` as a trace-table lookup (no integration).
+
+    Sampled at the times of :meth:`physics.trace_table.TracePoint.sample` (ending at separation
+    exactly). Valid within the table's range (:data:`physics.trace_table.RANGES`); the fractions agree
+    with :func:`energy_fractions` to the accuracy measured in the tests.
+    """
+    if not (isinstance(points, (int, np.integer)) and 4 <= points <= 100_000):
+        raise ValueError(f"points = {points!r} is out of range; valid range: integers in [4, 100000]")
+    pt = TT.lookup(group, law, criterion)
+    t, _ = pt.sample(int(points))
+    k, u, q = table_energy_at(pt, t)
+    return EnergyTrace(t=t, kinetic=k, elastic=u, dissipated=q, t_end=float(pt.tau), eps=float(pt.eps),
+                       group=float(group), criterion=criterion, law=law)

@@ -59,7 +59,8 @@ from . import data
 from .laws import LAWS
 from .reduced import CRITERIA
 
-__all__ = ["TraceTable", "TracePoint", "load", "build", "table", "lookup", "SPEC", "FORMAT", "RANGES",
+__all__ = ["TraceTable", "TracePoint", "load", "build", "table", "lookup", "map_params", "phase_times",
+           "phase_coordinates", "barycentric", "SPEC", "FORMAT", "RANGES",
            "KNOTS_PER_DECADE", "NODES", "ORDER", "FIELDS", "CURVES", "SCALARS"]
 
 FORMAT = 1
@@ -129,7 +130,7 @@ def barycentric(values: np.ndarray, x: np.ndarray) -> np.ndarray:
     return values @ c.T
 
 
-def _map_params(tmax: float, dB: float, dV: float, m: int) -> tuple[float, float]:
+def map_params(tmax: float, dB: float, dV: float, m: int) -> tuple[float, float]:
     """``(lam, z_F)`` of the restitution coordinate from ``t_max``, ``tau - t_max``, ``t_v - t_max``."""
     lam = math.log1p(dV / tmax)
     H = math.log1p(dB / tmax) / lam
@@ -139,7 +140,7 @@ def _map_params(tmax: float, dB: float, dV: float, m: int) -> tuple[float, float
 
 def phase_times(tmax: float, dB: float, dV: float, m: int, w: np.ndarray, z: np.ndarray):
     """Reduced times of compression coordinates ``w`` and restitution coordinates ``z``."""
-    lam, zF = _map_params(tmax, dB, dV, m)
+    lam, zF = map_params(tmax, dB, dV, m)
     tA = tmax * np.asarray(w, float) ** m
     h = 1.0 - (1.0 - zF * np.asarray(z, float)) ** m
     tB = tmax + tmax * np.expm1(lam * h)
@@ -148,7 +149,7 @@ def phase_times(tmax: float, dB: float, dV: float, m: int, w: np.ndarray, z: np.
 
 def phase_coordinates(t: np.ndarray, tmax: float, dB: float, dV: float, m: int):
     """``(in_compression, coordinate)`` of reduced times ``t`` in ``[0, tau]`` (inverse of :func:`phase_times`)."""
-    lam, zF = _map_params(tmax, dB, dV, m)
+    lam, zF = map_params(tmax, dB, dV, m)
     t = np.asarray(t, float)
     a = t <= tmax
     w = np.clip(t / tmax, 0.0, 1.0) ** (1.0 / m)

@@ -43,8 +43,28 @@ def test_energy_fractions_at_every_frame(target, criterion, v):
 
 
 def test_dashboard_energy_matches_the_engine():
-    """The dashboard's cached energy (solver tolerance 1e-10) against the engine's 1e-13."""
-    a = store.energy(beta=0.7, criterion="force")
+    """The dashboard's energy: a trace-table lookup within the table's range, an integration
+    (tolerance 1e-10) beyond it; both against the engine's 1e-13 integration."""
+    from physics import trace_table
+
+    inside = store.energy(beta=0.7, criterion="force")
     b = energy_fractions(0.7, criterion="force")
+    np.testing.assert_allclose(inside.kinetic + inside.elastic + inside.dissipated, 1.0, atol=5e-7)
+    np.testing.assert_allclose(inside.kinetic[-1], b.kinetic[-1], atol=3e-8)
+    np.testing.assert_allclose(inside.t[-1], inside.t_end)
+    beyond = 2.0 * trace_table.RANGES[("hkk", "overlap")][1]
+    a = store.energy(beta=beyond, criterion="overlap")
+    b = energy_fractions(beyond, criterion="overlap")
     np.testing.assert_allclose(a.kinetic + a.elastic + a.dissipated, 1.0, atol=1e-9)
     np.testing.assert_allclose(a.kinetic[-1], b.kinetic[-1], atol=1e-9)
+
+
+def test_served_trace_job_brings_its_energy():
+    """The worker-pool job computes the trace and its energy together (nothing integrates in the session)."""
+    kw = dict(MCC, d=1e-4, target="plane", criterion="overlap")
+    v = 0.05
+    tr, e = store.trace_with_energy(**kw, v=v)
+    beta = float(physics.Collision(material=physics.Material(**MCC), d=1e-4, target="plane").group(v))
+    assert e.group == pytest.approx(beta, rel=1e-9)
+    assert e.t_end == pytest.approx(tr.t_end, rel=1e-6)
+    assert e.kinetic[-1] == pytest.approx(tr.eps**2, abs=1e-7)
