@@ -26,7 +26,7 @@ import json
 import numpy as np
 
 __all__ = ["SHIFT_JS", "TAU_AXIS_JS", "TAU_PAD", "TAU_FILL", "TRACE_JS", "rescale_code", "shift_factors_js", "trace_spec",
-           "trace_columns", "FRAMES_JS", "trace_drag_code"]
+           "trace_columns", "FRAMES_JS", "ENERGY_JS", "trace_drag_code"]
 
 #: ``hkk_shift(base, cur, gt) -> [s, u]``; ``base``/``cur`` hold ``E, nu, rho, d, D, target``.
 SHIFT_JS = """
@@ -203,6 +203,55 @@ def trace_columns(law: str = "hkk", criterion: str = "force", dtype=np.float64) 
     n = a["u"].size
     return {"scalars": np.ascontiguousarray(a["scalars"], dtype=np.float64).reshape(n, -1),
             "nodes": np.ascontiguousarray(a["nodes"], dtype=dtype).reshape(n, -1)}
+
+
+#: The energy of a table trace in the browser: :func:`physics.energy.table_energy_at` step by step
+#: (``tests/test_trace_js.py`` runs both on the same points). ``hkk_energy(P, ts, panels)`` with ``P``
+#: of ``hkk_trace_point`` returns ``{kin, el, dis}`` at reduced times ``ts``: before first touch
+#: ``(1, 0, 0)``, after separation the values at separation (as :meth:`physics.energy.EnergyTrace.at`).
+ENERGY_JS = """
+function hkk_energy(P, ts, panels) {
+  const N = P.N, m = P.m, tmax = P.tmax, dB = P.tau - tmax, dV = P.tv - tmax;
+  const lam = Math.log1p(dV / tmax), H = Math.log1p(dB / tmax) / lam;
+  const zF = 1.0 - Math.pow(Math.max(1.0 - H, 0.0), 1.0 / m);
+  const ka = 2.0 * P.b * Math.pow(P.xm, P.alpha);
+  const rate = (ph, c) => {  // dQ/dc = 2 b x_max^alpha y p^2 dt/dc
+    const yp = hkk_bary(P.nodes, ph * 2 * (N + 1), N, c), y = Math.max(yp[0], 0.0);
+    const dt = ph === 0 ? m * tmax * Math.pow(c, m - 1)
+      : tmax * lam * Math.exp(lam * (1.0 - Math.pow(1.0 - zF * c, m))) * m * zF * Math.pow(1.0 - zF * c, m - 1);
+    return ka * y * yp[1] * yp[1] * dt;
+  };
+  const Q = [], G = [];
+  let q0 = 0.0;
+  for (let ph = 0; ph < 2; ph++) {  // composite Simpson, cumulative, per phase
+    const q = new Float64Array(panels + 1), g = new Float64Array(panels + 1);
+    for (let k = 0; k <= panels; k++) g[k] = rate(ph, k / panels);
+    q[0] = q0;
+    for (let k = 0; k < panels; k++) q[k + 1] = q[k] + (g[k] + 4.0 * rate(ph, (k + 0.5) / panels) + g[k + 1]) / (6.0 * panels);
+    q0 = q[panels];
+    Q.push(q); G.push(g);
+  }
+  const n = ts.length, kin = new Float64Array(n), el = new Float64Array(n), dis = new Float64Array(n);
+  for (let i = 0; i < n; i++) {
+    if (ts[i] < 0) { kin[i] = 1.0; continue; }
+    const t = Math.min(ts[i], P.tau), ph = t <= tmax ? 0 : 1;
+    let c;
+    if (ph === 0) c = Math.pow(Math.min(Math.max(t / tmax, 0.0), 1.0), 1.0 / m);
+    else {
+      const h = Math.log1p(Math.max(t - tmax, 0.0) / tmax) / lam;
+      c = Math.min(Math.max((1.0 - Math.pow(Math.max(1.0 - h, 0.0), 1.0 / m)) / zF, 0.0), 1.0);
+    }
+    const yp = hkk_bary(P.nodes, ph * 2 * (N + 1), N, c), x = P.xm * Math.pow(Math.max(yp[0], 0.0), m);
+    const cc = c * panels, k = Math.min(Math.floor(cc), panels - 1), s = cc - k, hh = 1.0 / panels;
+    const q = Q[ph], g = G[ph];
+    kin[i] = yp[1] * yp[1];
+    el[i] = 0.8 * Math.pow(x, 2.5);
+    dis[i] = (2 * s * s * s - 3 * s * s + 1) * q[k] + (s * s * s - 2 * s * s + s) * hh * g[k]
+           + (-2 * s * s * s + 3 * s * s) * q[k + 1] + (s * s * s - s * s) * hh * g[k + 1];
+  }
+  return {kin: kin, el: el, dis: dis};
+}
+"""
 
 
 #: The animation's frames of a trace (:func:`explorer.animation.animation_frames`, same steps) and

@@ -249,7 +249,12 @@ function hkk_anim_update(an, tr, g) {
   else an.support.data = {left: [], right: [], bottom: [], top: []};
   an.com.data = free ? {x: [0.5 * (F.x1[0] + F.x2[0] + (g.target === "free-cylinder" ? 2 * r / 3 : 0.0))],
                         y: [-0.86 * half_y], text: ["centre of mass (frame at rest)"]} : {x: [], y: [], text: []};
-  an.frames.data = {t: F.t, x1: F.x1, x2: F.x2, delta_n: F.delta_n, force_n: F.force_n};
+  // the energy bars: physics.energy.table_energy_at of the same table trace, at the frames' times
+  const E = hkk_energy(g.P, F.t, ANIM.energy_panels);
+  an.frames.data = {t: F.t, x1: F.x1, x2: F.x2, delta_n: F.delta_n, force_n: F.force_n, kin: E.kin, el: E.el, dis: E.dis};
+  an.eps2.location = g.eps * g.eps;
+  an.energy_fig.title.text = "Energy / initial kinetic energy: at separation \u03b5\u00b2 = " + (g.eps * g.eps).toFixed(3)
+    + " is left as kinetic (dashed)";
   const t0 = an.clock.data.t[0], t_now = Math.min(Math.max(t0, F.t[0]), F.t[n - 1]);
   an.clock.data = {t: [t_now, t_now], playing: [0, 0], x: [x_lo + 0.03 * span, x_lo + 0.03 * span],
                    y: [0.97 * half_y, 0.86 * half_y], text: ["", ""]};
@@ -353,8 +358,8 @@ if (PT !== null) {
   if (anim_frames.data.t.length) {
     hkk_anim_update({frames: anim_frames, meta: anim_meta, sph: anim_sph, tsph: anim_tsph, box: anim_box,
                      support: anim_support, com: anim_com, clock: anim_clock, slider: anim_slider, fig: anim_fig,
-                     xaxis: anim_xaxis, values: anim_values},
-                    c, {te: PT.tau, dmax: L * PT.xm, d: cur.d, target: cur.target, T: T, eps: PT.eps});
+                     xaxis: anim_xaxis, values: anim_values, energy_fig: anim_energy_fig, eps2: anim_eps2},
+                    c, {te: PT.tau, dmax: L * PT.xm, d: cur.d, target: cur.target, T: T, eps: PT.eps, P: PT});
   }
 } else {
   P.eps[0] = q[0]; P.tau[0] = T * q[1]; P.delta_max[0] = L * q[2];
@@ -487,7 +492,7 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
                               RadioButtonGroup, Range1d, Slider, Span)
 
     import physics
-    from physics import closed_forms, reduced, scaling
+    from physics import closed_forms, energy, reduced, scaling
     from physics.api import Collision, Material
 
     from . import animation, clientside, store
@@ -634,22 +639,23 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
         "SAMPLE_PER_DECADE": SAMPLE_PER_DECADE, "TRACE_POINTS": TRACE_POINTS,
         "TSPECS": {c: clientside.trace_spec("hkk", c) for c in ("force", "overlap")},
         "ANIM": {"pre": animation.PRE, "post": animation.POST, "n": animation.N_FRAMES, "w": animation.FRAME_W,
-                 "h": animation.FRAME_H, "overlap_drawn": animation.OVERLAP_DRAWN,
+                 "h": animation.FRAME_H, "overlap_drawn": animation.OVERLAP_DRAWN, "energy_panels": energy.PANELS,
                  "flat": list(animation.FLAT_TARGETS), "free": list(animation.FREE_TARGETS),
                  "titles": {k: f"{t.letter} \u00b7 {t.label.split(' (')[0]}" for k, t in physics.TARGETS.items()}},
     }
-    tr0 = store.trace(E=p["E"], nu=p["nu"], rho=p["rho"], D=p["D"], d=p["d"], target=p["target"],
-                      criterion=p["criterion"], v=p["v"], points=TRACE_POINTS)
-    anim = animation.Animation(tr0, p["target"], d=p["d"])
+    tr0, e0 = store.trace_with_energy(E=p["E"], nu=p["nu"], rho=p["rho"], D=p["D"], d=p["d"], target=p["target"],
+                                      criterion=p["criterion"], v=p["v"], points=TRACE_POINTS)
+    anim = animation.Animation(tr0, p["target"], d=p["d"], energy=e0)
     code = (clientside.shift_factors_js(store.target_factors())
             + "".join(f"const {k} = {json.dumps(v)};\n" for k, v in consts.items()) + PAGE_JS
-            + clientside.TRACE_JS + clientside.FRAMES_JS + ANIM_JS + UPDATE_JS)
+            + clientside.TRACE_JS + clientside.FRAMES_JS + clientside.ENERGY_JS + ANIM_JS + UPDATE_JS)
     cb = CustomJS(code=code, args=dict(
         state=state, bank_force=banks["force"], bank_overlap=banks["overlap"], src=src, arrow_eps=arrow_eps,
         arrow_tau=arrow_tau, marker=marker, trace_src=trace_src, trace_end=trace_end,
         ttab_force=ttabs["force"], ttab_overlap=ttabs["overlap"], anim_frames=anim.frames, anim_meta=anim.meta,
         anim_sph=anim.sph, anim_tsph=anim.tsph, anim_box=anim.box, anim_support=anim.support, anim_com=anim.com,
         anim_clock=anim.clock, anim_slider=anim.slider, anim_fig=anim.fig, anim_xaxis=anim.fig.xaxis[0], anim_values=anim.values_label,
+        anim_energy_fig=anim.energy_fig, anim_eps2=anim.eps2_span,
         end_span=end_span, end_label=end_label, shift_label=shift_label, rule=rule, readout=readout,
         trace_note=trace_note, tau_y=tau_fig.y_range, trace_x=trace_fig.x_range, sE=sE, sD=sD, sd=sd, srho=srho, snu=snu, sv=sv, target_w=target_w, crit_w=crit_w,
         reset_w=reset_w))

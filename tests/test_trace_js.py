@@ -73,3 +73,40 @@ def test_js_frames_equal_python_animation_frames(target):
     dn = np.array([np.nan if x is None else x for x in o["delta_n"]])
     assert np.array_equal(np.isnan(dn), np.isnan(fr.delta_n))
     assert np.nanmax(np.abs(dn - fr.delta_n)) < 1e-12
+
+
+@pytest.mark.parametrize("criterion", ["force", "overlap"])
+def test_js_energy_equals_python_on_the_same_points(criterion):
+    """The static page's energy bars (clientside.ENERGY_JS) against physics.energy.table_energy_at."""
+    from physics.energy import PANELS, table_energy_at
+
+    lo, hi = TT.RANGES[("hkk", criterion)]
+    rng = np.random.default_rng(23)
+    betas = np.concatenate([10 ** rng.uniform(np.log10(lo), np.log10(hi), 25), [0.0, lo, hi, 1.0]])
+    cols = clientside.trace_columns("hkk", criterion)
+    tab = {k: v.ravel().tolist() for k, v in cols.items()}
+    tabl = TT.table()
+    times = []
+    for b in betas:
+        pt = tabl.point(float(b), "hkk", criterion)
+        times.append((np.concatenate([[-0.3], rng.uniform(0.0, pt.tau, 40), [0.0, pt.t_max, pt.tau,
+                                                                              pt.tau + 0.5]])).tolist())
+    js = (clientside.TRACE_JS + clientside.ENERGY_JS + f"const TAB = {json.dumps(tab)};\n"
+          f"const SPEC = {json.dumps(clientside.trace_spec('hkk', criterion))};\n"
+          f"const B = {json.dumps(list(map(float, betas)))}, TS = {json.dumps(times)};\nconst out = [];\n"
+          f"for (let i = 0; i < B.length; i++) {{\n  const e = hkk_energy(hkk_trace_point(TAB, SPEC, B[i]), TS[i], {PANELS});\n"
+          "  out.push({kin: Array.from(e.kin), el: Array.from(e.el), dis: Array.from(e.dis)});\n}\n"
+          "process.stdout.write(JSON.stringify(out));\n")
+    res = subprocess.run(["node"], input=js, capture_output=True, text=True, timeout=60)
+    assert res.returncode == 0, res.stderr[-2000:]
+    worst = 0.0
+    for b, ts, o in zip(betas, times, json.loads(res.stdout)):
+        pt = tabl.point(float(b), "hkk", criterion)
+        ts = np.array(ts)
+        inside = ts[1:-1]
+        k, u, q = table_energy_at(pt, inside)
+        for key, py in (("kin", k), ("el", u), ("dis", q)):
+            worst = max(worst, float(np.max(np.abs(np.array(o[key][1:-1]) - py))))
+        assert (o["kin"][0], o["el"][0], o["dis"][0]) == (1.0, 0.0, 0.0)  # approach
+        assert [o[key][-1] for key in ("kin", "el", "dis")] == pytest.approx([k[-1], u[-1], q[-1]], abs=1e-12)  # after separation
+    assert worst < 1e-12, worst  # the same arithmetic: rounding only

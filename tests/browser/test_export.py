@@ -20,6 +20,7 @@ from physics.api import Collision, Material
 from explorer import animation, clientside, store
 from explorer.export import TRACE_POINTS, export_html, trace_tables
 from physics import trace_table as TT
+from physics.energy import table_energy_at
 from physics.reduced import length_scale, time_scale
 from explorer.presets import PRESETS
 
@@ -163,7 +164,10 @@ TRACE_JS_READ = """() => { const doc = Bokeh.documents[0]; const o = {};
   const f = doc.get_model_by_name('anim_frames').data;
   for (const k in f) o['frame_' + k] = Array.from(f[k], (x) => isNaN(x) ? null : x);
   o.magnification = doc.get_model_by_name('anim_meta').data.mag[0];
-  o.readout = doc.get_model_by_name('readout').text; return o; }"""
+  o.readout = doc.get_model_by_name('readout').text;
+  const ef = doc.get_model_by_name('anim_energy_fig');
+  o.energy_title = ef.title.text; o.energy_visible = ef.visible;
+  o.eps2 = doc.get_model_by_name('anim_eps2').location; return o; }"""
 
 
 def _embedded_table():
@@ -204,6 +208,18 @@ def _check_trace_against_table(page):
     assert got["magnification"] == fr.magnification
     for k in ("t", "x1", "x2", "force_n"):
         np.testing.assert_allclose(np.asarray(got["frame_" + k], float), getattr(fr, k), rtol=1e-9, atol=1e-9 * fr.radius)
+    # the energy bars: physics.energy.table_energy_at of the same table trace at the frames' times
+    tf = np.asarray(got["frame_t"], float)
+    kin, el, dis = (np.asarray(got["frame_" + k], float) for k in ("kin", "el", "dis"))
+    k, u, q = table_energy_at(pt, np.clip(tf, 0.0, pt.tau))
+    before = tf < 0
+    np.testing.assert_allclose(kin, np.where(before, 1.0, k), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(el, np.where(before, 0.0, u), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(dis, np.where(before, 0.0, q), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(kin + el + dis, 1.0, rtol=0, atol=5e-7)
+    np.testing.assert_allclose(kin[tf >= pt.tau], float(r.eps[0]) ** 2, rtol=0, atol=2e-5)
+    assert got["eps2"] == pytest.approx(pt.eps**2, rel=1e-12)
+    assert f"{pt.eps ** 2:.3f}" in got["energy_title"] and got["energy_visible"]
     return st, got
 
 
