@@ -52,6 +52,9 @@ REF_WIDTH = (9, 14)
 #: Delay [ms] between sending the curves and integrating the trace (see Dashboard._schedule_trace):
 #: about the time the browser needs to receive and paint the curves.
 TRACE_DELAY_MS = 60
+#: Diameter [m] of the lab-sized sphere the preset note names when the preset's own sphere hardly
+#: bounces at 1 m/s (the paper's 100 um MCC: eps = 0.016; a 2 mm MCC sphere: eps = 0.51, a 1 cm one 0.86).
+LAB_SPHERE_D = 2e-3
 
 #: Most lines the link banner lists per kind (refused, repeated) before "and N more".
 BANNER_ITEMS = 16
@@ -582,8 +585,14 @@ class Dashboard:
         v0 = par.pop("v")
         eps0 = store.point(**par, criterion="force", v=v0).eps
         eps1 = store.point(**par, criterion="force", v=1.0).eps
-        return (f"Traced v at start: {format_html(v0, 3)} m/s, where \u03b5 = {eps0:.2f} (a visible bounce; "
+        text = (f"Traced v at start: {format_html(v0, 3)} m/s, where \u03b5 = {eps0:.2f} (a visible bounce; "
                 f"at 1 m/s \u03b5 = {format_html(eps1, 2)}).")
+        if eps1 < 0.3:  # small, strongly damped spheres: say which lab-sized sphere bounces at 1 m/s
+            d_lab = LAB_SPHERE_D
+            eps_lab = store.point(**{**par, "d": d_lab}, criterion="force", v=1.0).eps
+            text += (f" A lab-sized sphere of the same material (d = {format_html(d_lab * 1e3, 3)} mm) bounces "
+                     f"with \u03b5 = {eps_lab:.2f} at 1 m/s.")
+        return text
 
     @_bokeh_edit
     def update_point(self):
