@@ -304,9 +304,10 @@ def trace_drag_code(specs: dict, anim: dict) -> str:
     :data:`TRACE_JS` at that ``beta``, the frames :data:`FRAMES_JS` at the animation's magnification.
     Arguments: ``trace_tab`` (the current criterion's table), ``trace_src``, ``trace_end``,
     ``end_span``, ``trace_x`` and the animation's ``frames``, ``meta``, ``sph``, ``tsph``, ``aslider``.
-    ``specs`` maps criterion to :func:`trace_spec`; ``anim`` holds ``pre, post, n`` of the frames.
+    ``specs`` maps criterion to :func:`trace_spec`; ``anim`` holds ``pre, post, n`` of the frames and
+    ``energy_panels`` of :data:`ENERGY_JS` (the energy bars' frames follow as well).
     """
-    return (TRACE_JS + FRAMES_JS + f"const TSPECS = {json.dumps(specs)}, ANIM = {json.dumps(anim)};" + """
+    return (TRACE_JS + FRAMES_JS + ENERGY_JS + f"const TSPECS = {json.dumps(specs)}, ANIM = {json.dumps(anim)};" + """
 const B = trace_base.data;
 if (B.trace_on.length && B.trace_on[0] && trace_tab.data.scalars.length) {
   const crit = B.criterion[0], spec = TSPECS[crit];
@@ -328,6 +329,10 @@ if (B.trace_on.length && B.trace_on[0] && trace_tab.data.scalars.length) {
                                unit: md.unit[0], pre: ANIM.pre, post: ANIM.post, n: frames.data.t.length});
       const fd = frames.data;
       for (const k of ["t", "x1", "x2", "delta_n", "force_n"]) { for (let i = 0; i < F[k].length; i++) { fd[k][i] = F[k][i]; } }
+      if (fd.kin && fd.kin.length === F.t.length) {  // the energy bars follow too (same table trace)
+        const E = hkk_energy(P, F.t, ANIM.energy_panels);
+        for (let i = 0; i < F.t.length; i++) { fd.kin[i] = E.kin[i]; fd.el[i] = E.el[i]; fd.dis[i] = E.dis[i]; }
+      }
       frames.change.emit();
       if (sph.data.r.length) { sph.data.r[0] = F.r; sph.change.emit(); }
       if (tsph.data.r.length) { tsph.data.r[0] = F.r; tsph.change.emit(); }

@@ -22,6 +22,7 @@ from bokeh.models import (
 from bokeh.plotting import figure
 
 import physics
+from physics.energy import PANELS as ENERGY_PANELS
 
 from . import clientside, pool, store, transport
 from .animation import Animation
@@ -462,7 +463,8 @@ class Dashboard:
 
         specs = {c: clientside.trace_spec("hkk", c) for c in physics.CRITERIA}
         code = (clientside.rescale_code(store.target_factors(), V_WINDOW)
-                + clientside.trace_drag_code(specs, {"pre": PRE, "post": POST, "n": N_FRAMES}))
+                + clientside.trace_drag_code(specs, {"pre": PRE, "post": POST, "n": N_FRAMES,
+                                                             "energy_panels": ENERGY_PANELS}))
         c = self.controls
         an = self.animation
         args = {"src": self.src, "base": self.base_src, "arrows_eps": self.arrow_eps, "arrows_tau": self.arrow_tau,
