@@ -36,7 +36,7 @@ import numpy as np
 
 from . import trace_table as TT
 from .integrate import solve_reduced
-from .reduced import LAWS
+from .laws import LAWS
 
 __all__ = ["EnergyTrace", "energy_fractions", "table_energy", "table_energy_at", "PANELS"]
 
