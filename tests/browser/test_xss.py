@@ -26,6 +26,11 @@ from test_links import PAYLOADS  # noqa: E402
 
 pytestmark = pytest.mark.ui
 
+#: The payloads every test run loads: the reported one, a script tag and an attribute breakout; the
+#: others are exhaustive cases (every payload is still refused by name in tests/test_links.py).
+REPRESENTATIVE = (PAYLOADS[0], PAYLOADS[2], PAYLOADS[4])
+LINK_CASES = [p if p in REPRESENTATIVE else pytest.param(p, marks=pytest.mark.exhaustive) for p in PAYLOADS]
+
 #: Elements or attributes a payload could leave behind, searched through every shadow root.
 INJECTED_JS = """() => { const found = [];
   const walk = (root) => { for (const e of root.querySelectorAll('*')) {
@@ -69,7 +74,7 @@ def _assert_clean(page):
     assert not [e for e in page.errors if "Content Security Policy" in e]
 
 
-@pytest.mark.parametrize("payload", PAYLOADS)
+@pytest.mark.parametrize("payload", LINK_CASES)
 def test_payload_in_every_link_parameter_runs_nothing_and_is_shown_as_text(guarded, server_url, payload):
     query = urlencode({**{k: payload for k in URL_PARAMETERS}, "teaching": payload, payload: "1"})
     guarded.goto(server_url + "?" + query)
@@ -82,13 +87,15 @@ def test_payload_in_every_link_parameter_runs_nothing_and_is_shown_as_text(guard
     _assert_clean(guarded)
 
 
-def test_payloads_typed_into_every_entry_run_nothing_and_are_shown_as_text(guarded, server_url):
-    """Every payload into the E box, and each into one other box (every payload into every box:
+@pytest.mark.parametrize("payloads", [REPRESENTATIVE, pytest.param(PAYLOADS, marks=pytest.mark.exhaustive)],
+                         ids=["representative", "all"])
+def test_payloads_typed_into_every_entry_run_nothing_and_are_shown_as_text(guarded, server_url, payloads):
+    """Each payload into the E box, and each into one other box (every payload into every box:
     tests/test_links.py, without a browser)."""
     guarded.goto(server_url)
     before = wait_for_curves(guarded)
     others = ("D", "d", "rho", "gamma", "v")
-    typed = [("E", p) for p in PAYLOADS] + [(others[i % len(others)], p) for i, p in enumerate(PAYLOADS)]
+    typed = [("E", p) for p in payloads] + [(others[i % len(others)], p) for i, p in enumerate(payloads)]
     for name in dict.fromkeys(n for n, _ in typed):
         box = guarded.locator(f".entry-{name} input")
         for payload in (p for n, p in typed if n == name):
