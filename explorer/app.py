@@ -19,6 +19,7 @@ from explorer.downloads import DataDownloads  # noqa: E402
 from explorer.physics_views import CohesionView, GravityView  # noqa: E402
 from explorer.size_map import SizeMap  # noqa: E402
 from explorer.links import bind_location  # noqa: E402
+from explorer.memory import release_soon  # noqa: E402
 from explorer.state import DashboardState  # noqa: E402
 from explorer.tour import TourPanel, apply_step  # noqa: E402
 from explorer.transport import configure as configure_transport  # noqa: E402
@@ -152,7 +153,13 @@ def create_app(state: DashboardState | None = None) -> pn.viewable.Viewable:
     projector()
     if pn.state.curdoc is not None and pn.state.curdoc.session_context is not None:
         views = (dash, gravity_view, cohesion_view)
-        pn.state.on_session_destroyed(lambda _ctx: [v.close() for v in views])
+
+        def destroyed(_ctx):
+            for v in views:
+                v.close()
+            release_soon()  # the session's models are freed, and their memory returned, once it is gone
+
+        pn.state.on_session_destroyed(destroyed)
     root.dashboard = dash  # for tests and the screenshot command
     root.tour = tour
     root.gravity_view, root.cohesion_view = gravity_view, cohesion_view

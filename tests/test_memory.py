@@ -1,0 +1,50 @@
+"""Releasing a closed session's memory: unreachable cycles are collected and the heap trimmed."""
+
+import gc
+import weakref
+
+import pytest
+
+from explorer import memory
+
+
+class _Node:
+    pass
+
+
+def test_release_collects_unreachable_cycles():
+    a, b = _Node(), _Node()
+    a.other, b.other = b, a  # a cycle: reference counting alone never frees it
+    gone = weakref.ref(a)
+    gc.disable()
+    try:
+        del a, b
+        assert gone() is not None
+        memory.release()
+        assert gone() is None
+    finally:
+        gc.enable()
+
+
+def test_release_soon_schedules_one_release_for_many_sessions():
+    tornado = pytest.importorskip("tornado.ioloop")
+    loop = tornado.IOLoop(make_current=False)
+    calls = []
+    real = memory.release
+
+    def counted():
+        calls.append(1)
+        real()
+
+    async def close_many():
+        for _ in range(5):
+            memory.release_soon()
+        await __import__("asyncio").sleep(memory.RELEASE_DELAY_S + 0.5)
+
+    memory.release, saved = counted, memory.release
+    try:
+        loop.run_sync(close_many, timeout=30)
+    finally:
+        memory.release = saved
+        loop.close()
+    assert calls == [1]
