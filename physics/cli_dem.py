@@ -10,13 +10,13 @@ import json
 
 from . import laws
 from .advisor import TOL_RANGE
-from .dem import DEM_TARGETS, ENGINES
+from .dem import D_LAWS, DEM_TARGETS, ENGINES, lammps_laws
 from .reduced import CRITERIA
 
 __all__ = ["register", "table"]
 
-#: LAMMPS damping models of the law registry (the dem command says why all but one differ from eq. 5).
-DAMPINGS = tuple(n for n in laws.names() if laws.get(n).reference.startswith("LAMMPS"))
+#: LAMMPS damping models of the law registry.
+DAMPINGS = lammps_laws()
 
 
 def table(r) -> dict:
@@ -36,14 +36,20 @@ def _dem(args) -> int:
         print(json.dumps(r.to_dict()))
         return 0
     if args.csv:
-        print(to_csv(table(r), comments=[f"{r.engine} target={r.target} D={r.D:.10g} Pa s coeff={r.coeff:.10g} "
-                                         f"1/(m s) dt={r.dt:.10g} s tol={r.tol:g}"]), end="")
+        D = "" if r.D is None else f" D={r.D:.10g} Pa s"
+        print(to_csv(table(r), comments=[f"{r.engine} target={r.target} damping={r.damping}{D} {r.coeff_name}="
+                                         f"{r.coeff:.10g} {r.coeff_unit} dt={r.dt:.10g} s tol={r.tol:g}"]), end="")
         return 0
     print(r.input, end="")
     print(f"# engine: {engine_note(r.engine)}")
     src = f"calibrated from eps = {args.eps:g} at {r.v_at:g} m/s" if r.calibrated else "given"
-    print(f"# D = {r.D:.10g} Pa s ({src}); damping coefficient D/m_eff = {r.coeff:.10g} 1/(m s); "
-          f"E_eff = {r.E_eff:.10g} Pa")
+    unit = f" {r.coeff_unit}" if r.coeff_unit else ""
+    if r.D is not None:
+        print(f"# D = {r.D:.10g} Pa s ({src}); damping {r.damping}: coefficient D/m_eff = {r.coeff:.10g}{unit}; "
+              f"E_eff = {r.E_eff:.10g} Pa")
+    else:
+        print(f"# damping {r.damping} ({laws.get(r.damping).doc}): {r.coeff_name} = {r.coeff:.10g}{unit} ({src} "
+              f"on its own eps curve); E_eff = {r.E_eff:.10g} Pa")
     print(f"# dt = {r.dt:.6g} s, {r.steps_per_collision:.4g} steps in the shortest collision of "
           f"{r.v[0]:.4g}..{r.v[-1]:.4g} m/s: |eps_engine/eps - 1| <= {r.tol:g} for every start phase")
     print(f"# at {r.v_at:g} m/s: eps = {r.eps:.10g} (model), {r.eps_engine:.10g} (engine at dt), "
@@ -67,13 +73,16 @@ def register(subparsers) -> None:
     p.add_argument("--rho", type=float, required=True, help="density [kg/m^3]")
     p.add_argument("--d", type=float, required=True, help="sphere diameter [m]")
     how = p.add_mutually_exclusive_group(required=True)
-    how.add_argument("--D", type=float, default=None, help="damping constant D of eq. 5 [Pa s]")
-    how.add_argument("--eps", type=float, default=None, help="measured eps at --v-at: calibrates D")
+    how.add_argument("--D", type=float, default=None,
+                     help=f"damping constant D of eq. 5 [Pa s] (--damping {'/'.join(D_LAWS)} only)")
+    how.add_argument("--eps", type=float, default=None,
+                     help="measured eps at --v-at: calibrates the law's coefficient (D, eta0 or eps0)")
     p.add_argument("--v-at", type=float, default=None, help="impact velocity of interest [m/s]")
     p.add_argument("--v-range", type=float, nargs=2, default=None, metavar=("VMIN", "VMAX"),
                    help="velocities [m/s] the time step must hold for (default v-at/10 .. 10 v-at)")
     p.add_argument("--damping", choices=DAMPINGS, default="viscoelastic",
-                   help="the engine's damping model (viscoelastic is eq. 5; the others: why not)")
+                   help="the engine's damping model (viscoelastic is eq. 5; velocity, mass_velocity: eta0; "
+                        "tsuji, coeff_restitution: eps0)")
     p.add_argument("--tol", type=float, default=1e-3,
                    help=f"relative error allowed on eps ({TOL_RANGE[0]:g} .. {TOL_RANGE[1]:g})")
     p.add_argument("--criterion", choices=CRITERIA, default="force",

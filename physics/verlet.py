@@ -41,7 +41,8 @@ PHASES = tuple(i / 8.0 for i in range(8))
 MAX_STEPS = 2_000_000
 
 
-def _run(beta: float, h: float, criterion: str, phase: float, max_steps: int) -> tuple[float, int]:
+def _run(beta: float, h: float, criterion: str, phase: float, max_steps: int,
+         alpha: float = 0.5) -> tuple[float, int]:
     limit = criterion == "force"
     x, p, a = -phase * h, 1.0, 0.0
     touched = False
@@ -51,10 +52,11 @@ def _run(beta: float, h: float, criterion: str, phase: float, max_steps: int) ->
         if x > 0.0:
             touched = True
             r = math.sqrt(x)
-            f = x * r + beta * r * ph
+            f = x * r + beta * (r if alpha == 0.5 else x**alpha) * ph
             if limit and f < 0.0:
-                # Clipped: from here a = 0, p stays p_half < 0, x falls and x + beta p with it, so
-                # the force stays clipped until delta = 0: the rebound speed is final at this step.
+                # Clipped: from here a = 0, p stays p_half < 0, x falls and x^(3/2 - alpha) + beta p
+                # with it (alpha < 3/2), so the force stays clipped until delta = 0: the rebound
+                # speed is final at this step.
                 return -ph, n
             a = -f
         else:
@@ -65,7 +67,8 @@ def _run(beta: float, h: float, criterion: str, phase: float, max_steps: int) ->
     raise RuntimeError(f"the contact did not end within {max_steps} steps (beta = {beta:.3g}, h = {h:.3g})")
 
 
-def _check(beta, h, criterion, phase):
+def _check(beta, h, criterion, phase, alpha=0.5):
+    V.in_range("alpha", alpha, 0.0, 1.5, hi_open=True)
     b = V.nonnegative("beta", beta)
     h = V.in_range("h", h, 0.0, 10.0, lo_open=True)
     V.choice("criterion", criterion, CRITERIA)
@@ -74,7 +77,7 @@ def _check(beta, h, criterion, phase):
 
 
 def eps_velocity_verlet(beta: float, h: float, *, criterion: str = "force", phase: float = 0.0,
-                        max_steps: int = MAX_STEPS) -> float:
+                        max_steps: int = MAX_STEPS, alpha: float = 0.5) -> float:
     """``eps`` [-] of LAMMPS's velocity Verlet at reduced step ``h = dt/T`` (module docstring).
 
     Parameters
@@ -87,24 +90,29 @@ def eps_velocity_verlet(beta: float, h: float, *, criterion: str = "force", phas
         ``limit_damping`` on (force) or off (overlap).
     phase : float
         The sphere starts ``phase * h`` (reduced length, ``0 <= phase < 1``) short of contact.
+    alpha : float
+        Overlap exponent of the damping force (:class:`physics.laws.ReducedForm`): ``beta`` is then the
+        law's group ``b`` and the reduced force ``x^{3/2} + b x^alpha p``; 1/2 is HKK.
     """
-    b, h, phase = _check(beta, h, criterion, phase)
-    return _run(b, h, criterion, phase, max_steps)[0]
+    b, h, phase = _check(beta, h, criterion, phase, alpha)
+    return _run(b, h, criterion, phase, max_steps, alpha)[0]
 
 
-def steps_velocity_verlet(beta: float, h: float, *, criterion: str = "force", phase: float = 0.0) -> int:
+def steps_velocity_verlet(beta: float, h: float, *, criterion: str = "force", phase: float = 0.0,
+                          alpha: float = 0.5) -> int:
     """Steps from the start to the step after which the velocity is final (force clipped, or contact over)."""
-    b, h, phase = _check(beta, h, criterion, phase)
-    return _run(b, h, criterion, phase, MAX_STEPS)[1]
+    b, h, phase = _check(beta, h, criterion, phase, alpha)
+    return _run(b, h, criterion, phase, MAX_STEPS, alpha)[1]
 
 
-def velocity_verlet_error(beta: float, h: float, eps_exact: float, *, criterion: str = "force") -> float:
+def velocity_verlet_error(beta: float, h: float, eps_exact: float, *, criterion: str = "force",
+                          alpha: float = 0.5) -> float:
     """Worst ``|eps_h / eps_exact - 1|`` over :data:`PHASES` [-] (``inf`` if a run does not end)."""
-    b, h, _ = _check(beta, h, criterion, 0.0)
+    b, h, _ = _check(beta, h, criterion, 0.0, alpha)
     worst = 0.0
     for phase in PHASES:
         try:
-            e = _run(b, h, criterion, phase, MAX_STEPS)[0]
+            e = _run(b, h, criterion, phase, MAX_STEPS, alpha)[0]
         except RuntimeError:
             return math.inf
         worst = max(worst, abs(e / eps_exact - 1.0))
