@@ -352,9 +352,13 @@ def _calibrate(damping, target, E, nu, rho, d, eps, v_at, criterion) -> float:
         lo -= 2.0
     # up in steps that halve where the law refuses the group (the overlap end of a dashpot captures the
     # sphere above a critical group): the first group below the target eps brackets the root
+    capture = criterion == "overlap" and law.form is laws.FORMS["dashpot"]
+    x_cap = math.log(laws.DASHPOT_CAPTURE) if capture else math.inf  # b = exp(x): the dashpot's capture
     step, hi = 0.5, None
     while hi is None:
         try:
+            if lo + step >= x_cap:
+                raise ValueError("beyond capture")
             if g(lo + step) < 0.0:
                 hi = lo + step
             else:
@@ -487,6 +491,12 @@ def dem_run(*, engine: str = "lammps", target: str, E: float, nu: float, rho: fl
     v = np.unique(np.append(v, v_at))
     betas = np.asarray(law.group(geom, values, v), float) * np.ones_like(v)
     Ts = np.asarray(time_scale(geom, v), float)
+    if criterion == "overlap" and law.form is laws.FORMS["dashpot"] and betas.max() >= laws.DASHPOT_CAPTURE:
+        # known before any integration: a constant dashpot holds the bodies above the capture group
+        raise ValueError(f"v_range = ({lo:g}, {hi:g}) m/s is out of range for damping = {damping!r} with criterion "
+                         f"= 'overlap': at {v[int(np.argmax(betas))]:g} m/s the group {betas.max():.4g} exceeds "
+                         f"{laws.DASHPOT_CAPTURE:g}, where the damping holds the bodies; valid: criterion = 'force' "
+                         "or higher velocities")
     if damping == "viscoelastic":
         adv = advise_step(E=E, nu=nu, rho=rho, D=D, d_min=d, d_max=d, v_min=lo, v_max=hi, target=target, tol=tol,
                           criterion=criterion, scheme="velocity-verlet")
@@ -509,8 +519,15 @@ def dem_run(*, engine: str = "lammps", target: str, E: float, nu: float, rho: fl
     d_sizes = d * np.array([0.1, 0.3, 1.0, 3.0, 10.0])
     eps_d = np.array([float(eps_of_beta(float(_beta(target_geometry(target, E=E, nu=nu, rho=rho, d=x), D_hkk, v_at)),
                                         criterion=criterion)) for x in d_sizes])
-    eps_d_eng = np.array([float(_law_eps(damping, target, E, nu, rho, x, coeff, v_at, criterion)[0])
-                          for x in d_sizes])
+    capture = criterion == "overlap" and law.form is laws.FORMS["dashpot"]
+
+    def eps_size(x):  # a size whose group the dashpot captures does not rebound: eps = 0
+        g = target_geometry(target, E=E, nu=nu, rho=rho, d=x)
+        if capture and float(law.group(g, values, v_at)) >= laws.DASHPOT_CAPTURE:
+            return 0.0
+        return float(_law_eps(damping, target, E, nu, rho, x, coeff, v_at, criterion)[0])
+
+    eps_d_eng = np.array([eps_size(x) for x in d_sizes])
     lines = _lines(engine, target, criterion, E, nu, coeff, geom.E_eff, dt, damping)
     steps = steps_velocity_verlet(float(betas[i]), float(h[i]), criterion=criterion, alpha=law.alpha)
     text = _lammps_input(target, criterion, rho, d, v_at, lines, int(math.ceil(1.5 * steps)) + 10)

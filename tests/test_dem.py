@@ -187,6 +187,6 @@ def test_refusals_name_the_valid_options(capsys):
     rc = main(["dem", "--engine", "liggghts", *base[1:], "--eps", "0.6", "--damping", "tsuji"])
     err = capsys.readouterr().err
     assert rc == 2 and err.count("\n") == 1 and "'viscoelastic'" in err
-    rc = main([*base, "--eps", "0.6", "--damping", "velocity", "--criterion", "overlap", "--v-range", "1e-3", "1"])
+    rc = main([*base, "--eps", "0.6", "--damping", "velocity", "--criterion", "overlap", "--v-range", "1e-8", "1"])
     err = capsys.readouterr().err
     assert rc == 2 and err.count("\n") == 1 and "criterion = 'force'" in err
