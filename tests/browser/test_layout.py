@@ -166,10 +166,17 @@ def sized(browser):
         ctx.close()
 
 
+#: Every run checks the narrowest screens (a phone; a 1024 x 768 projector, also in projector mode) and
+#: one laptop; the other sizes are exhaustive cases (``--exhaustive``, their own CI step).
+EVERY_RUN = {("390x844", False), ("1024x768", True), ("1024x768", False), ("1366x768", False)}
 CASES = [(k, False) for k in SIZES] + [("1024x768", True)]
+DASHBOARD_CASES = [pytest.param(k, p, marks=() if (k, p) in EVERY_RUN else pytest.mark.exhaustive,
+                                id=k + ("-projector" if p else "")) for k, p in CASES]
+EXPORT_CASES = [pytest.param(k, marks=() if k in ("390x844", "1024x768") else pytest.mark.exhaustive, id=k)
+                for k in SIZES]
 
 
-@pytest.mark.parametrize("size,projector", CASES, ids=[k + ("-projector" if p else "") for k, p in CASES])
+@pytest.mark.parametrize("size,projector", DASHBOARD_CASES)
 def test_dashboard_fits_the_screen(sized, server_url, size, projector):
     w, h = SIZES[size]
     page = sized(w, h)
@@ -183,7 +190,7 @@ def test_dashboard_fits_the_screen(sized, server_url, size, projector):
     assert page.foreign == []
 
 
-@pytest.mark.parametrize("size", list(SIZES))
+@pytest.mark.parametrize("size", EXPORT_CASES)
 def test_export_fits_the_screen(sized, export_page_file, size):
     w, h = SIZES[size]
     page = sized(w, h)
