@@ -3,6 +3,8 @@
 import gc
 import weakref
 
+import threading
+
 import pytest
 
 from explorer import memory
@@ -41,10 +43,22 @@ def test_release_soon_schedules_one_release_for_many_sessions():
             memory.release_soon()
         await __import__("asyncio").sleep(memory.RELEASE_DELAY_S + 0.5)
 
+    def run():  # in a thread of its own: the browser tests' loop may be marked running in this one
+        try:
+            loop.run_sync(close_many, timeout=30)
+        except BaseException as exc:  # noqa: BLE001 - re-raised below, in the test's thread
+            errors.append(exc)
+        finally:
+            loop.close()
+
+    errors = []
     memory.release, saved = counted, memory.release
     try:
-        loop.run_sync(close_many, timeout=30)
+        worker = threading.Thread(target=run)
+        worker.start()
+        worker.join(60)
     finally:
         memory.release = saved
-        loop.close()
+    if errors:
+        raise errors[0]
     assert calls == [1]

@@ -32,5 +32,7 @@ def test_gravity_checkbox_shows_gravity_plot_and_gamma_link_shows_cohesion_plot(
     app_page.wait_for_function(
         f"() => {{ const d = ({DATA_JS})(['cohesion_captured', 'v']); return d && d.length > 10; }}", timeout=60_000)
     app_page.get_by_text("Fig. 6 \u2014 cohesion.").wait_for(state="visible")
-    assert len(app_page.evaluate(DATA_JS, ["cohesion_fig6", "eps_max"])) > 50
+    # the Fig. 6 curve arrives from the worker pool on its own, after or before the captured band
+    app_page.wait_for_function(
+        f"() => {{ const d = ({DATA_JS})(['cohesion_fig6', 'eps_max']); return d && d.length > 50; }}", timeout=60_000)
     assert app_page.errors == [] and app_page.foreign == []
