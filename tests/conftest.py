@@ -24,5 +24,5 @@ def pytest_collection_modifyitems(config, items):
         return
     skip = pytest.mark.skip(reason="exhaustive case: python3 -m pytest --exhaustive (its own CI step)")
     for item in items:
-        if "exhaustive" in item.keywords:
+        if item.get_closest_marker("exhaustive") is not None:
             item.add_marker(skip)
