@@ -153,6 +153,26 @@ class _Curve:
     edge_hi: dict
 
 
+def _interior(cv: _Curve, beta, name: str):
+    """Validate ``beta`` and fill the tabulated interval of a curve: returns ``(b, (eps, 1 - eps, tau*,
+    x_max*), below, above)``, the last two masks of the groups each table's own asymptotes answer."""
+    b = np.asarray(beta, dtype=float)
+    if np.any(~np.isfinite(b) | (b < 0.0)):
+        raise ValueError(f"{name} contains {float(b[~np.isfinite(b) | (b < 0)].flat[0])!r}; valid range: "
+                         f"0 <= {name} < inf")
+    out = tuple(np.empty_like(b) for _ in range(4))
+    with np.errstate(divide="ignore"):
+        u = np.log(b)
+    lo = u < cv.u_lo
+    hi = u > cv.u_hi
+    mid = ~(lo | hi)
+    if np.any(mid):
+        um = u[mid]
+        for a, key in zip(out, ("ln_eps", "ln_ome", "ln_tau", "ln_xmax")):
+            a[mid] = np.exp(cv.splines[key](um))
+    return b, out, lo, hi
+
+
 @dataclass(frozen=True)
 class Table:
     """The loaded master curves of both criteria, with their provenance and where they were read."""
@@ -164,24 +184,7 @@ class Table:
     def lookup(self, beta, criterion: str = "force"):
         """``(eps, one_minus_eps, tau*, x_max*)`` arrays at ``beta`` (any shape, ``beta >= 0``)."""
         cv = self.curves[criterion]
-        b = np.asarray(beta, dtype=float)
-        if np.any(~np.isfinite(b) | (b < 0.0)):
-            raise ValueError(f"beta contains {float(b[~np.isfinite(b) | (b < 0)].flat[0])!r}; valid range: 0 <= beta < inf")
-        eps = np.empty_like(b)
-        ome = np.empty_like(b)
-        tau = np.empty_like(b)
-        xm = np.empty_like(b)
-        with np.errstate(divide="ignore"):
-            u = np.log(b)
-        lo = u < cv.u_lo
-        hi = u > cv.u_hi
-        mid = ~(lo | hi)
-        if np.any(mid):
-            um = u[mid]
-            ome[mid] = np.exp(cv.splines["ln_ome"](um))
-            eps[mid] = np.exp(cv.splines["ln_eps"](um))
-            tau[mid] = np.exp(cv.splines["ln_tau"](um))
-            xm[mid] = np.exp(cv.splines["ln_xmax"](um))
+        b, (eps, ome, tau, xm), lo, hi = _interior(cv, beta, "beta")
         if np.any(lo):
             bl = b[lo]
             e = cv.edge_lo
@@ -391,23 +394,7 @@ class FormTable:
         from .integrate import solve_reduced
 
         cv = self.curves[criterion]
-        b = np.asarray(beta, dtype=float)
-        if np.any(~np.isfinite(b) | (b < 0.0)):
-            raise ValueError(f"group contains {float(b[~np.isfinite(b) | (b < 0)].flat[0])!r}; valid range: "
-                             "0 <= group < inf")
-        out = [np.empty_like(b) for _ in range(4)]
-        eps, ome, tau, xm = out
-        with np.errstate(divide="ignore"):
-            u = np.log(b)
-        lo = u < cv.u_lo
-        hi = u > cv.u_hi
-        mid = ~(lo | hi)
-        if np.any(mid):
-            um = u[mid]
-            ome[mid] = np.exp(cv.splines["ln_ome"](um))
-            eps[mid] = np.exp(cv.splines["ln_eps"](um))
-            tau[mid] = np.exp(cv.splines["ln_tau"](um))
-            xm[mid] = np.exp(cv.splines["ln_xmax"](um))
+        b, (eps, ome, tau, xm), lo, hi = _interior(cv, beta, "group")
         if np.any(lo):
             bl = b[lo]
             e = cv.edge_lo
