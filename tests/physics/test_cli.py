@@ -10,7 +10,7 @@ import pytest
 
 import physics
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 BASE = ["restitution", "--target", "plane", "--E", "6e9", "--nu", "0.3", "--rho", "1560", "--d", "0.01052",
         "--D", "12000"]
 

@@ -25,7 +25,7 @@ from explorer import cli, clientside, store
 from explorer.export import PAGE_JS, SAMPLE_PER_DECADE, build_document, export_html, trace_tables
 from explorer.state import format_si
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 NOW = dt.datetime(2026, 1, 2, 3, 4, tzinfo=dt.timezone.utc)
 #: Models that would make the page load something at view time.
 REMOTE_MODELS = {"AjaxDataSource", "ServerSentDataSource", "WebDataSource", "ImageURL", "WMTSTileSource",

@@ -20,7 +20,7 @@ import physics
 from explorer.serving import served
 from physics import scaling
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 NOTEBOOK = ROOT / "assets" / "example.ipynb"
 
 

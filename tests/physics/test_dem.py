@@ -20,7 +20,7 @@ from physics.advisor import advise_step, fixed_step_error
 from physics.cli import main
 from physics.experiment import eps_of_beta
 
-from lammps_engine import run_variable
+from tests.physics.lammps_engine import run_variable
 
 MCC = ["--E", "6e9", "--nu", "0.3", "--rho", "1560"]
 STEEL = ["--E", "2e11", "--nu", "0.28", "--rho", "7800"]

@@ -11,8 +11,6 @@ from __future__ import annotations
 
 import math
 import random
-import sys
-from pathlib import Path
 from urllib.parse import urlencode
 
 import pytest
@@ -21,13 +19,12 @@ from playwright.sync_api import expect as expect_ui
 from explorer.serving import CURVE_JS, wait_for_curves
 from explorer.state import URL_PARAMETERS, DashboardState, format_si, read_link, shown
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from test_links import PAYLOADS  # noqa: E402
+from tests.explorer.test_links import PAYLOADS
 
 pytestmark = pytest.mark.ui
 
 #: The payloads every test run loads: the reported one, a script tag and an attribute breakout; the
-#: others are exhaustive cases (every payload is still refused by name in tests/test_links.py).
+#: others are exhaustive cases (every payload is still refused by name in tests/explorer/test_links.py).
 REPRESENTATIVE = (PAYLOADS[0], PAYLOADS[2], PAYLOADS[4])
 LINK_CASES = [p if p in REPRESENTATIVE else pytest.param(p, marks=pytest.mark.exhaustive) for p in PAYLOADS]
 
@@ -91,7 +88,7 @@ def test_payload_in_every_link_parameter_runs_nothing_and_is_shown_as_text(guard
                          ids=["representative", "all"])
 def test_payloads_typed_into_every_entry_run_nothing_and_are_shown_as_text(guarded, server_url, payloads):
     """Each payload into the E box, and each into one other box (every payload into every box:
-    tests/test_links.py, without a browser)."""
+    tests/explorer/test_links.py, without a browser)."""
     guarded.goto(server_url)
     before = wait_for_curves(guarded)
     others = ("D", "d", "rho", "gamma", "v")

@@ -18,7 +18,7 @@ from physics import api, data, laws, master
 from physics.geometry import target_geometry
 from physics.integrate import NeverSeparates, solve_reduced
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 MCC = dict(E=6e9, nu=0.3, rho=1560.0)
 V = np.array([0.05, 0.4, 4.43, 30.0])
 

@@ -21,7 +21,7 @@ from physics.geometry import TARGETS, target_geometry
 from physics.integrate import solve_fixed_step, solve_reduced
 from physics.reduced import beta as beta_of, time_scale
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def _case(rng):

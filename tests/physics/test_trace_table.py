@@ -18,7 +18,7 @@ from physics import data, master, trace_table as TT
 from physics.integrate import solve_reduced
 
 _spec = importlib.util.spec_from_file_location(
-    "trace_table_accuracy", Path(__file__).parent / "benchmarks" / "trace_table_accuracy.py")
+    "trace_table_accuracy", Path(__file__).parents[1] / "benchmarks" / "trace_table_accuracy.py")
 acc = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(acc)
 
