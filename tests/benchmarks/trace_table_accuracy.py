@@ -6,7 +6,7 @@ time ``u = t / tau`` each (a third uniform, a third within ``10^-10..1`` of firs
 close to the end), integrates each collision directly (DOP853 dense output, rtol 1e-12) and prints
 the worst error of every drawn curve (over the maximum of its absolute value, found on a dense
 sample refined by a bounded search) and the worst relative error of the readout scalars. Exit code 1
-if any curve is worse than :data:`TARGET`. ``tests/test_trace_table.py`` runs a smaller draw.
+if any curve is worse than :data:`TARGET`. ``tests/physics/test_trace_table.py`` runs a smaller draw.
 """
 
 from __future__ import annotations

@@ -4,7 +4,7 @@ The strictest check of the tables: about 2000 integrations (several CPU-minutes,
 the overlap criterion's attractive creep near ``beta = 1e3``), spread over every core with
 :func:`physics.data.run_pool`. Its own step in ``.ci/run`` (``python3 -m pytest tests/exhaustive``);
 the main suite checks every 7th (force) and 23rd (overlap) midpoint plus random groups
-(``tests/test_master.py``).
+(``tests/physics/test_master.py``).
 """
 
 import math

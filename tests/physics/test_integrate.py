@@ -23,7 +23,7 @@ def test_elastic_collision_is_exact(criterion):
 
 
 # The overlap criterion stops at beta = 10 here: beyond it the attractive creep lasts ~beta ln beta
-# (see tests/test_master.py for its asymptote).
+# (see tests/physics/test_master.py for its asymptote).
 @pytest.mark.parametrize(
     "beta, criterion",
     [(b, "force") for b in (1e-6, 1e-2, 0.7, 10.0, 1e3, 1e6)] + [(b, "overlap") for b in (1e-6, 1e-2, 0.7, 10.0)],
