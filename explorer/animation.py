@@ -46,6 +46,8 @@ from bokeh.models import (
 )
 from bokeh.plotting import figure
 
+from .theme import BLUE, COLORS, GREEN, GRID, INK, PLOT_BG, PLOT_OUTLINE, PURPLE, VERMILION
+
 __all__ = ["AnimationFrames", "animation_frames", "Animation", "build_animation", "SPEEDS", "FLAT_TARGETS",
            "FREE_TARGETS", "nice_magnification"]
 
@@ -65,9 +67,9 @@ FRAME_W, FRAME_H = 600, 340
 
 #: The energy panel's bars (top to bottom) and their colours.
 ENERGY_NAMES = ("kinetic", "stored elastic", "dissipated")
-ENERGY_COLORS = ("#0072B2", "#009E73", "#D55E00")
+ENERGY_COLORS = (BLUE, GREEN, VERMILION)
 
-_COL = {"sphere": "#0072B2", "target": "#9aa5b1", "contact": "#D55E00", "residual": "#CC79A7", "ink": "#14213d"}
+_COL = {"sphere": BLUE, "target": COLORS["reference"][0], "contact": VERMILION, "residual": PURPLE, "ink": INK}
 
 
 def nice_magnification(x: float) -> float:
@@ -451,7 +453,7 @@ class Animation:
         f = figure(width=FRAME_W, height=FRAME_H + 70, sizing_mode="scale_width", max_width=2 * FRAME_W,
                    x_range=Range1d(-2, 2), y_range=Range1d(-1, 1),
                    tools="", toolbar_location=None, title="", name="anim_figure",
-                   background_fill_color="#ffffff", border_fill_color="#ffffff", outline_line_color="#d9dee3")
+                   background_fill_color="#ffffff", border_fill_color="#ffffff", outline_line_color=PLOT_OUTLINE)
         f.grid.visible = False
         f.yaxis.visible = False
         f.xaxis.axis_label_text_font_size = "10pt"
@@ -472,8 +474,8 @@ class Animation:
         f.scatter(x="x", y="y", source=self.com, marker="cross", size=14, line_color=_COL["ink"], line_width=2)
         f.text(x="x", y="y", text="text", source=self.com, text_font_size="9.5pt", text_color="#52606d",
                x_offset=10, text_baseline="middle", name="anim_com_text")
-        self._clock_text = f.text(x="x", y="y", text="text", source=self.clock, text_font_size="11pt",
-                                  text_color=_COL["ink"], text_baseline="top", name="anim_clock_text")
+        self.clock_text = f.text(x="x", y="y", text="text", source=self.clock, text_font_size="11pt",
+                                 text_color=_COL["ink"], text_baseline="top", name="anim_clock_text")
         # The values that change with every trace live in the canvas: a changed Div re-lays out the
         # whole page in the browser (~30 ms measured), a changed Label only repaints this plot.
         self.values_label = Label(x=0.99, y=0.98, x_units="data", y_units="data", text="",
@@ -492,7 +494,7 @@ class Animation:
         f = figure(height=150, sizing_mode="stretch_width", min_width=260, max_width=2 * FRAME_W,
                    x_range=Range1d(0, 1.0), y_range=FactorRange(*reversed(ENERGY_NAMES)), tools="",
                    toolbar_location=None, title="Energy / initial kinetic energy", name="anim_energy_fig",
-                   background_fill_color="#ffffff", border_fill_color="#ffffff", outline_line_color="#d9dee3")
+                   background_fill_color="#ffffff", border_fill_color="#ffffff", outline_line_color=PLOT_OUTLINE)
         f.hbar(y="name", right="value", left=0, height=0.62, source=self.energy, fill_color="color",
                line_color=None, name="anim_energy_bars")
         f.text(x="at", y="name", text="text", source=self.energy, text_baseline="middle", text_font_size="10pt",
@@ -508,8 +510,8 @@ class Animation:
     def _strip(self):
         f = figure(width=FRAME_W + 40, height=170, x_range=Range1d(-PRE, PRE), y_range=Range1d(-1.15, 1.15),
                    tools="", toolbar_location=None, name="anim_strip", x_axis_label="t / T",
-                   background_fill_color="#fbfcfd", border_fill_color="#ffffff", outline_line_color="#d9dee3")
-        f.grid.grid_line_color = "#e6e9ed"
+                   background_fill_color=PLOT_BG, border_fill_color="#ffffff", outline_line_color=PLOT_OUTLINE)
+        f.grid.grid_line_color = GRID
         f.line("t", "delta_n", source=self.frames, line_color=_COL["sphere"], line_width=2.5, legend_label="\u03b4/\u03b4max")
         f.line("t", "force_n", source=self.frames, line_color="#000000", line_width=2, legend_label="F/Fmax")
         f.legend.location = "top_right"

@@ -24,7 +24,8 @@ from explorer.state import DashboardState  # noqa: E402
 from explorer.tour import TourPanel, apply_step  # noqa: E402
 from explorer.transport import configure as configure_transport  # noqa: E402
 from explorer.layout import MAIN_BASIS, PLOT_BASIS, SECTION_WIDTH, SIDEBAR_BASIS, flex_item, served_template  # noqa: E402
-from explorer.views import CSS, Dashboard, _CARD, _html  # noqa: E402
+from explorer.theme import CARD, CSS, INK, PAGE_STYLE, PROJECTOR_PAGE_STYLE, RULE  # noqa: E402
+from explorer.views import Dashboard, html_pane  # noqa: E402
 
 __all__ = ["create_app", "HELP"]
 
@@ -48,13 +49,6 @@ deformed: the residual overlap.</p>
 <p><b>Links.</b> The address bar holds every parameter (SI units): copy it to share this view.</p>
 </div>
 """
-
-#: Page-wide fonts: CSS custom properties inherit into every component's shadow root.
-BASE_STYLE = {"background": "#eef1f4", "--bokeh-font-size": "13px", "font-size": "13px",
-              "--bokeh-base-font": "system-ui, -apple-system, 'Segoe UI', Roboto, Helvetica, Arial, sans-serif"}
-PROJECTOR_STYLE = {**BASE_STYLE, "background": "#ffffff", "--bokeh-font-size": "19px", "font-size": "19px",
-                   "color": "#000000"}
-
 
 def create_app(state: DashboardState | None = None) -> pn.viewable.Viewable:
     """Build the dashboard for one session (state synced with the URL when served)."""
@@ -81,10 +75,10 @@ def create_app(state: DashboardState | None = None) -> pn.viewable.Viewable:
         _url_error(dash, readings[0])
     c = dash.controls
     header = pn.FlexBox(
-        _html("<p class='hkk-title'>Viscoelastic sphere collisions &mdash; the HKK model</p>"
+        html_pane("<p class='hkk-title'>Viscoelastic sphere collisions &mdash; the HKK model</p>"
               "<p class='hkk-sub'>Antypov, Elliott &amp; Hancock, Phys. Rev. E 84, 021303 (2011) &middot; "
               "SI units throughout</p>", sizing_mode="stretch_width", styles=flex_item(300, 1)),
-        pn.Row(_html("<span style='line-height:38px;white-space:nowrap'>projector mode</span>", margin=(0, 4)),
+        pn.Row(html_pane("<span style='line-height:38px;white-space:nowrap'>projector mode</span>", margin=(0, 4)),
                dash.projector, margin=(6, 12)),
         flex_wrap="wrap", align_items="center", justify_content="space-between",
         styles={"background": "#ffffff", "border-bottom": "1px solid #d9dee3"}, sizing_mode="stretch_width",
@@ -92,7 +86,7 @@ def create_app(state: DashboardState | None = None) -> pn.viewable.Viewable:
     )
 
     def section(title, *items):
-        head = _html(f"<div style='font-weight:650;color:#14213d;margin-top:6px;border-bottom:1px solid #e4e7eb'>"
+        head = html_pane(f"<div style='font-weight:650;color:{INK};margin-top:6px;border-bottom:1px solid {RULE}'>"
                      f"{title}</div>", width=SECTION_WIDTH - 10, margin=(6, 8, 2, 8))
         return pn.Column(head, *items, width=SECTION_WIDTH, margin=0)
 
@@ -108,41 +102,39 @@ def create_app(state: DashboardState | None = None) -> pn.viewable.Viewable:
     )
     # collapsible: on a projector the plots get the screen; the controls are one click away
     controls = pn.Card(sections, title="Controls", collapsed=bool(state.projector), styles={
-        **_CARD, "padding": "4px 4px 10px 4px", **flex_item(SIDEBAR_BASIS, 1, 0)}, margin=(8, 6),
+        **CARD, "padding": "4px 4px 10px 4px", **flex_item(SIDEBAR_BASIS, 1, 0)}, margin=(8, 6),
         header_background="#ffffff", sizing_mode="stretch_width", css_classes=["hkk-controls"])
-    for f in (dash.eps_fig, dash.tau_fig):  # a Bokeh pane renders its figure itself: the figure is the flex item
-        f.styles = flex_item(PLOT_BASIS)
     plots = pn.FlexBox(pn.pane.Bokeh(dash.eps_fig, margin=0, sizing_mode="stretch_width"),
                        pn.pane.Bokeh(dash.tau_fig, margin=0, sizing_mode="stretch_width"),
-                       flex_wrap="wrap", styles=_CARD, margin=(6, 6), sizing_mode="stretch_width")
-    readout = pn.Column(_html("<div style='font-weight:650;color:#14213d'>Readout</div>", margin=(4, 8)),
-                        dash.readout, styles={**_CARD, "flex": "1 1 360px"}, margin=(6, 6),  # never narrower than its table
+                       flex_wrap="wrap", styles=CARD, margin=(6, 6), sizing_mode="stretch_width")
+    readout = pn.Column(html_pane(f"<div style='font-weight:650;color:{INK}'>Readout</div>", margin=(4, 8)),
+                        dash.readout, styles={**CARD, "flex": "1 1 360px"}, margin=(6, 6),  # never narrower than its table
                         sizing_mode="stretch_width")
-    help_card = pn.Card(_html(HELP, sizing_mode="stretch_width"), title="What am I seeing?", collapsed=True,
-                        styles=_CARD, margin=(6, 6), header_background="#ffffff", sizing_mode="stretch_width")
-    tour = TourPanel(state, stylesheets=[CSS])
+    help_card = pn.Card(html_pane(HELP, sizing_mode="stretch_width"), title="What am I seeing?", collapsed=True,
+                        styles=CARD, margin=(6, 6), header_background="#ffffff", sizing_mode="stretch_width")
+    tour = TourPanel(state)
     anim_card = pn.Card(pn.pane.Bokeh(dash.animation.layout, margin=0, sizing_mode="stretch_width"),
                         title="Animation — the traced collision (space: play/pause, ← →: step)",
-                        styles=_CARD, margin=(6, 6), header_background="#ffffff", sizing_mode="stretch_width")
+                        styles=CARD, margin=(6, 6), header_background="#ffffff", sizing_mode="stretch_width")
     dash.anim_card = anim_card  # collapsed, the animation is not updated; opened, it catches up
     anim_card.param.watch(lambda e: dash.update_trace() if not e.new else None, "collapsed")
     gravity_view, cohesion_view = GravityView(state), CohesionView(state)  # shown only when switched on
     downloads, dem_card = DataDownloads(state), DemCard(state)  # compute on click / while open
     size_map = SizeMap(state)
-    tour_row = pn.Row(tour.panel, styles=_CARD, margin=(8, 6), sizing_mode="stretch_width")
-    rule_row = pn.Row(dash.rule, styles=_CARD, margin=(8, 6), sizing_mode="stretch_width")
+    tour_row = pn.Row(tour.panel, styles=CARD, margin=(8, 6), sizing_mode="stretch_width")
+    rule_row = pn.Row(dash.rule, styles=CARD, margin=(8, 6), sizing_mode="stretch_width")
     dash.trace_card.styles = {**dash.trace_card.styles, **flex_item(PLOT_BASIS, 2, 1)}
     trace_row = pn.FlexBox(dash.trace_card, readout, flex_wrap="wrap", align_items="flex-start", margin=0,
                            sizing_mode="stretch_width")
     main = pn.Column(margin=0, sizing_mode="stretch_width", styles=flex_item(MAIN_BASIS, 100, 1))
     body = pn.FlexBox(controls, main, flex_wrap="wrap", align_items="flex-start", margin=0,
                       sizing_mode="stretch_width")
-    root = pn.Column(header, body, styles=dict(BASE_STYLE), stylesheets=[CSS], sizing_mode="stretch_width",
+    root = pn.Column(header, body, styles=dict(PAGE_STYLE), stylesheets=[CSS], sizing_mode="stretch_width",
                      margin=0)
 
     def projector(_=None):
         big = state.projector
-        root.styles = dict(PROJECTOR_STYLE if big else BASE_STYLE)
+        root.styles = dict(PROJECTOR_PAGE_STYLE if big else PAGE_STYLE)
         help_card.visible = not big
         # projector: the curves first (on the first screen of a 1024 x 768 projector), the tour below them
         first = [plots, rule_row, tour_row] if big else [tour_row, rule_row, plots]

@@ -18,7 +18,8 @@ import panel as pn
 from physics.dem import DEM_TARGETS, dem_run, engine_note
 
 from .state import DashboardState, format_html
-from .views import CSS, _CARD, _html, _served_doc
+from .theme import CARD, CSS
+from .views import html_pane, served_doc
 
 __all__ = ["DemCard", "DEM_TOL"]
 
@@ -45,11 +46,11 @@ class DemCard:
         self.copy = pn.widgets.Button(label="Copy the lines", color="primary", width=150, margin=(4, 8))
         self.copy.js_on_click(args={"src": self.code},
                               code="navigator.clipboard && navigator.clipboard.writeText(src.value)")
-        self.summary = _html("", sizing_mode="stretch_width", margin=(0, 8), name="dem_summary")
-        self.message = _html("", visible=False, sizing_mode="stretch_width", margin=(0, 8))
+        self.summary = html_pane("", sizing_mode="stretch_width", margin=(0, 8), name="dem_summary")
+        self.message = html_pane("", visible=False, sizing_mode="stretch_width", margin=(0, 8))
         self.panel = pn.Card(
             pn.Row(self.engine, self.copy, margin=0), self.code, self.summary, self.message,
-            title="Use in a DEM code \u2014 LAMMPS input for this collision", collapsed=True, styles=_CARD,
+            title="Use in a DEM code \u2014 LAMMPS input for this collision", collapsed=True, styles=CARD,
             margin=(6, 6), header_background="#ffffff", sizing_mode="stretch_width", stylesheets=[CSS],
             name="dem_card")
         state.param.watch(lambda *_e: self.refresh(), list(self.depends))
@@ -76,7 +77,7 @@ class DemCard:
             return
         self._gen += 1
         gen = self._gen
-        doc = _served_doc()
+        doc = served_doc()
         if doc is None:
             self._apply(gen, *self._compute(args))
             return

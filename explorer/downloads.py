@@ -19,7 +19,8 @@ from physics.tabular import to_csv
 
 from . import store
 from .state import DashboardState
-from .views import CSS, _CARD, _html
+from .theme import CARD, CSS
+from .views import html_pane
 
 __all__ = ["DataDownloads", "curves_table", "readout_table", "trace_table", "everything"]
 
@@ -72,7 +73,7 @@ class DataDownloads:
 
     def __init__(self, state: DashboardState):
         self.state = state
-        self.message = _html("", visible=False, sizing_mode="stretch_width", margin=(0, 8))
+        self.message = html_pane("", visible=False, sizing_mode="stretch_width", margin=(0, 8))
 
         def csv_of(table, name):
             def cb():
@@ -91,10 +92,10 @@ class DataDownloads:
                "hkk-data.json"),
         ]
         self.panel = pn.Card(
-            _html("<span class='hkk-note'>The current state's numbers at full precision (SI units; "
+            html_pane("<span class='hkk-note'>The current state's numbers at full precision (SI units; "
                   "the first CSV line names the parameters).</span>", sizing_mode="stretch_width", margin=(0, 8)),
             pn.FlexBox(*self.buttons, flex_wrap="wrap", margin=0, sizing_mode="stretch_width"), self.message,
-            title="Data out \u2014 CSV and JSON", collapsed=False, styles=_CARD, margin=(6, 6),
+            title="Data out \u2014 CSV and JSON", collapsed=False, styles=CARD, margin=(6, 6),
             header_background="#ffffff", sizing_mode="stretch_width", stylesheets=[CSS], name="data_out")
 
     def _file(self, text_of, what):

@@ -47,6 +47,8 @@ import numpy as np
 
 from physics.cliparse import fail
 
+from .theme import BLUE, CARD, CSS, INK, PAGE_BG
+
 __all__ = ["export_html", "render_html", "build_document", "resolve_parameters", "ExportResult",
            "TRACE_POINTS", "TRACE_DTYPE", "SAMPLE_PER_DECADE", "add_arguments", "run_cli", "screenshot",
            "PAGE_JS", "SUFFIXES", "guide_html", "GUIDE_STEPS", "trace_tables"]
@@ -73,8 +75,6 @@ def resolve_parameters(preset: str | None = None, **overrides) -> dict:
     range raises ``ValueError`` naming the parameter, its value and the valid range. ``None`` means
     "take the preset's value".
     """
-    from physics import _validate as V
-
     from .presets import DEFAULT_PRESET, PRESETS
     from .state import UNITS, DashboardState, parse_entry
 
@@ -82,7 +82,7 @@ def resolve_parameters(preset: str | None = None, **overrides) -> dict:
     if unknown:
         raise TypeError(f"unknown parameter(s) {sorted(unknown)}; valid: {', '.join(PARAMETERS)}")
     preset = DEFAULT_PRESET if preset is None else preset
-    V.choice("preset", preset, PRESETS)
+    _choice("preset", preset, PRESETS)
     state = DashboardState()
     state.apply_preset(preset)
     out = {"preset": preset, **{k: getattr(state, k) for k in PARAMETERS}}
@@ -99,8 +99,17 @@ def resolve_parameters(preset: str | None = None, **overrides) -> dict:
             out[name] = x
         else:
             opts = state.param[name].objects
-            out[name] = V.choice(name, value, opts)
+            out[name] = _choice(name, value, opts)
     return out
+
+
+def _choice(name: str, value, options):
+    """``value`` if it is one of ``options``; otherwise a ValueError naming them all."""
+    opts = list(options)
+    if value not in opts:
+        shown = repr(str(value)) if isinstance(value, str) else repr(value)
+        raise ValueError(f"{name} = {shown} is not valid; valid values: {', '.join(map(str, opts))}")
+    return value
 
 
 # --------------------------------------------------------------------------------------- embedded data
@@ -383,26 +392,6 @@ readout.text = "<table class='hkk-readout'>" + body + "</table>" + where
   + "interpolation). The curves are exact rescalings of the master curve.</div>";
 """
 
-CSS = """
-:host { font-family: system-ui, -apple-system, "Segoe UI", Roboto, Helvetica, Arial, sans-serif; color: #1f2933; }
-.hkk-title { font-size: 1.5em; font-weight: 650; margin: 0; color: #14213d; }
-.hkk-sub { color: #52606d; margin: 3px 0 0 0; font-size: 0.95em; }
-.hkk-note { color: #52606d; font-size: 0.9em; line-height: 1.4; }
-.hkk-sec { font-weight: 650; color: #14213d; border-bottom: 1px solid #e4e7eb; margin: 4px 0 2px 0; }
-.hkk-badge { display: inline-block; background: #e6f1fa; color: #0b4f80; border-radius: 999px;
-             padding: 1px 9px; font-size: 0.85em; font-weight: 600; margin-right: 6px; }
-.hkk-warn { background: #fff7e6; border-left: 4px solid #e69f00; padding: 6px 10px; border-radius: 6px; }
-code { background: #f0f2f5; padding: 0 4px; border-radius: 4px; font-size: 0.95em; }
-table.hkk-readout { border-collapse: collapse; width: 100%; font-variant-numeric: tabular-nums; }
-table.hkk-readout td { padding: 4px 8px; border-bottom: 1px solid #e4e7eb; white-space: nowrap; }
-table.hkk-readout td.val { text-align: right; font-weight: 600; color: #14213d; }
-table.hkk-readout td.unit { color: #52606d; }
-table.hkk-params td { padding: 1px 10px 1px 0; white-space: nowrap; }
-"""
-
-_CARD = {"background": "#ffffff", "border-radius": "10px", "box-shadow": "0 1px 4px rgba(20,33,61,0.12)",
-         "padding": "8px 12px"}
-
 #: Extra page head: a description, a provenance comment and the page background (no external file).
 _TEMPLATE = """
 {% block preamble %}
@@ -411,7 +400,7 @@ _TEMPLATE = """
 <!-- {{ provenance }} -->
 {% endblock %}
 {% block postamble %}
-<style>html, body { background: #eef1f4; } body { padding: 10px 14px; margin: 0; }
+<style>html, body { background: {{ page_bg }}; } body { padding: 10px 14px; margin: 0; }
 @media (max-width: 600px) { body { padding: 4px; } }</style>
 {% endblock %}
 """
@@ -453,34 +442,12 @@ class _Page:
     title: str = field(default="HKK collision explorer (static export)")
 
 
-def _div(text, **kw):
-    from bokeh.models import Div, InlineStyleSheet
-
-    return Div(text=text, stylesheets=[InlineStyleSheet(css=CSS)], **kw)
-
-
 def _log_slider(title, lo, hi, value, name, width=300):
     from bokeh.models import CustomJSTickFormatter, Slider
 
     fmt = CustomJSTickFormatter(code=PAGE_JS + "return fmt_si(Number(Math.pow(10, tick).toPrecision(3)), 3);")
     return Slider(title=title, start=math.log10(lo), end=math.log10(hi), step=0.01, value=math.log10(value),
-                  format=fmt, width=width, name=name, bar_color="#0072B2", margin=(2, 6, 6, 6))
-
-
-def _figure(**kw):
-    from bokeh.plotting import figure
-
-    from .layout import PLOT_BASIS, flex_item
-
-    # the width follows the page (explorer.layout), two plots side by side or one per line
-    f = figure(height=370, sizing_mode="stretch_width", min_width=280, styles=flex_item(PLOT_BASIS),
-               tools="pan,wheel_zoom,box_zoom,reset,save", toolbar_location="above",
-               background_fill_color="#fbfcfd", border_fill_color="#ffffff", outline_line_color="#d9dee3", **kw)
-    f.grid.grid_line_color = "#e6e9ed"
-    f.toolbar.logo = None
-    f.title.text_font_size = "12pt"
-    f.title.text_color = "#14213d"
-    return f
+                  format=fmt, width=width, name=name, bar_color=BLUE, margin=(2, 6, 6, 6))
 
 
 def build_document(*, now: _dt.datetime | None = None, preset: str | None = None, **params) -> _Page:
@@ -488,18 +455,17 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
     from bokeh.document import Document
     from bokeh.events import DocumentReady
     from bokeh.layouts import column, row
-    from bokeh.models import (Arrow, Button, ColumnDataSource, CustomJS, HoverTool, Label, Legend, NormalHead,
-                              RadioButtonGroup, Range1d, Slider, Span)
+    from bokeh.models import Button, ColumnDataSource, CustomJS, Div, InlineStyleSheet, Label, RadioButtonGroup, Slider
 
     import physics
     from physics import closed_forms, energy, reduced, scaling
     from physics.api import Collision, Material
 
-    from . import animation, clientside, store
+    from . import animation, clientside, figures, store
     from .presets import PRESETS
     from .state import DashboardState, format_si
-    from .layout import MAIN_BASIS, PLOT_BASIS, SIDEBAR_BASIS, WRAP, dodge_legend, flex_item
-    from .views import COLORS, REF_WIDTH, V_WINDOW, target_icon
+    from .figures import V_WINDOW, target_icon
+    from .layout import MAIN_BASIS, PLOT_BASIS, SIDEBAR_BASIS, WRAP, flex_item
 
     p = resolve_parameters(preset, **params)
     pre = PRESETS[p["preset"]]
@@ -533,77 +499,16 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
     trace_end = ColumnDataSource(data={"t": [], "y": []}, name="trace_end")
 
     # ---- figures ------------------------------------------------------------------------------
-    head = dict(end=NormalHead(size=11, fill_color="#14213d", line_color="#14213d"), x_start="x0",
-                y_start="y0", x_end="x1", y_end="y1", line_width=2, line_color="#14213d")
-    eps_fig = _figure(x_axis_type="log", y_axis_type="log", x_range=Range1d(*V_WINDOW), y_range=Range1d(3e-4, 1.6),
-                      title="Restitution coefficient \u03b5(v)  (eq. 1)", x_axis_label="impact velocity v [m/s]",
-                      y_axis_label="\u03b5 [-]")
-    ref_e = eps_fig.line("v0", "eps", source=src, line_color=COLORS["reference"][0], line_width=REF_WIDTH[0], line_alpha=0.45,
-                         name="eps_reference")
-    small = eps_fig.line("v", "eps_small", source=src, line_color=COLORS["guide"][0], line_dash="dashed",
-                         line_width=2, name="eps_small_guide")
-    large = eps_fig.line("v", "eps_large", source=src, line_color=COLORS["guide"][0], line_dash="dotted",
-                         line_width=2.5, name="eps_large_guide")
-    cur_e = eps_fig.line("v", "eps", source=src, line_color=COLORS["current"][0], line_width=3, name="eps_curve")
-    mk_e = eps_fig.scatter("v", "eps", source=marker, size=13, fill_color=COLORS["marker"][0], line_color="white",
-                           line_width=2, name="eps_marker")
-    eps_fig.add_layout(Arrow(source=arrow_eps, name="eps_arrow", **head))
-    shift_label = Label(x=1.0, y=1.0, text="", text_font_size="10pt", text_color="#14213d", y_offset=8,
+    eps_fig = figures.eps_figure(src, src, marker, arrow_eps, ref_x="v0",
+                                 large_label="large v: \u03b5 \u221d v^\u22121/3 (F=0) or v^\u22121 (\u03b4=0)").fig
+    shift_label = Label(x=1.0, y=1.0, text="", text_font_size="10pt", text_color=INK, y_offset=8,
                         text_align="center", background_fill_color="white", background_fill_alpha=0.8,
                         name="eps_shift_label")
     eps_fig.add_layout(shift_label)
-    eps_fig.add_tools(HoverTool(renderers=[cur_e], mode="vline", tooltips=[
-        ("v", "@v{0.000e} m/s"), ("\u03b5", "@eps{0.0000}"), ("\u03c4", "@tau{0.000e} s"), ("\u03b2", "@beta{0.000e}")]))
-    eps_fig.add_layout(eps_legend := Legend(items=[
-        ("current", [cur_e]), ("reference (preset)", [ref_e]),
-        ("small v: 1\u2212\u03b5 \u2248 C\u2081\u03b2 \u221d v^1/5", [small]),
-        ("large v: \u03b5 \u221d v^\u22121/3 (F=0) or v^\u22121 (\u03b4=0)", [large]), ("traced v", [mk_e])],
-        location="bottom_left", background_fill_alpha=0.85, label_text_font_size="9.5pt", spacing=0, padding=6))
-    dodge_legend(eps_fig, eps_legend, marker, "v", "eps")  # never over the traced point
-
-    tau_fig = _figure(x_axis_type="log", y_axis_type="log", x_range=eps_fig.x_range, y_range=Range1d(1e-9, 1e-3),
-                      title="Collision time \u03c4(v)",
-                      x_axis_label="impact velocity v [m/s]", y_axis_label="\u03c4 [s]")
-    ref_t = tau_fig.line("v0", "tau0", source=src, line_color=COLORS["reference"][0], line_width=REF_WIDTH[0], line_alpha=0.45,
-                         name="tau_reference")
-    el = tau_fig.line("v", "tau_el", source=src, line_color=COLORS["elastic"][0], line_dash="dashed", line_width=2,
-                      name="tau_elastic")
-    cur_t = tau_fig.line("v", "tau", source=src, line_color=COLORS["current"][0], line_width=3, name="tau_curve")
-    mk_t = tau_fig.scatter("v", "tau", source=marker, size=13, fill_color=COLORS["marker"][0], line_color="white",
-                           line_width=2, name="tau_marker")
-    tau_fig.add_layout(Arrow(source=arrow_tau, name="tau_arrow", **head))
-    tau_fig.add_tools(HoverTool(renderers=[cur_t], mode="vline", tooltips=[
-        ("v", "@v{0.000e} m/s"), ("\u03c4", "@tau{0.000e} s"), ("\u03b5", "@eps{0.0000}")]))
-    tau_fig.add_layout(tau_legend := Legend(items=[("current", [cur_t]), ("reference (preset)", [ref_t]),
-                                                   ("elastic (eq. 4, this target): \u03c4 \u221d v^\u22121/5", [el]),
-                                                   ("traced v", [mk_t])],
-                                            location="bottom_left", background_fill_alpha=0.85,
-                                            label_text_font_size="9.5pt", spacing=0, padding=6))
-    dodge_legend(tau_fig, tau_legend, marker, "v", "tau")
-
-    trace_fig = _figure(title="Fig. 1 \u2014 overlap, rate and forces (each / its max)",
-                        x_axis_label="reduced time t / T", y_axis_label="normalised [-]", y_range=Range1d(-1.15, 1.15),
-                        x_range=Range1d(0, 3.5))
-    trace_fig.height = 320
-    trace_fig.toolbar_location = "below"  # above, it runs into the title on a narrow screen
+    tau_fig = figures.tau_figure(src, src, marker, arrow_tau, x_range=eps_fig.x_range, ref_x="v0", ref_y="tau0").fig
+    tf = figures.trace_figure(trace_src, trace_end, title="Fig. 1 \u2014 overlap, rate and forces (each / its max)")
+    trace_fig, end_span, end_label = tf.fig, tf.end_span, tf.end_label
     trace_fig.styles = flex_item(PLOT_BASIS, 2)
-    items = []
-    for key, label, dash in (("delta", "\u03b4", "solid"), ("ddelta", "d\u03b4/dt", "solid"),
-                             ("F_total", "F total", "solid"), ("F_el", "F elastic", "dashed"),
-                             ("F_dis", "F dissipative", "dashed")):
-        r = trace_fig.line("t", key, source=trace_src, line_color=COLORS[key][0], line_width=2.5, line_dash=dash,
-                           name=f"trace_{key}")
-        items.append((label, [r]))
-    end_span = Span(location=0, dimension="height", line_color="#14213d", line_dash="dotdash", line_width=1.5,
-                    name="trace_end_span")
-    trace_fig.add_layout(end_span)
-    trace_fig.scatter("t", "y", source=trace_end, size=10, fill_color=COLORS["delta"][0], line_color="white",
-                      name="trace_residual")
-    end_label = Label(x=8, x_units="screen", y=-1.1, text="", text_font_size="9.5pt", text_color="#14213d",
-                      background_fill_color="white", background_fill_alpha=0.8, name="trace_end_label")
-    trace_fig.add_layout(end_label)
-    trace_fig.add_layout(Legend(items=items, location="top_left", background_fill_alpha=0.0,
-                                label_text_font_size="9.5pt", spacing=2, padding=4, border_line_alpha=0), "right")
 
     # ---- controls -----------------------------------------------------------------------------
     bounds = {k: DashboardState.param[k].bounds for k in _NUMERIC}
@@ -613,7 +518,7 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
     srho = _log_slider("\u03c1 \u2014 density [kg/m\u00b3]", *bounds["rho"], p["rho"], "slider_rho")
     sv = _log_slider("v \u2014 traced impact velocity [m/s]", *bounds["v"], p["v"], "slider_v")
     snu = Slider(title="\u03bd \u2014 Poisson's ratio [-]", start=0.0, end=0.49, step=0.01, value=p["nu"], width=300,
-                 name="slider_nu", bar_color="#0072B2", margin=(2, 6, 6, 6))
+                 name="slider_nu", bar_color=BLUE, margin=(2, 6, 6, 6))
     tkeys = list(physics.TARGETS)
     tlabels = [f"{t.letter} \u00b7 {t.label.split(' (')[0]}" for t in physics.TARGETS.values()]
     target_w = RadioButtonGroup(labels=tlabels, active=tkeys.index(p["target"]), orientation="vertical",
@@ -625,9 +530,14 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
     reset_w = Button(label="Reset to the exported state", width=300, name="reset", margin=(8, 6, 4, 6))
 
     # ---- texts --------------------------------------------------------------------------------
-    rule = _div("", name="rule", sizing_mode="stretch_width", styles={"font-size": "1.02em"})
-    readout = _div("", name="readout", sizing_mode="stretch_width")
-    trace_note = _div("", name="trace_note", sizing_mode="stretch_width")
+    sheet = InlineStyleSheet(css=CSS)  # one stylesheet model, referenced by every text
+
+    def div(text, **kw):
+        return Div(text=text, stylesheets=[sheet], **kw)
+
+    rule = div("", name="rule", sizing_mode="stretch_width", css_classes=["hkk-rule"])
+    readout = div("", name="readout", sizing_mode="stretch_width")
+    trace_note = div("", name="trace_note", sizing_mode="stretch_width")
 
     geom = ref.geometry
     consts = {
@@ -676,15 +586,15 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
     prows = "".join(f"<tr><td>{sym.get(k, k)}</td><td><b>{fmt(k)}</b></td></tr>" for k in _NUMERIC)
     prows += (f"<tr><td>target</td><td><b>{html.escape(p['target'])}</b></td></tr>"
               f"<tr><td>end</td><td><b>{html.escape(p['criterion'])}</b></td></tr>")
-    header = _div(
+    header = div(
         "<p class='hkk-title'>Viscoelastic sphere collisions &mdash; the HKK model "
         "<span class='hkk-badge'>static export</span></p>"
         "<p class='hkk-sub'>Antypov, Elliott &amp; Hancock, Phys. Rev. E 84, 021303 (2011) &middot; SI units "
         f"&middot; exported {created} by <code>explorer export</code>, hkk-explorer physics {version}</p>",
-        sizing_mode="stretch_width", styles={**_CARD, "padding": "10px 14px"}, name="header")
+        sizing_mode="stretch_width", styles={**CARD, "padding": "10px 14px"}, name="header")
     icons = "".join(f"<div style='height:31.5px;display:flex;align-items:center'>{target_icon(k, 40)}</div>"
                     for k in tkeys)
-    about = _div(
+    about = div(
         "<div class='hkk-sec'>What this file is</div>"
         "<div class='hkk-note'>One self-contained HTML file: every script and style is inside it and it makes "
         "<b>no network request</b>. The sliders, the target and the end criterion rescale the embedded master "
@@ -696,32 +606,32 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
         "run <code>explorer serve</code> and open the address it prints with this query string:<br>"
         f"<code style='word-break:break-all'>{html.escape(query)}</code></div>",
         width=330, name="about")
-    left_out = _div(
+    left_out = div(
         "<div class='hkk-warn hkk-note'><b>Not in this file:</b> gravity and cohesion (JKR). Each changes the "
         "<i>shape</i> of &epsilon;(v), not only its position, so no rescaling can give it: they need the Python "
         "backend (<code>explorer serve</code>).</div>", width=330, name="left_out")
 
-    guide = _div(guide_html(), name="guide", sizing_mode="stretch_width", styles={**_CARD, "padding": "8px 14px"},
+    guide = div(guide_html(), name="guide", sizing_mode="stretch_width", styles={**CARD, "padding": "8px 14px"},
                  margin=(8, 6))
 
     def sec(t):
-        return _div(f"<div class='hkk-sec'>{t}</div>", width=320, margin=(6, 6, 0, 6))
+        return div(f"<div class='hkk-sec'>{t}</div>", width=320, margin=(6, 6, 0, 6))
 
     sidebar = column(
         sec("Material"), sE, sD, srho, snu, sec("Size and target (Table I)"), sd,
-        row(target_w, _div(icons, width=60, margin=(4, 2))), sec("End of collision (Sec. III C)"), crit_w,
+        row(target_w, div(icons, width=60, margin=(4, 2))), sec("End of collision (Sec. III C)"), crit_w,
         sec("Traced collision (Fig. 1, readout)"), sv, reset_w, left_out, about,
-        styles={**_CARD, **flex_item(SIDEBAR_BASIS, 1, 0)}, margin=(8, 6), sizing_mode="stretch_width")
-    readout_card = column(_div("<div class='hkk-sec'>Readout at the traced v</div>", sizing_mode="stretch_width"),
-                          readout, trace_note, styles={**_CARD, "flex": "1 1 340px"}, margin=(6, 6),
+        styles={**CARD, **flex_item(SIDEBAR_BASIS, 1, 0)}, margin=(8, 6), sizing_mode="stretch_width")
+    readout_card = column(div("<div class='hkk-sec'>Readout at the traced v</div>", sizing_mode="stretch_width"),
+                          readout, trace_note, styles={**CARD, "flex": "1 1 340px"}, margin=(6, 6),
                           sizing_mode="stretch_width")
     wrap = dict(styles=WRAP, sizing_mode="stretch_width")
-    main = column(guide, row(rule, styles=_CARD, margin=(8, 6), sizing_mode="stretch_width"),
-                  row(eps_fig, tau_fig, margin=(6, 6), styles={**_CARD, **WRAP}, sizing_mode="stretch_width"),
+    main = column(guide, row(rule, styles=CARD, margin=(8, 6), sizing_mode="stretch_width"),
+                  row(eps_fig, tau_fig, margin=(6, 6), styles={**CARD, **WRAP}, sizing_mode="stretch_width"),
                   row(trace_fig, readout_card, **wrap), sizing_mode="stretch_width",
                   styles=flex_item(MAIN_BASIS, 100, 1))
-    body = [header, row(sidebar, main, **wrap), _animation_section(anim)]
-    root = column(*body, name="root", styles={"background": "#eef1f4"}, sizing_mode="stretch_width")
+    body = [header, row(sidebar, main, **wrap), _animation_section(anim, div)]
+    root = column(*body, name="root", styles={"background": PAGE_BG}, sizing_mode="stretch_width")
     doc = Document()
     doc.add_root(root)
     doc.js_on_event(DocumentReady, cb)
@@ -729,14 +639,14 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
     return _Page(document=doc, parameters=p, created=created, version=version, query=query)
 
 
-def _animation_section(anim):
+def _animation_section(anim, div):
     """The teaching animation (:class:`explorer.animation.Animation`): its frames follow the controls."""
     from bokeh.layouts import column
 
-    note = _div("<div class='hkk-sec'>Animation of the traced collision</div><div class='hkk-note'>"
+    note = div("<div class='hkk-sec'>Animation of the traced collision</div><div class='hkk-note'>"
                 "Its frames are computed in your browser from the embedded trace table at the traced v: they "
                 "follow every slider, the target and the end criterion.</div>", sizing_mode="stretch_width")
-    return column(note, anim.layout, styles=_CARD, margin=(6, 6), name="animation", sizing_mode="stretch_width")
+    return column(note, anim.layout, styles=CARD, margin=(6, 6), name="animation", sizing_mode="stretch_width")
 
 
 def render_html(*, now: _dt.datetime | None = None, **params) -> str:
@@ -751,7 +661,8 @@ def _render(*, now=None, **params):
     prov = (f"hkk-explorer static export | created {page.created} | physics {page.version} | "
             f"parameters {page.query} | live dashboard: explorer serve")
     text = _file_html(page.document, page.title, template=_TEMPLATE,
-                      template_variables={"description": desc, "provenance": prov.replace("--", "- -")})
+                      template_variables={"description": desc, "provenance": prov.replace("--", "- -"),
+                                          "page_bg": PAGE_BG})
     return text, page
 
 

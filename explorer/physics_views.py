@@ -16,12 +16,13 @@ import math
 
 import numpy as np
 import panel as pn
-from bokeh.models import ColumnDataSource, DataRange1d, Legend, Range1d, Span
-from bokeh.plotting import figure
+from bokeh.models import ColumnDataSource, DataRange1d, Range1d, Span
 
 from . import pool, store
 from .state import DashboardState, format_html, format_si
-from .views import COLORS, CSS, _CARD, _bokeh_edit, _html, _served_doc
+from .figures import legend, plot_frame
+from .theme import CARD, COLORS, CSS, INK
+from .views import bokeh_edit, html_pane, served_doc
 
 __all__ = ["GravityView", "CohesionView", "GRAVITY_CAPTION", "COHESION_CAPTION"]
 
@@ -49,11 +50,7 @@ COHESION_CAPTION = (
 
 
 def _figure(**kw):
-    f = figure(width=540, height=330, tools="pan,wheel_zoom,box_zoom,reset,save", toolbar_location="above",
-               background_fill_color="#fbfcfd", border_fill_color="#ffffff", outline_line_color="#d9dee3", **kw)
-    f.grid.grid_line_color = "#e6e9ed"
-    f.toolbar.logo = None
-    return f
+    return plot_frame(width=540, height=330, **kw)
 
 
 def _table(rows) -> str:
@@ -85,9 +82,9 @@ class _PhysicsView:
         self.stale = True
         self.computed = 0  # number of backend calls made (for tests)
         self._job: pool.Latest | None = None  # this session's requests to the worker pool
-        self.alert = _html("", visible=False, margin=(0, 6), sizing_mode="stretch_width")
-        self.readout = _html("", width=360, margin=(4, 8))
-        self.caption = _html("", css_classes=["hkk-note"], sizing_mode="stretch_width", margin=(0, 10))
+        self.alert = html_pane("", visible=False, margin=(0, 6), sizing_mode="stretch_width")
+        self.readout = html_pane("", width=360, margin=(4, 8))
+        self.caption = html_pane("", css_classes=["hkk-note"], sizing_mode="stretch_width", margin=(0, 10))
 
     def _wire(self):
         #: What the page holds: empty until the view is first switched on. A view never shown adds no
@@ -131,7 +128,7 @@ class _PhysicsView:
         meanwhile with a busy indicator), elsewhere at once."""
         fn, kw = self.request()
         self.computed += 1
-        doc = _served_doc()
+        doc = served_doc()
         if doc is None:
             try:
                 data = fn(**kw)
@@ -152,13 +149,13 @@ class _PhysicsView:
     def _busy(self, flag: bool):
         self.panel.loading = flag
 
-    @_bokeh_edit
+    @bokeh_edit
     def _show(self, data):
         self.alert.visible = False
         self.stale = False
         self.show(data)
 
-    @_bokeh_edit
+    @bokeh_edit
     def _error(self, exc: Exception):
         if isinstance(exc, pool.StillComputing):
             self._notice(f"<b>{html.escape(str(exc))}.</b>")
@@ -200,24 +197,22 @@ class GravityView(_PhysicsView):
                            line_width=2, visible=False)
         f.add_layout(self.cutoff)
         rc = f.line([], [], line_color=COLORS["guide"][0], line_dash="dotdash", line_width=2)  # legend entry
-        f.add_layout(Legend(items=[("with gravity", [r1]), ("without gravity (plane)", [r0]),
-                                   ("drop from H = 100 d: \u03b5 at separation", [r2]),
-                                   ("\u03b5 rebound, \u221a(h/H)", [r3]), ("cutoff velocity", [rc])],
-                            location="top_right", background_fill_alpha=0.85, label_text_font_size="9.5pt",
-                            spacing=0, padding=6))
+        f.add_layout(legend([("with gravity", [r1]), ("without gravity (plane)", [r0]),
+                             ("drop from H = 100 d: \u03b5 at separation", [r2]),
+                             ("\u03b5 rebound, \u221a(h/H)", [r3]), ("cutoff velocity", [rc])], "top_right"))
         self.fig = f
         self.caption.object = GRAVITY_CAPTION
         self.panel = pn.Column(
             self.alert, pn.Row(pn.pane.Bokeh(f, margin=0), pn.Column(
-                _html("<div style='font-weight:650;color:#14213d'>Ball drop (sphere on a plane)</div>",
+                html_pane(f"<div style='font-weight:650;color:{INK}'>Ball drop (sphere on a plane)</div>",
                       margin=(4, 8)), self.readout, margin=0), margin=0),
-            self.caption, styles=_CARD, margin=(6, 6), width=1120, name="gravity_view", stylesheets=[CSS])
+            self.caption, styles=CARD, margin=(6, 6), width=1120, name="gravity_view", stylesheets=[CSS])
         self._wire()
 
     def is_on(self) -> bool:
         return bool(self.state.gravity)
 
-    @_bokeh_edit
+    @bokeh_edit
     def request(self):
         st = self.state
         return store.gravity_view, dict(E=st.E, nu=st.nu, rho=st.rho, D=st.D, d=st.d)
@@ -276,8 +271,7 @@ class CohesionView(_PhysicsView):
                     name="cohesion_line")
         r2 = f.scatter("v", "eps", source=self.cap_src, marker="triangle", size=10,
                        fill_color=COLORS["guide"][0], line_color="white", name="cohesion_captured_markers")
-        f.add_layout(Legend(items=[("rebounds", [r1]), ("captured (\u03b5 = 0)", [r2])], location="top_right",
-                            background_fill_alpha=0.85, label_text_font_size="9.5pt", spacing=0, padding=6))
+        f.add_layout(legend([("rebounds", [r1]), ("captured (\u03b5 = 0)", [r2])], "top_right"))
         g = _figure(x_axis_type="log", y_range=Range1d(-0.03, 1.05),
                     title="Fig. 6: largest \u03b5 over v against \u03b3 (this d)",
                     x_axis_label="surface energy \u03b3 [J/m\u00b2]", y_axis_label="max over v of \u03b5 [-]")
@@ -289,22 +283,21 @@ class CohesionView(_PhysicsView):
                                  line_dash="dotdash", line_width=2, visible=False)
         g.add_layout(self.gamma_c_span)
         qc = g.line([], [], line_color=COLORS["guide"][0], line_dash="dotdash", line_width=2)
-        g.add_layout(Legend(items=[("\u03b5 max (table)", [q1]), ("current \u03b3", [q2]),
-                                   ("\u03b3c(d): capture at every v", [qc])], location="top_right",
-                            background_fill_alpha=0.85, label_text_font_size="9.5pt", spacing=0, padding=6))
+        g.add_layout(legend([("\u03b5 max (table)", [q1]), ("current \u03b3", [q2]),
+                             ("\u03b3c(d): capture at every v", [qc])], "top_right"))
         self.fig, self.fig6_fig = f, g
         self.caption.object = COHESION_CAPTION
         self.panel = pn.Column(
             self.alert, pn.Row(pn.pane.Bokeh(f, margin=0), pn.pane.Bokeh(g, margin=0), margin=0),
-            pn.Row(pn.Column(_html("<div style='font-weight:650;color:#14213d'>Capture</div>", margin=(4, 8)),
+            pn.Row(pn.Column(html_pane(f"<div style='font-weight:650;color:{INK}'>Capture</div>", margin=(4, 8)),
                              self.readout, margin=0), self.caption, margin=0),
-            styles=_CARD, margin=(6, 6), width=1120, name="cohesion_view", stylesheets=[CSS])
+            styles=CARD, margin=(6, 6), width=1120, name="cohesion_view", stylesheets=[CSS])
         self._wire()
 
     def is_on(self) -> bool:
         return self.state.gamma > 0
 
-    @_bokeh_edit
+    @bokeh_edit
     def request(self):
         st = self.state
         return store.cohesion_view, dict(E=st.E, nu=st.nu, rho=st.rho, D=st.D, d=st.d, target=st.target,

@@ -26,7 +26,8 @@ from physics.geometry import target_geometry
 from physics.reduced import beta as _beta
 
 from .state import DashboardState
-from .views import CSS, _CARD, _html, apply_soon
+from .theme import CARD, CSS
+from .views import html_pane, apply_soon
 
 __all__ = ["SizeMap", "map_data", "constant_eps_line", "V_RANGE", "D_RANGE", "LEVELS", "FIG5B_DIAMETERS"]
 
@@ -82,7 +83,7 @@ class SizeMap:
     def __init__(self, state: DashboardState):
         self.state = state
         self.computed = 0
-        self.message = _html("", visible=False, sizing_mode="stretch_width", margin=(0, 8))
+        self.message = html_pane("", visible=False, sizing_mode="stretch_width", margin=(0, 8))
         params = hv.streams.Params(state, list(self.depends))
         self.image = hv.DynamicMap(self._mesh, streams=[params])
         self.lines = hv.DynamicMap(self._lines, streams=[hv.streams.Params(state, list(self.depends))])
@@ -101,10 +102,10 @@ class SizeMap:
         self.pane = None
         # Empty until first opened: the plot (~2 s to build and render) costs a page nothing until wanted.
         self.slot = pn.Column(margin=0, sizing_mode="stretch_width")
-        caption = _html(CAPTION, css_classes=["hkk-note"], sizing_mode="stretch_width", margin=(0, 10))
+        caption = html_pane(CAPTION, css_classes=["hkk-note"], sizing_mode="stretch_width", margin=(0, 10))
         self.panel = pn.Card(self.message, self.slot, caption,
                              title="Size map \u2014 \u03b5 over v and d (tap to trace)", collapsed=True,
-                             styles=_CARD, margin=(6, 6), header_background="#ffffff", sizing_mode="stretch_width",
+                             styles=CARD, margin=(6, 6), header_background="#ffffff", sizing_mode="stretch_width",
                              stylesheets=[CSS], name="size_map")
         self.panel.param.watch(lambda e: self.open() if not e.new else None, "collapsed")
 

@@ -18,6 +18,7 @@ import math
 from dataclasses import dataclass, field
 
 from .presets import DEFAULT_PRESET, PRESETS
+from .theme import CSS, MUTED
 
 __all__ = ["TourStep", "STEP_KEYS", "step", "steps", "apply_step", "comparison", "comparison_html", "TourPanel"]
 
@@ -242,15 +243,6 @@ def comparison(key: str) -> tuple[dict, ...]:
     return tuple(out)
 
 
-#: The comparison table wraps its text (the readout table it borrows from does not).
-TOUR_CSS = """
-table.hkk-tour-table { table-layout: fixed; width: 100%; }
-table.hkk-tour-table td, table.hkk-tour-table th { white-space: normal; padding: 3px 6px; vertical-align: top; }
-table.hkk-tour-table th { color: #52606d; font-weight: 600; font-size: 0.9em; border-bottom: 1px solid #c4cad1; }
-table.hkk-tour-table td.val { width: 19%; }
-table.hkk-tour-table td:first-child { width: 46%; }
-"""
-
 _STATUS_STYLE = {"reproduced": ("#006b4d", "\u2713 reproduced"), "differs-explained": ("#a86f00", "\u2248 explained"),
                  "differs-unexplained": ("#b00020", "\u2717 differs")}
 
@@ -261,7 +253,7 @@ def comparison_html(rows) -> str:
         return ""
     body = []
     for r in rows:
-        col, word = _STATUS_STYLE.get(r["status"], ("#52606d", html.escape(r["status"])))
+        col, word = _STATUS_STYLE.get(r["status"], (MUTED, html.escape(r["status"])))
         body.append(f"<tr><td>{html.escape(r['claim'])}<br><span class='hkk-note'>{html.escape(r['source'])}"
                     f"</span></td><td class='val'>{html.escape(r['paper'])}</td>"
                     f"<td class='val'>{html.escape(r['project'])}</td>"
@@ -278,7 +270,7 @@ class TourPanel:
     keyboard's ``p``/``n`` click them, :mod:`explorer.animation`).
     """
 
-    def __init__(self, state, *, stylesheets=()):
+    def __init__(self, state):
         import panel as pn
 
         self.state = state
@@ -295,7 +287,7 @@ class TourPanel:
         self.try_it = pn.widgets.Button(label="Try it", width=None, margin=(4, 8), color="success",
                                         css_classes=["tour-try"])
         self.try_it.on_click(lambda _e: self.try_next())
-        kw = dict(stylesheets=list(stylesheets) + [TOUR_CSS])
+        kw = dict(stylesheets=[CSS])
         self.title = pn.pane.HTML("", margin=(4, 8), sizing_mode="stretch_width", css_classes=["tour-title"], **kw)
         # flex rows that wrap: side by side on a wide screen, stacked on a phone
         grow = {"flex": "1 1 300px", "min-width": "0"}

@@ -15,40 +15,25 @@ import math
 import numpy as np
 import panel as pn
 from bokeh.events import Tap
-from bokeh.models import (
-    Arrow, ColumnDataSource, CustomJSTickFormatter, HoverTool, Label, Legend, NormalHead, Range1d, Span,
-    TapTool,
-)
-from bokeh.plotting import figure
+from bokeh.models import ColumnDataSource, CustomJSTickFormatter, TapTool
 
 import physics
 from physics.energy import PANELS as ENERGY_PANELS
 
-from . import clientside, pool, store, transport
+from . import clientside, figures, pool, store, transport
 from .animation import Animation
-from .layout import dodge_legend
+from .figures import REF_WIDTH, V_WINDOW, target_icon
 from .presets import PRESETS
 from .state import UNITS, DashboardState, LinkReading, format_html, format_si, parse_entry
+from .theme import CARD, COLORS, CSS, TEXT_SIZES
 
-__all__ = ["Dashboard", "COLORS", "REF_WIDTH", "target_icon", "tau_axis_range"]
-
-#: Palette (Okabe-Ito: safe for colour-blind readers); projector mode uses the second entry.
-COLORS = {
-    "current": ("#0072B2", "#003f7f"), "reference": ("#9aa5b1", "#555555"),
-    "guide": ("#D55E00", "#b34700"), "marker": ("#CC79A7", "#a0005f"), "elastic": ("#009E73", "#006b4d"),
-    "delta": ("#0072B2", "#003f7f"), "ddelta": ("#E69F00", "#a86f00"), "F_total": ("#000000", "#000000"),
-    "F_el": ("#009E73", "#006b4d"), "F_dis": ("#D55E00", "#b34700"),
-}
+__all__ = ["Dashboard", "LogControl", "tau_axis_range", "html_pane", "served_doc", "bokeh_edit", "apply_soon"]
 
 LABELS = {
     "E": ("E", "Young's modulus"), "D": ("D", "damping constant"), "d": ("d", "diameter"),
     "rho": ("\u03c1", "density"), "gamma": ("\u03b3", "surface energy"), "v": ("v", "impact velocity"),
     "nu": ("\u03bd", "Poisson's ratio"),
 }
-
-#: Line width [px] of the reference (preset) curve, normal and projector mode: about three times the
-#: current curve's, so that a current curve lying on it leaves a visible band on either side.
-REF_WIDTH = (9, 14)
 
 #: Delay [ms] between sending the curves and integrating the trace (see Dashboard._schedule_trace):
 #: about the time the browser needs to receive and paint the curves.
@@ -59,31 +44,6 @@ LAB_SPHERE_D = 2e-3
 
 #: Most lines the link banner lists per kind (refused, repeated) before "and N more".
 BANNER_ITEMS = 16
-
-#: Visible velocity window [m/s] of the eps(v), tau(v) plots (the curves extend beyond; pan or zoom).
-V_WINDOW = (1e-6, 1e3)
-
-CSS = """
-:host { font-family: system-ui, -apple-system, "Segoe UI", Roboto, Helvetica, Arial, sans-serif; }
-.hkk-title { font-size: 1.45em; font-weight: 650; margin: 0; color: #14213d; }
-.hkk-sub { color: #52606d; margin: 2px 0 0 0; font-size: 0.92em; }
-.hkk-rule { font-size: 1.02em; color: #14213d; }
-.hkk-rule b { color: #0072B2; }
-.hkk-err { color: #b00020; font-size: 0.85em; min-height: 0; }
-.hkk-alert { background: #fdecea; color: #611a15; border: 1px solid #f1b0ab; border-radius: 6px;
-             padding: 8px 12px; margin: 4px 0; overflow-wrap: anywhere; }
-.hkk-alert ul { margin: 4px 0 0 0; padding-left: 20px; }
-.hkk-note { color: #52606d; font-size: 0.88em; }
-table.hkk-readout { border-collapse: collapse; width: 100%; font-variant-numeric: tabular-nums; }
-table.hkk-readout td { padding: 5px 8px; border-bottom: 1px solid #e4e7eb; white-space: nowrap; }
-table.hkk-readout td.val { text-align: right; font-weight: 600; color: #14213d; }
-table.hkk-readout td.unit { color: #52606d; }
-table.hkk-readout td:last-child { white-space: normal; }
-"""
-
-_CARD = {"background": "#ffffff", "border-radius": "10px", "box-shadow": "0 1px 4px rgba(20,33,61,0.12)",
-         "padding": "6px 10px"}
-
 
 def tau_axis_range(v, tau, tau_el, current=None, window=V_WINDOW, pad=clientside.TAU_PAD,
                    fill=clientside.TAU_FILL):
@@ -109,29 +69,9 @@ def tau_axis_range(v, tau, tau_el, current=None, window=V_WINDOW, pad=clientside
     return fit
 
 
-def _html(text: str, **kw) -> pn.pane.HTML:
+def html_pane(text: str, **kw) -> pn.pane.HTML:
+    """An HTML pane with the page's stylesheet (:data:`explorer.theme.CSS`)."""
     return pn.pane.HTML(text, stylesheets=[CSS], **kw)
-
-
-def target_icon(key: str, size: int = 46, color: str = "#0072B2") -> str:
-    """A small inline SVG of a Table I collision type (no external resources)."""
-    sph = f'<circle cx="13" cy="20" r="9" fill="{color}"/>' \
-          '<path d="M1 20 h-0" stroke="#333"/>'
-    arrow = '<path d="M2 8 l8 0 m-3 -3 l3 3 l-3 3" fill="none" stroke="#333" stroke-width="1.4"/>'
-    grey = "#9aa5b1"
-    tgt = {
-        "fixed-sphere": f'<circle cx="31" cy="20" r="9" fill="{grey}"/>'
-                        '<path d="M31 29 v8 M25 37 h12 M26 37 l-2 3 M30 37 l-2 3 M34 37 l-2 3" '
-                        'stroke="#333" stroke-width="1.4"/>',
-        "plane": '<rect x="23" y="4" width="5" height="34" fill="#9aa5b1"/>'
-                 '<path d="M28 6 l5 -3 M28 14 l5 -3 M28 22 l5 -3 M28 30 l5 -3 M28 38 l5 -3" '
-                 'stroke="#333" stroke-width="1.2"/>',
-        "free-sphere": f'<circle cx="31" cy="20" r="9" fill="{grey}"/>'
-                       '<path d="M42 20 l-0 0" stroke="#333"/>',
-        "free-cylinder": '<rect x="22" y="11" width="20" height="18" rx="2" fill="#9aa5b1"/>',
-    }[key]
-    return (f'<svg width="{size}" height="{int(size * 0.9)}" viewBox="0 0 44 40" '
-            f'xmlns="http://www.w3.org/2000/svg" role="img" aria-label="{key}">{arrow}{sph}{tgt}</svg>')
 
 
 class _Batch:
@@ -140,7 +80,7 @@ class _Batch:
     active = False
 
 
-def _served_doc():
+def served_doc():
     """The current document if it belongs to a server session, else None (tests, notebooks)."""
     doc = pn.state.curdoc
     return doc if doc is not None and doc.session_context is not None else None
@@ -154,7 +94,7 @@ def apply_soon(fn) -> None:
     ``pn.io.hold()``: the URL, the typed entry and the recomputed curves then travel together
     instead of as three messages the browser handles one by one.
     """
-    doc = _served_doc()
+    doc = served_doc()
     if doc is None:
         fn()
         return
@@ -198,7 +138,7 @@ class LogControl:
         self.text = pn.widgets.TextInput(value=format_si(getattr(state, name)), width=88, margin=(14, 2, 2, 2),
                                          label="", css_classes=[f"entry-{name}"])
         self.tip = pn.widgets.TooltipIcon(value=f"{word}. {p.doc}", margin=(16, 0, 0, 0))
-        self.error = _html("", css_classes=["hkk-err", f"error-{name}"], margin=(0, 8), width=320, visible=False,
+        self.error = html_pane("", css_classes=["hkk-err", f"error-{name}"], margin=(0, 8), width=320, visible=False,
                            name=f"error-{name}")
         self.slider.param.watch(self._on_slider, "value_throttled")
         self.text.param.watch(self._on_text, "value")
@@ -251,7 +191,7 @@ class LogControl:
             self._syncing = False
 
 
-def _bokeh_edit(method):
+def bokeh_edit(method):
     """Run a method that edits Bokeh models directly inside ``pn.io.unlocked()``.
 
     Panel runs some widget callbacks (e.g. a TextInput's) as no-lock next-tick callbacks; editing a
@@ -313,7 +253,7 @@ class Dashboard:
             options={v: k for k, v in tnames.items()}, value=st.target, orientation="vertical",
             color="primary", variant="outline", width=180, margin=(4, 6))
         self.target.link(st, value="target", bidirectional=True)
-        self.target_pic = _html(self._target_svg(), width=110, margin=(4, 2))
+        self.target_pic = html_pane(self._target_svg(), width=110, margin=(4, 2))
         self.criterion = pn.widgets.RadioButtonGroup(
             options={"F = 0 (correct)": "force", "\u03b4 = 0 (paper)": "overlap"}, value=st.criterion,
             color="primary", variant="outline", width=300, margin=(4, 6))
@@ -332,12 +272,12 @@ class Dashboard:
         # --- texts ---------------------------------------------------------------------------
         # Messages quote what a user typed or linked: every piece of text is escaped (shown as
         # text, never as HTML); one pane, one notice per kind ("link", "compute")
-        self.alert = _html("", visible=False, margin=(0, 10), sizing_mode="stretch_width", name="alert")
+        self.alert = html_pane("", visible=False, margin=(0, 10), sizing_mode="stretch_width", name="alert")
         self._notices: dict[str, str] = {}
-        self.rule = _html("", css_classes=["hkk-rule"], sizing_mode="stretch_width", margin=(0, 12))
-        self.readout = _html("", sizing_mode="stretch_width", margin=(4, 8))
-        self.source_note = _html("", css_classes=["hkk-note"], width=310, margin=(0, 8))
-        self.physics_notes = _html("", css_classes=["hkk-note"], width=310, margin=(0, 8))
+        self.rule = html_pane("", css_classes=["hkk-rule"], sizing_mode="stretch_width", margin=(0, 12))
+        self.readout = html_pane("", sizing_mode="stretch_width", margin=(4, 8))
+        self.source_note = html_pane("", css_classes=["hkk-note"], width=310, margin=(0, 8))
+        self.physics_notes = html_pane("", css_classes=["hkk-note"], width=310, margin=(0, 8))
         # --- figures -------------------------------------------------------------------------
         self.eps_fig = self._eps_figure()
         self.tau_fig = self._tau_figure()
@@ -346,7 +286,7 @@ class Dashboard:
         self._install_clientside()
         self.trace_pane = pn.pane.Bokeh(self.trace_fig, margin=0, sizing_mode="stretch_width")
         self.trace_card = pn.Card(self.trace_pane,
-                                  title="Fig. 1 \u2014 one collision at v", collapsed=False, styles=_CARD,
+                                  title="Fig. 1 \u2014 one collision at v", collapsed=False, styles=CARD,
                                   margin=(6, 6), header_background="#ffffff", sizing_mode="stretch_width")
         self.trace_card.param.watch(lambda e: self._schedule_trace() if not e.new else None, "collapsed")
         # --- wiring --------------------------------------------------------------------------
@@ -361,102 +301,25 @@ class Dashboard:
         self.apply_projector()
 
     # ------------------------------------------------------------------ figures
-    def _base_fig(self, **kw):
-        # the width follows the container (explorer.layout); the height is fixed
-        f = figure(height=360, sizing_mode="stretch_width", min_width=280, tools="pan,wheel_zoom,box_zoom,reset,save",
-                   toolbar_location="above", background_fill_color="#fbfcfd", border_fill_color="#ffffff",
-                   outline_line_color="#d9dee3", **kw)
-        f.grid.grid_line_color = "#e6e9ed"
-        f.toolbar.logo = None
-        return f
-
     def _eps_figure(self):
-        f = self._base_fig(x_axis_type="log", y_axis_type="log", x_range=Range1d(*V_WINDOW),
-                           y_range=Range1d(3e-4, 1.6), title="Restitution coefficient \u03b5(v)  (eq. 1)",
-                           x_axis_label="impact velocity v [m/s]", y_axis_label="\u03b5 [-]")
-        # the reference is drawn wide beneath the current curve: it stays visible where the two coincide
-        ref = f.line("v", "eps", source=self.ref_src, line_color=COLORS["reference"][0], line_width=REF_WIDTH[0],
-                     line_alpha=0.45, name="eps_reference")
-        small = f.line("v", "eps_small", source=self.src, line_color=COLORS["guide"][0], line_dash="dashed",
-                       line_width=2, name="eps_small_guide")
-        large = f.line("v", "eps_large", source=self.src, line_color=COLORS["guide"][0], line_dash="dotted",
-                       line_width=2.5, name="eps_large_guide")
-        cur = f.line("v", "eps", source=self.src, line_color=COLORS["current"][0], line_width=3,
-                     name="eps_curve")
-        mk = f.scatter("v", "eps", source=self.marker_src, size=13, fill_color=COLORS["marker"][0],
-                       line_color="white", line_width=2, name="eps_marker")
-        f.add_layout(Arrow(end=NormalHead(size=11, fill_color="#14213d", line_color="#14213d"),
-                           source=self.arrow_eps, x_start="x0", y_start="y0", x_end="x1", y_end="y1",
-                           line_width=2, line_color="#14213d", name="eps_arrow"))
-        f.add_tools(HoverTool(renderers=[cur], tooltips=[("v", "@v{0.000e} m/s"), ("\u03b5", "@eps{0.0000}"),
-                                                         ("\u03c4", "@tau{0.000e} s"), ("\u03b2", "@beta{0.000e}")],
-                              mode="vline"))
-        f.add_tools(TapTool(renderers=[cur]))
+        cf = figures.eps_figure(self.src, self.ref_src, self.marker_src, self.arrow_eps,
+                                large_label="large v: \u03b5 \u221d v^\u22121/3",
+                                marker_label="traced v (click a curve to move)")
+        f, self._eps_legend = cf.fig, cf.legend
+        f.add_tools(TapTool(renderers=[f.select_one({"name": "eps_curve"})]))
         f.on_event(Tap, self._on_tap)
-        self._eps_legend = Legend(items=[("current", [cur]), ("reference (preset)", [ref]),
-                                         ("small v: 1\u2212\u03b5 \u2248 C\u2081\u03b2 \u221d v^1/5", [small]),
-                                         ("large v: \u03b5 \u221d v^\u22121/3", [large]),
-                                         ("traced v (click a curve to move)", [mk])],
-                                  location="bottom_left", background_fill_alpha=0.85, label_text_font_size="9.5pt",
-                                  spacing=0, padding=6)
-        f.add_layout(self._eps_legend)
-        dodge_legend(f, self._eps_legend, self.marker_src, "v", "eps")  # never over the traced point
         return f
 
     def _tau_figure(self):
-        # a fixed range fitted by tau_axis_range (server) and the in-drag rescale (browser): an
-        # auto-range would be recomputed in the browser after every change and sent back
-        f = self._base_fig(x_axis_type="log", y_axis_type="log", x_range=self.eps_fig.x_range,
-                           y_range=Range1d(1e-9, 1e-3), title="Collision time \u03c4(v)", x_axis_label="impact velocity v [m/s]",
-                           y_axis_label="\u03c4 [s]")
-        ref = f.line("v", "tau", source=self.ref_src, line_color=COLORS["reference"][0], line_width=REF_WIDTH[0],
-                     line_alpha=0.45, name="tau_reference")
-        el = f.line("v", "tau_el", source=self.src, line_color=COLORS["elastic"][0], line_dash="dashed",
-                    line_width=2, name="tau_elastic")
-        cur = f.line("v", "tau", source=self.src, line_color=COLORS["current"][0], line_width=3,
-                     name="tau_curve")
-        mk = f.scatter("v", "tau", source=self.marker_src, size=13, fill_color=COLORS["marker"][0],
-                       line_color="white", line_width=2, name="tau_marker")
-        f.add_layout(Arrow(end=NormalHead(size=11, fill_color="#14213d", line_color="#14213d"),
-                           source=self.arrow_tau, x_start="x0", y_start="y0", x_end="x1", y_end="y1",
-                           line_width=2, line_color="#14213d", name="tau_arrow"))
-        f.add_tools(HoverTool(renderers=[cur], tooltips=[("v", "@v{0.000e} m/s"), ("\u03c4", "@tau{0.000e} s"),
-                                                         ("\u03b5", "@eps{0.0000}")], mode="vline"))
+        cf = figures.tau_figure(self.src, self.ref_src, self.marker_src, self.arrow_tau, x_range=self.eps_fig.x_range)
+        f, self._tau_legend = cf.fig, cf.legend
         f.on_event(Tap, self._on_tap)
-        self._tau_legend = Legend(items=[("current", [cur]), ("reference (preset)", [ref]),
-                                         ("elastic (eq. 4, this target): \u03c4 \u221d v^\u22121/5", [el]), ("traced v", [mk])],
-                                  location="bottom_left", background_fill_alpha=0.85, label_text_font_size="9.5pt",
-                                  spacing=0, padding=6)
-        f.add_layout(self._tau_legend)
-        dodge_legend(f, self._tau_legend, self.marker_src, "v", "tau")
         return f
 
     def _trace_figure(self):
-        f = self._base_fig(title="Overlap, rate and forces (each / its max)",
-                           x_axis_label="reduced time t / T", y_axis_label="normalised [-]",
-                           x_range=Range1d(0.0, 3.3), y_range=Range1d(-1.15, 1.15))
-        f.height = 300
-        f.toolbar_location = "below"  # above, it runs into the title on a narrow screen
-        items = []
-        for key, label, dash in (("delta", "\u03b4", "solid"), ("ddelta", "d\u03b4/dt", "solid"),
-                                 ("F_total", "F total", "solid"), ("F_el", "F elastic", "dashed"),
-                                 ("F_dis", "F dissipative", "dashed")):
-            r = f.line("t", key, source=self.trace_src, line_color=COLORS[key][0], line_width=2.5,
-                       line_dash=dash, name=f"trace_{key}")
-            items.append((label, [r]))
-        self.end_span = Span(location=0, dimension="height", line_color="#14213d", line_dash="dotdash",
-                             line_width=1.5)
-        f.add_layout(self.end_span)
-        f.scatter("t", "y", source=self.trace_end, size=10, fill_color=COLORS["delta"][0], line_color="white",
-                  name="trace_residual")
-        self.end_label = Label(x=8, x_units="screen", y=-1.1, text="", text_font_size="9.5pt",
-                               text_color="#14213d", background_fill_color="white", background_fill_alpha=0.8,
-                               text_align="left")
-        f.add_layout(self.end_label)
-        self._trace_legend = Legend(items=items, location="top_left", background_fill_alpha=0.0,
-                                    label_text_font_size="9.5pt", spacing=2, padding=4, border_line_alpha=0)
-        f.add_layout(self._trace_legend, "right")
-        return f
+        tf = figures.trace_figure(self.trace_src, self.trace_end, title="Overlap, rate and forces (each / its max)")
+        self._trace_legend, self.end_span, self.end_label = tf.legend, tf.end_span, tf.end_label
+        return tf.fig
 
     def _install_clientside(self):
         from .animation import N_FRAMES, POST, PRE
@@ -528,7 +391,7 @@ class Dashboard:
                            f"{html.escape(type(exc).__name__)}: {html.escape(str(exc))}")
 
     # ------------------------------------------------------------------ updates
-    @_bokeh_edit
+    @bokeh_edit
     def update_curves(self):
         st = self.state
         try:
@@ -596,7 +459,7 @@ class Dashboard:
                      f"with \u03b5 = {eps_lab:.2f} at 1 m/s.")
         return text
 
-    @_bokeh_edit
+    @bokeh_edit
     def update_point(self):
         st = self.state
         try:
@@ -617,7 +480,7 @@ class Dashboard:
         on the next tick the lock is free and the new curves are written at once. Several parameter
         changes in one tick (a preset, a link) give one recompute.
         """
-        doc = _served_doc()
+        doc = served_doc()
         if _Batch.active or doc is None:
             (self.update_curves if what == "curves" else self.update_point)()
             return
@@ -641,7 +504,7 @@ class Dashboard:
         collision integrates; outside one (tests, notebooks) the trace is computed at once. Several
         requests before the next tick give one trace.
         """
-        doc = _served_doc()
+        doc = served_doc()
         pt = getattr(self, "_point", None)
         if doc is None or (pt is not None and store.trace_from_table(criterion=self.state.criterion, beta=pt.beta)):
             self.update_trace()  # a table lookup (~1 ms): in the same message as the curves
@@ -673,7 +536,7 @@ class Dashboard:
     def _trace_busy(self, flag: bool):
         self.trace_pane.loading = flag
 
-    @_bokeh_edit
+    @bokeh_edit
     def _trace_failed(self, exc: Exception):
         self._error("The collision trace", exc, kind="trace")
         self._render_readout(None)
@@ -683,7 +546,7 @@ class Dashboard:
         if self._trace_job is not None:
             self._trace_job.close()
 
-    @_bokeh_edit
+    @bokeh_edit
     def update_trace(self):
         """Compute the trace here and show it: a table lookup, or an integration outside a server
         session (tests, notebooks)."""
@@ -700,7 +563,7 @@ class Dashboard:
             return
         self._show_trace(tr)
 
-    @_bokeh_edit
+    @bokeh_edit
     def _show_trace(self, tr, energy=None):
         """Show a trace and its animation; ``energy`` (:func:`explorer.store.energy`) as computed with
         it in the worker pool, else looked up here (a table lookup in a server session)."""
@@ -751,7 +614,7 @@ class Dashboard:
         self.readout.object = (f"<div style='font-weight:600;margin-bottom:4px'>At v = {v} m/s</div>"
                                f"<table class='hkk-readout'>{body}</table>")
 
-    @_bokeh_edit
+    @bokeh_edit
     def update_notes(self):
         st = self.state
         notes = []
@@ -765,7 +628,7 @@ class Dashboard:
                          "the curves above are without gravity.")
         self.physics_notes.object = "<br>".join(notes)
 
-    @_bokeh_edit
+    @bokeh_edit
     def apply_projector(self):
         """Projector mode: large type, thick lines, high-contrast colours, no toolbars or side notes."""
         big = self.state.projector
@@ -775,7 +638,7 @@ class Dashboard:
         an.fig.title.text_font_size = "16pt" if big else "11pt"
         an.fig.xaxis.axis_label_text_font_size = "14pt" if big else "10pt"
         an.fig.xaxis.major_label_text_font_size = "13pt" if big else "9.5pt"
-        an._clock_text.glyph.text_font_size = "16pt" if big else "11pt"
+        an.clock_text.glyph.text_font_size = "16pt" if big else "11pt"
         an.values_label.text_font_size = "14pt" if big else "10pt"
         # fixed-width buttons: wide enough for the projector's larger type
         for w, (small_w, big_w) in ((an.play, (96, 130)), (an.back, (70, 100)), (an.fwd, (70, 100)),
@@ -787,13 +650,7 @@ class Dashboard:
         self.trace_fig.select_one({"name": "anim_cursor_line"}).glyph.line_width = 4 if big else 2
         for f in (self.eps_fig, self.tau_fig, self.trace_fig):
             f.toolbar_location = None if big else ("below" if f is self.trace_fig else "above")
-            f.title.text_font_size = "17pt" if big else "12pt"
-            for ax in (f.xaxis, f.yaxis):
-                ax.axis_label_text_font_size = "16pt" if big else "11pt"
-                ax.major_label_text_font_size = "14pt" if big else "9.5pt"
-                ax.axis_line_width = 2 if big else 1
-            f.background_fill_color = "#ffffff" if big else "#fbfcfd"
-            f.grid.grid_line_color = "#c4cad1" if big else "#e6e9ed"
+            figures.dress(f, big)
             for r in f.renderers:
                 glyph = getattr(r, "glyph", None)
                 if glyph is None or not hasattr(glyph, "line_width"):
@@ -804,9 +661,7 @@ class Dashboard:
                        "eps_large_guide": "guide"}.get(name, name.replace("trace_", ""))
                 if key in COLORS and hasattr(glyph, "line_color"):
                     glyph.line_color = COLORS[key][k]
-        for lg in (self._eps_legend, self._tau_legend, self._trace_legend):
-            lg.label_text_font_size = "13pt" if big else "9.5pt"
-        self.end_label.text_font_size = "13pt" if big else "9.5pt"
+        self.end_label.text_font_size = TEXT_SIZES["legend"][k]
         for name, w in (("current", 5 if big else 3),):
             for f, rn in ((self.eps_fig, "eps_curve"), (self.tau_fig, "tau_curve")):
                 f.select_one({"name": rn}).glyph.line_width = w
