@@ -1,4 +1,5 @@
-"""``explorer`` console script (also ``python -m explorer``): ``serve`` the dashboard, ``export`` a page.
+"""``explorer`` console script (also ``python -m explorer``): ``serve`` the dashboard, ``export`` a page,
+draw the paper's ``figures``.
 
 Subcommands are a name -> (help, configure, run, example) table (:data:`COMMANDS`). The parser
 convention is the physics command line's (:mod:`physics.cliparse`): ``--version``, a description,
@@ -79,12 +80,34 @@ def _run_export(args: argparse.Namespace) -> int:
     return run_cli(args)
 
 
+def _configure_figures(p: argparse.ArgumentParser) -> None:
+    from .paper_figures import FIGURES
+
+    p.add_argument("--out", default="assets", metavar="DIR",
+                   help="existing directory for fig1.png ... fig6.png (default assets, relative to the current "
+                        "directory: the checkout's pictures)")
+    p.add_argument("--only", action="append", default=None, metavar="NAME",
+                   help=f"only this figure (repeatable): {', '.join(FIGURES)}")
+
+
+def _run_figures(args: argparse.Namespace) -> int:
+    from .paper_figures import build_all
+
+    try:
+        build_all(args.only, out=args.out, progress=sys.stderr)
+    except ValueError as exc:
+        return cliparse.fail("explorer figures", exc)
+    return 0
+
+
 #: Subcommands: name -> (help, configure(parser), run(args) -> exit code, example).
 COMMANDS = {
     "serve": ("serve the dashboard at / (localhost by default)", _configure_serve, _run_serve,
               "explorer serve --port 5006 --show"),
     "export": ("write the dashboard as one self-contained, offline, interactive HTML file", _configure_export,
                _run_export, "explorer export mcc.html --preset mcc --d 3e-4"),
+    "figures": ("regenerate the paper's Figs. 1-6 as PNGs (progress on stderr; about a minute)", _configure_figures,
+                _run_figures, "explorer figures --out assets --only fig2"),
 }
 
 

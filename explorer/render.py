@@ -7,12 +7,14 @@ and every network request is refused, so rendering works offline.
 
 from __future__ import annotations
 
+import struct
 import tempfile
+import zlib
 from pathlib import Path
 
 from .serving import launch_chromium
 
-__all__ = ["save_png", "html_to_png", "BOKEH_READY"]
+__all__ = ["save_png", "html_to_png", "BOKEH_READY", "png_text", "write_png_text"]
 
 
 #: JS: a Bokeh document is on the page and laid out.
@@ -56,7 +58,61 @@ def html_to_png(html_path, png_path, *, width: int = 900, height: int = 600, sca
     return png_path
 
 
-def save_png(obj, path, *, width: int = 900, height: int = 600, scale: float = 2.0, title: str = "figure") -> Path:
+_PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+def _chunks(data: bytes):
+    """(type, body, start, end) of every chunk of a PNG file's bytes."""
+    if not data.startswith(_PNG_SIGNATURE):
+        raise ValueError("not a PNG file")
+    i = len(_PNG_SIGNATURE)
+    while i < len(data):
+        (n,) = struct.unpack(">I", data[i:i + 4])
+        kind = data[i + 4:i + 8]
+        yield kind, data[i + 8:i + 8 + n], i, i + 12 + n
+        i += 12 + n
+
+
+def write_png_text(path, text: dict) -> Path:
+    """Add ``text`` (keyword -> value, Latin-1) to the PNG at ``path`` as ``tEXt`` chunks after its header.
+
+    PNG keywords are 1-79 Latin-1 characters; the standard ones include ``Title``, ``Software``,
+    ``Source`` and ``Description``. Existing ``tEXt`` chunks with the same keywords are replaced.
+    """
+    path = Path(path)
+    data = path.read_bytes()
+    chunks = list(_chunks(data))
+    keys = {k.encode("latin-1") for k in text}
+    new = b""
+    for key, value in text.items():
+        k = key.encode("latin-1")
+        if not 1 <= len(k) <= 79 or b"\0" in k:
+            raise ValueError(f"key = {key!r} is not a PNG keyword; valid: 1 to 79 Latin-1 characters, no NUL")
+        body = k + b"\0" + str(value).encode("latin-1", "replace")
+        new += struct.pack(">I", len(body)) + b"tEXt" + body + struct.pack(">I", zlib.crc32(b"tEXt" + body))
+    out = bytearray(_PNG_SIGNATURE)
+    for kind, body, start, end in chunks:
+        if kind == b"tEXt" and body.split(b"\0", 1)[0] in keys:
+            continue
+        out += data[start:end]
+        if kind == b"IHDR":
+            out += new
+    path.write_bytes(bytes(out))
+    return path
+
+
+def png_text(path) -> dict:
+    """The ``tEXt`` chunks of the PNG at ``path`` as keyword -> value."""
+    out = {}
+    for kind, body, _start, _end in _chunks(Path(path).read_bytes()):
+        if kind == b"tEXt":
+            k, _, v = body.partition(b"\0")
+            out[k.decode("latin-1")] = v.decode("latin-1")
+    return out
+
+
+def save_png(obj, path, *, width: int = 900, height: int = 600, scale: float = 2.0, title: str = "figure",
+             text: dict | None = None) -> Path:
     """Write ``obj`` (a Bokeh model or layout) to ``path`` as a PNG (see :func:`html_to_png`).
 
     Parameters
@@ -69,6 +125,8 @@ def save_png(obj, path, *, width: int = 900, height: int = 600, scale: float = 2
         Viewport in CSS pixels.
     scale : float
         Device pixel ratio (2 gives crisp text).
+    text : dict, optional
+        Provenance written into the PNG's ``tEXt`` chunks (:func:`write_png_text`).
     """
     from bokeh.embed import file_html
     from bokeh.resources import INLINE
@@ -77,4 +135,5 @@ def save_png(obj, path, *, width: int = 900, height: int = 600, scale: float = 2
     with tempfile.TemporaryDirectory() as tmp:
         page_file = Path(tmp) / "figure.html"
         page_file.write_text(html, encoding="utf-8")
-        return html_to_png(page_file, path, width=width, height=height, scale=scale)
+        png = html_to_png(page_file, path, width=width, height=height, scale=scale)
+    return write_png_text(png, text) if text else png

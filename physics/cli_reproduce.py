@@ -5,9 +5,9 @@
     project, difference, status; then one note per claim).
 ``--json``
     prints the rows as a list of objects with keys ``claim, source, paper, project, status, note``.
-``--figures [DIR]``
-    also regenerates ``DIR/fig1.png`` ... ``DIR/fig6.png`` (default ``assets``, relative to the current
-    directory: the checkout's pictures; :mod:`physics.figures`), with progress on stderr.
+``--figures``
+    refused with one line: the paper's figures are drawn by the explorer, ``explorer figures [--out DIR]``
+    (their numbers come from :mod:`physics.figure_data`).
 ``--claim NAME``
     only the named claims (repeatable).
 ``--write [PATH]``
@@ -23,15 +23,19 @@ import json
 import sys
 from pathlib import Path
 
-__all__ = ["register", "REPORT", "FIGURES_DIR"]
+__all__ = ["register", "REPORT", "FIGURES_MOVED"]
 
-#: Where ``--write`` puts the Markdown report (relative to the current directory), and ``--figures`` the PNGs.
+#: Where ``--write`` puts the Markdown report (relative to the current directory).
 REPORT = Path("assets") / "reproduction.md"
-FIGURES_DIR = Path("assets")
+#: What ``--figures`` answers: the figures are drawn outside the physics package.
+FIGURES_MOVED = "--figures moved: the paper's figures are drawn by the explorer; run: explorer figures --out DIR"
 
 
 def _reproduce(args) -> int:
     from . import reproduce
+
+    if args.figures is not None:  # before any work: the report is not wanted without its figures
+        raise ValueError(FIGURES_MOVED)
 
     rows = reproduce.run(args.claim, progress=sys.stderr if args.verbose else None)
     if args.json:
@@ -44,12 +48,6 @@ def _reproduce(args) -> int:
             raise ValueError(f"write = {str(out)!r}: directory {str(out.parent)!r} does not exist")
         out.write_text(reproduce.to_markdown(rows), encoding="utf-8")
         sys.stderr.write(f"wrote {out}\n")
-    if args.figures:
-        from . import figures
-
-        if not Path(args.figures).is_dir():
-            raise ValueError(f"figures = {args.figures!r} is not a directory")
-        figures.build_all(out=Path(args.figures), progress=sys.stderr)
     return 0
 
 
@@ -58,8 +56,8 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("reproduce", help="recompute every quantitative claim of the paper")
     p.add_argument("--json", action="store_true",
                    help="print a list of {claim, source, paper, project, status, note} objects")
-    p.add_argument("--figures", nargs="?", const=str(FIGURES_DIR), default=None, metavar="DIR",
-                   help="also regenerate DIR/fig1.png ... fig6.png (DIR: assets)")
+    p.add_argument("--figures", nargs="?", const="assets", default=None, metavar="DIR",
+                   help="moved: the figures are drawn by `explorer figures [--out DIR]`")
     p.add_argument("--claim", action="append", default=None, metavar="NAME",
                    help="only this claim (repeatable; names as in the notes, e.g. eps-0.612)")
     p.add_argument("--write", nargs="?", const=str(REPORT), default=None, metavar="PATH",

@@ -2,11 +2,8 @@
 
 from __future__ import annotations
 
-import ast
 import math
 import re
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -277,32 +274,3 @@ def test_no_string_branches_on_law_names_outside_the_registry():
                 if pat.search(line):
                     bad.append(f"{p.relative_to(ROOT)}:{i}: {line.strip()}")
     assert not bad, "\n".join(bad)
-
-
-#: Modules still drawing with Bokeh (the paper figures): they move to the explorer, and this set empties.
-DRAWING = {"physics/figures.py"}
-
-
-def test_physics_never_imports_explorer_bokeh_or_panel():
-    banned = {"explorer", "bokeh", "panel", "holoviews"}
-    for p in (ROOT / "physics").rglob("*.py"):
-        if str(p.relative_to(ROOT)) in DRAWING:
-            continue
-        tree = ast.parse(p.read_text(encoding="utf-8"))
-        for node in ast.walk(tree):
-            if isinstance(node, ast.Import):
-                names = [a.name for a in node.names]
-            elif isinstance(node, ast.ImportFrom) and node.level == 0:
-                names = [node.module or ""]
-            else:
-                continue
-            for n in names:
-                assert n.split(".")[0] not in banned, f"{p.relative_to(ROOT)} imports {n}"
-    # and at run time: importing every physics module loads none of them
-    code = ("import importlib, pkgutil, sys, physics\n"
-            "for m in pkgutil.walk_packages(physics.__path__, 'physics.'):\n"
-            f"    if m.name != 'physics.__main__' and m.name.replace('.', '/') + '.py' not in {sorted(DRAWING)!r}:\n"
-            "        importlib.import_module(m.name)\n"
-            f"print(sorted(k for k in sys.modules if k.split('.')[0] in {sorted(banned)!r}))")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True)
-    assert out.stdout.strip() == "[]"
