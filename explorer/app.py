@@ -25,7 +25,7 @@ from explorer.tour import TourPanel, apply_step  # noqa: E402
 from explorer.transport import configure as configure_transport  # noqa: E402
 from explorer.layout import MAIN_BASIS, PLOT_BASIS, SECTION_WIDTH, SIDEBAR_BASIS, flex_item, served_template  # noqa: E402
 from explorer.theme import CARD, CSS, INK, PAGE_STYLE, PROJECTOR_PAGE_STYLE, RULE  # noqa: E402
-from explorer.views import Dashboard, html_pane  # noqa: E402
+from explorer.views import Dashboard, card, html_pane  # noqa: E402
 
 __all__ = ["create_app", "HELP"]
 
@@ -101,21 +101,18 @@ def create_app(state: DashboardState | None = None) -> pn.viewable.Viewable:
         flex_wrap="wrap", align_items="flex-start", sizing_mode="stretch_width", margin=0,
     )
     # collapsible: on a projector the plots get the screen; the controls are one click away
-    controls = pn.Card(sections, title="Controls", collapsed=bool(state.projector), styles={
-        **CARD, "padding": "4px 4px 10px 4px", **flex_item(SIDEBAR_BASIS, 1, 0)}, margin=(8, 6),
-        header_background="#ffffff", sizing_mode="stretch_width", css_classes=["hkk-controls"])
+    controls = card(sections, title="Controls", collapsed=bool(state.projector), styles={
+        "padding": "4px 4px 10px 4px", **flex_item(SIDEBAR_BASIS, 1, 0)}, margin=(8, 6), css_classes=["hkk-controls"])
     plots = pn.FlexBox(pn.pane.Bokeh(dash.eps_fig, margin=0, sizing_mode="stretch_width"),
                        pn.pane.Bokeh(dash.tau_fig, margin=0, sizing_mode="stretch_width"),
                        flex_wrap="wrap", styles=CARD, margin=(6, 6), sizing_mode="stretch_width")
     readout = pn.Column(html_pane(f"<div style='font-weight:650;color:{INK}'>Readout</div>", margin=(4, 8)),
                         dash.readout, styles={**CARD, "flex": "1 1 360px"}, margin=(6, 6),  # never narrower than its table
                         sizing_mode="stretch_width")
-    help_card = pn.Card(html_pane(HELP, sizing_mode="stretch_width"), title="What am I seeing?", collapsed=True,
-                        styles=CARD, margin=(6, 6), header_background="#ffffff", sizing_mode="stretch_width")
+    help_card = card(html_pane(HELP, sizing_mode="stretch_width"), title="What am I seeing?", collapsed=True)
     tour = TourPanel(state)
-    anim_card = pn.Card(pn.pane.Bokeh(dash.animation.layout, margin=0, sizing_mode="stretch_width"),
-                        title="Animation — the traced collision (space: play/pause, ← →: step)",
-                        styles=CARD, margin=(6, 6), header_background="#ffffff", sizing_mode="stretch_width")
+    anim_card = card(pn.pane.Bokeh(dash.animation.layout, margin=0, sizing_mode="stretch_width"),
+                     title="Animation — the traced collision (space: play/pause, ← →: step)")
     dash.anim_card = anim_card  # collapsed, the animation is not updated; opened, it catches up
     anim_card.param.watch(lambda e: dash.update_trace() if not e.new else None, "collapsed")
     gravity_view, cohesion_view = GravityView(state), CohesionView(state)  # shown only when switched on

@@ -18,8 +18,8 @@ import panel as pn
 from physics.dem import DEM_TARGETS, dem_run, engine_note
 
 from .state import DashboardState, format_html
-from .theme import CARD, CSS
-from .views import html_pane, served_doc
+from .theme import CSS
+from .views import card, html_pane, served_doc
 
 __all__ = ["DemCard", "DEM_TOL"]
 
@@ -48,10 +48,9 @@ class DemCard:
                               code="navigator.clipboard && navigator.clipboard.writeText(src.value)")
         self.summary = html_pane("", sizing_mode="stretch_width", margin=(0, 8), name="dem_summary")
         self.message = html_pane("", visible=False, sizing_mode="stretch_width", margin=(0, 8))
-        self.panel = pn.Card(
+        self.panel = card(
             pn.Row(self.engine, self.copy, margin=0), self.code, self.summary, self.message,
-            title="Use in a DEM code \u2014 LAMMPS input for this collision", collapsed=True, styles=CARD,
-            margin=(6, 6), header_background="#ffffff", sizing_mode="stretch_width", stylesheets=[CSS],
+            title="Use in a DEM code \u2014 LAMMPS input for this collision", collapsed=True, stylesheets=[CSS],
             name="dem_card")
         state.param.watch(lambda *_e: self.refresh(), list(self.depends))
         self.engine.param.watch(lambda *_e: self.refresh(), "value")

@@ -19,8 +19,8 @@ from physics.tabular import to_csv
 
 from . import store
 from .state import DashboardState
-from .theme import CARD, CSS
-from .views import html_pane
+from .theme import CSS
+from .views import card, html_pane
 
 __all__ = ["DataDownloads", "curves_table", "readout_table", "trace_table", "everything"]
 
@@ -91,12 +91,11 @@ class DataDownloads:
             mk("all (JSON)", lambda: self._file(lambda: json.dumps(everything(self.state), indent=1), "data"),
                "hkk-data.json"),
         ]
-        self.panel = pn.Card(
+        self.panel = card(
             html_pane("<span class='hkk-note'>The current state's numbers at full precision (SI units; "
-                  "the first CSV line names the parameters).</span>", sizing_mode="stretch_width", margin=(0, 8)),
+                      "the first CSV line names the parameters).</span>", sizing_mode="stretch_width", margin=(0, 8)),
             pn.FlexBox(*self.buttons, flex_wrap="wrap", margin=0, sizing_mode="stretch_width"), self.message,
-            title="Data out \u2014 CSV and JSON", collapsed=False, styles=CARD, margin=(6, 6),
-            header_background="#ffffff", sizing_mode="stretch_width", stylesheets=[CSS], name="data_out")
+            title="Data out \u2014 CSV and JSON", collapsed=False, stylesheets=[CSS], name="data_out")
 
     def _file(self, text_of, what):
         try:

@@ -16,7 +16,6 @@ from pathlib import Path
 import numpy as np
 
 from physics import figure_data as FD
-from physics.master import K_FORCE
 
 from .theme import BLUE, FONT_STACK, GREEN, GREY, INK, ORANGE, TEXT, VERMILION, YELLOW
 

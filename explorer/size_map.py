@@ -26,8 +26,8 @@ from physics.geometry import target_geometry
 from physics.reduced import beta as _beta
 
 from .state import DashboardState
-from .theme import CARD, CSS
-from .views import html_pane, apply_soon
+from .theme import CSS
+from .views import apply_soon, card, html_pane
 
 __all__ = ["SizeMap", "map_data", "constant_eps_line", "V_RANGE", "D_RANGE", "LEVELS", "FIG5B_DIAMETERS"]
 
@@ -103,10 +103,8 @@ class SizeMap:
         # Empty until first opened: the plot (~2 s to build and render) costs a page nothing until wanted.
         self.slot = pn.Column(margin=0, sizing_mode="stretch_width")
         caption = html_pane(CAPTION, css_classes=["hkk-note"], sizing_mode="stretch_width", margin=(0, 10))
-        self.panel = pn.Card(self.message, self.slot, caption,
-                             title="Size map \u2014 \u03b5 over v and d (tap to trace)", collapsed=True,
-                             styles=CARD, margin=(6, 6), header_background="#ffffff", sizing_mode="stretch_width",
-                             stylesheets=[CSS], name="size_map")
+        self.panel = card(self.message, self.slot, caption, title="Size map \u2014 \u03b5 over v and d (tap to trace)",
+                          collapsed=True, stylesheets=[CSS], name="size_map")
         self.panel.param.watch(lambda e: self.open() if not e.new else None, "collapsed")
 
     def open(self):

@@ -27,7 +27,7 @@ from .presets import PRESETS
 from .state import UNITS, DashboardState, LinkReading, format_html, format_si, parse_entry
 from .theme import CARD, COLORS, CSS, TEXT_SIZES
 
-__all__ = ["Dashboard", "LogControl", "tau_axis_range", "html_pane", "served_doc", "bokeh_edit", "apply_soon"]
+__all__ = ["Dashboard", "LogControl", "tau_axis_range", "html_pane", "card", "served_doc", "bokeh_edit", "apply_soon"]
 
 LABELS = {
     "E": ("E", "Young's modulus"), "D": ("D", "damping constant"), "d": ("d", "diameter"),
@@ -72,6 +72,14 @@ def tau_axis_range(v, tau, tau_el, current=None, window=V_WINDOW, pad=clientside
 def html_pane(text: str, **kw) -> pn.pane.HTML:
     """An HTML pane with the page's stylesheet (:data:`explorer.theme.CSS`)."""
     return pn.pane.HTML(text, stylesheets=[CSS], **kw)
+
+
+def card(*objects, title: str, **kw) -> pn.Card:
+    """A collapsible card in the page's style (:data:`explorer.theme.CARD`, a white header); ``kw`` as
+    for ``pn.Card`` (given ``styles`` are added to the card's)."""
+    styles = {**CARD, **kw.pop("styles", {})}
+    kw = {"margin": (6, 6), "header_background": "#ffffff", "sizing_mode": "stretch_width", **kw}
+    return pn.Card(*objects, title=title, styles=styles, **kw)
 
 
 class _Batch:
@@ -285,9 +293,7 @@ class Dashboard:
         self.animation = Animation(None, st.target, d=st.d, link_figure=self.trace_fig, strip=False)
         self._install_clientside()
         self.trace_pane = pn.pane.Bokeh(self.trace_fig, margin=0, sizing_mode="stretch_width")
-        self.trace_card = pn.Card(self.trace_pane,
-                                  title="Fig. 1 \u2014 one collision at v", collapsed=False, styles=CARD,
-                                  margin=(6, 6), header_background="#ffffff", sizing_mode="stretch_width")
+        self.trace_card = card(self.trace_pane, title="Fig. 1 \u2014 one collision at v", collapsed=False)
         self.trace_card.param.watch(lambda e: self._schedule_trace() if not e.new else None, "collapsed")
         # --- wiring --------------------------------------------------------------------------
         st.param.watch(lambda *_e: self._request("curves"), ["E", "nu", "rho", "D", "d", "target", "criterion",

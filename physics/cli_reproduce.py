@@ -34,7 +34,7 @@ FIGURES_MOVED = "--figures moved: the paper's figures are drawn by the explorer;
 def _reproduce(args) -> int:
     from . import reproduce
 
-    if args.figures is not None:  # before any work: the report is not wanted without its figures
+    if args.figures is not None:  # refused before the claims are computed (they take a while)
         raise ValueError(FIGURES_MOVED)
 
     rows = reproduce.run(args.claim, progress=sys.stderr if args.verbose else None)

@@ -188,3 +188,18 @@ def test_the_private_import_check_can_fail(tmp_path):
                               encoding="utf-8")
     bad = _private_imports(pkg, tmp_path)
     assert len(bad) == 2 and "_CARD" in bad[0] and "_validate" in bad[1]
+
+
+def test_every_card_of_the_served_page_has_the_theme_card_look():
+    import panel as pn
+
+    from explorer.app import create_app
+    from explorer.theme import CARD
+
+    root = create_app()
+    cards = list(root.select(pn.Card))
+    assert len(cards) >= 6  # controls, Fig. 1, animation, size map, data out, DEM, help
+    look = {k: v for k, v in CARD.items() if k != "padding"}  # the controls card pads itself
+    for c in cards:
+        assert {k: c.styles.get(k) for k in look} == look, c.title
+        assert c.header_background == "#ffffff", c.title
