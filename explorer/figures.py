@@ -135,7 +135,8 @@ def eps_figure(curves, reference, marker, arrows, *, ref_x: str = "v", large_lab
     mk = _marker(f, marker, "eps", "eps_marker")
     f.add_layout(_arrow(arrows, "eps_arrow"))
     f.add_tools(HoverTool(renderers=[cur], mode="vline", tooltips=[
-        ("v", "@v{0.000e} m/s"), ("\u03b5", "@eps{0.0000}"), ("\u03c4", "@tau{0.000e} s"), ("\u03b2", "@beta{0.000e}")]))
+        ("v", "@v{0.000e} m/s"), ("\u03b5", "@eps{0.0000}"), ("\u03c4", "@tau{0.000e} s"),
+        ("\u03b2", "@beta{0.000e}")]))
     lg = legend([("current", [cur]), ("reference (preset)", [ref]),
                  ("small v: 1\u2212\u03b5 \u2248 C\u2081\u03b2 \u221d v^1/5", [small]), (large_label, [large]),
                  (marker_label, [mk])])

@@ -126,8 +126,9 @@ def fig2(data: FD.Fig23Data | None = None):
     _label(p, float(va[j]) * 1.5, float(d.eps_overlap_asymptote[j]), "gradient \u22121", color=GREEN, size="14px")
     _legend(p, "bottom_left")
     cap = ("Both criteria give the same \u03b5 at low v and separate where damping dominates. Asymptotes: "
-           "\u03b5 \u2192 (3/2)^(2/3) \u03b2^(\u22125/3) \u221d v^(\u22121/3) (force) and \u03b5 \u2192 C \u03b2^(\u22125) "
-           "\u221d v^(\u22121) (overlap); \u03b2 \u221d v^(1/5). The paper prints these gradients in the figure.")
+           "\u03b5 \u2192 (3/2)^(2/3) \u03b2^(\u22125/3) \u221d v^(\u22121/3) (force) and "
+           "\u03b5 \u2192 C \u03b2^(\u22125) \u221d v^(\u22121) (overlap); \u03b2 \u221d v^(1/5). "
+           "The paper prints these gradients in the figure.")
     return _column(p, _caption(cap))
 
 

@@ -84,7 +84,8 @@ table.hkk-readout td:last-child {{ white-space: normal; }}
 table.hkk-params td {{ padding: 1px 10px 1px 0; white-space: nowrap; }}
 table.hkk-tour-table {{ table-layout: fixed; width: 100%; }}
 table.hkk-tour-table td, table.hkk-tour-table th {{ white-space: normal; padding: 3px 6px; vertical-align: top; }}
-table.hkk-tour-table th {{ color: {MUTED}; font-weight: 600; font-size: 0.9em; border-bottom: 1px solid {GRID_PROJECTOR}; }}
+table.hkk-tour-table th {{ color: {MUTED}; font-weight: 600; font-size: 0.9em;
+                          border-bottom: 1px solid {GRID_PROJECTOR}; }}
 table.hkk-tour-table td.val {{ width: 19%; }}
 table.hkk-tour-table td:first-child {{ width: 46%; }}
 """

@@ -28,7 +28,7 @@ def _figure_of(models, glyph_name):
     from bokeh.plotting import figure
 
     for m in models:
-        if isinstance(m, figure) and m.select_one({"name": glyph_name}) is not None:
+        if isinstance(m, figure) and any(r.name == glyph_name for r in m.renderers):
             return m
     raise AssertionError(f"no figure holds {glyph_name!r}")
 
@@ -47,9 +47,9 @@ def _look(fig):
     out["legends"] = [(lg.label_text_font_size, lg.background_fill_alpha, lg.spacing, lg.padding,
                        [getattr(it.label, "value", it.label) for it in lg.items][:3]) for lg in fig.legend]
     glyphs = {}
-    for r in fig.select({"type": GlyphRenderer}):
+    for r in fig.renderers:
         # the builder's glyphs (the served trace also holds the animation's cursor)
-        if r.name and r.name.split("_")[0] in SHARED:
+        if isinstance(r, GlyphRenderer) and r.name and r.name.split("_")[0] in SHARED:
             glyphs[r.name] = {k: getattr(r.glyph, k) for k in GLYPH_PROPS if hasattr(r.glyph, k)}
     out["glyphs"] = glyphs
     return out
