@@ -18,7 +18,7 @@ import panel as pn
 from physics.dem import DEM_TARGETS, dem_run, engine_note
 
 from .state import DashboardState, format_html
-from .theme import CSS
+from .theme import CODE_CSS, CSS
 from .views import card, html_pane, served_doc
 
 __all__ = ["DemCard", "DEM_TOL"]
@@ -41,8 +41,7 @@ class DemCard:
                                                   margin=(4, 8))
         self.code = pn.widgets.TextAreaInput(value="", disabled=True, height=150, sizing_mode="stretch_width",
                                              margin=(4, 8),
-                                             stylesheets=[":host textarea {font-family: ui-monospace, "
-                                                          "monospace; font-size: 12px; opacity: 1}"])
+                                             stylesheets=[CODE_CSS])
         self.copy = pn.widgets.Button(label="Copy the lines", color="primary", width=150, margin=(4, 8))
         self.copy.js_on_click(args={"src": self.code},
                               code="navigator.clipboard && navigator.clipboard.writeText(src.value)")

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 __all__ = ["BLUE", "ORANGE", "GREEN", "VERMILION", "PURPLE", "SKY", "YELLOW", "GREY", "INK", "TEXT", "MUTED",
            "RULE", "PAGE_BG", "PLOT_BG", "PLOT_OUTLINE", "GRID", "GRID_PROJECTOR", "FONT_STACK", "COLORS",
-           "TEXT_SIZES", "CARD", "CSS", "PAGE_STYLE", "PROJECTOR_PAGE_STYLE"]
+           "TEXT_SIZES", "CARD", "CSS", "CODE_CSS", "PAGE_STYLE", "PROJECTOR_PAGE_STYLE"]
 
 # --- Okabe-Ito ------------------------------------------------------------------------------------
 BLUE, ORANGE, GREEN, VERMILION, PURPLE, SKY, YELLOW = (
@@ -89,3 +89,6 @@ table.hkk-tour-table th {{ color: {MUTED}; font-weight: 600; font-size: 0.9em;
 table.hkk-tour-table td.val {{ width: 19%; }}
 table.hkk-tour-table td:first-child {{ width: 46%; }}
 """
+
+#: A read-only text area that shows code (the DEM card's input lines).
+CODE_CSS = ":host textarea { font-family: ui-monospace, monospace; font-size: 12px; opacity: 1; }"

@@ -140,6 +140,9 @@ def test_no_stylesheet_or_card_style_is_defined_outside_the_theme():
             if isinstance(node, ast.Constant) and isinstance(node.value, str):
                 if "table.hkk-" in node.value or ".hkk-note {" in node.value or "box-shadow" in node.value:
                     bad.append(f"{p.name}:{node.lineno}")
+            elif isinstance(node, ast.keyword) and node.arg == "stylesheets" and isinstance(node.value, ast.List):
+                if any(isinstance(e, (ast.Constant, ast.JoinedStr, ast.BinOp)) for e in node.value.elts):
+                    bad.append(f"{p.name}:{node.lineno}: a stylesheet written in place")
     assert not bad, bad
 
 
