@@ -28,7 +28,7 @@ def _material(p, *, with_D: bool):
     p.add_argument("--d", type=float, required=True,
                    help="sphere diameter [m] (for a tablet: twice the curvature radius of its faces)")
     if with_D:
-        p.add_argument("--D", type=float, required=True, help="damping constant D of eq. 5 [Pa s]")
+        p.add_argument("--D", type=float, default=None, help="damping constant D of eq. 5 [Pa s] (--damping hkk)")
     p.add_argument("--g", type=float, default=None, help="gravitational acceleration [m/s^2] (default 9.80665)")
 
 
@@ -54,7 +54,8 @@ def _drop(args) -> int:
                              f"{now - t0:.0f} s\n")
 
     r = drop(E=args.E, nu=args.nu, rho=args.rho, d=args.d, D=args.D, H=args.H, g=g,
-             max_rebounds=args.max_rebounds, h_min=args.h_min, progress=progress)
+             max_rebounds=args.max_rebounds, h_min=args.h_min, progress=progress, damping=args.damping,
+             eps0=args.eps0, eta0=args.eta0)
     if args.json:
         print(json.dumps(r.to_dict()))
         return 0
@@ -68,7 +69,7 @@ def _drop(args) -> int:
                      comments=[f"drop d={args.d:g} m H={r.H:g} m g={g:g} m/s^2; eps at separation, eps_rebound "
                                "= sqrt(h/H) from the rebound", f"stopped: {r.stopped}"]), end="")
         return 0
-    print(f"# sphere d={args.d:g} m dropped from H={r.H:g} m onto a plane, g={g:g} m/s^2")
+    print(f"# sphere d={args.d:g} m dropped from H={r.H:g} m onto a plane, g={g:g} m/s^2, damping={args.damping}")
     print("# eps: at separation (contact force zero, sphere still deformed); eps_rebound: speed back at "
           "delta = 0 over the impact speed, sqrt(h/H), what a drop test measures")
     print(f"{'n':>4} {'v [m/s]':>14} {'eps [-]':>12} {'eps_rebound [-]':>16} {'tau [s]':>12}")
@@ -120,6 +121,17 @@ def register(subparsers) -> None:
     """Add ``drop`` and ``fit`` to ``subparsers`` (from ``ArgumentParser.add_subparsers``)."""
     p = subparsers.add_parser("drop", help="ball drop with gravity: rebounds, cutoff, delta_0 (Fig. 5a)")
     _material(p, with_D=True)
+    from . import laws
+    from .gravity import gravity_laws
+
+    p.add_argument("--damping", choices=gravity_laws(), default=laws.DEFAULT,
+                   help="damping law (default hkk): " + "; ".join(f"{n} ({laws.LAWS[n].reference})"
+                                                                   for n in gravity_laws()))
+    p.add_argument("--eps0", type=float, default=None, help="restitution coefficient the law is built for (" +
+                   ", ".join(n for n in gravity_laws() if "eps0" in laws.LAWS[n].param_names) + ")")
+    p.add_argument("--eta0", type=float, default=None, help="LAMMPS's damping coefficient in SI (" +
+                   ", ".join(f"{n} [{q.unit}]" for n in gravity_laws() for q in laws.LAWS[n].params
+                             if q.name == "eta0") + ")")
     p.add_argument("--H", type=float, default=None, help="drop height [m] (default 100 d)")
     p.add_argument("--max-rebounds", type=int, default=DROP_MAX_REBOUNDS,
                    help=f"rebounds integrated at most (default {DROP_MAX_REBOUNDS}); the rest of the series "

@@ -36,6 +36,22 @@ clearing needs ``eps^2 > 2 G x_end``, i.e. ``E > (2/5) x_end^{5/2} >= 0`` at sep
 then a damped oscillation (or, for large ``beta``, a creep) towards ``x_0``, where
 ``E = -(3/5) x_0^{5/2} < 0``, so this event always comes.
 
+Every damping law of :mod:`physics.laws` (``F_dis = K delta^alpha ddelta``) gets the same treatment:
+divided by ``m_eff`` and by the acceleration scale ``L/T^2 = k^(2/5) v^(6/5)`` of the collision,
+
+.. math:: x'' = -x^{3/2} - b\\,x^{\\alpha}x' + G, \\qquad
+          b = \\frac{K}{m_\\mathrm{eff}}\\,k^{-2(1+\\alpha)/5}\\,v^{(4\\alpha-1)/5}, \\qquad
+          G = g\\,k^{-2/5} v^{-6/5},
+
+(the no-gravity reduction of :mod:`physics.laws` plus the weight): ``G`` is the same group for every
+law, since gravity does not touch the contact force. The force criterion is
+``x^{3/2-alpha} + b x' = 0``, the energy ``x'^2/2 + (2/5) x^{5/2} - G x`` decreases at the rate
+``b x^alpha x'^2`` and clearing needs ``eps^2 > 2 G x_end`` as above; with ``eps = x_end^{3/2-alpha}/b``
+at separation, clearing needs ``x_end > X_c = (2 G b^2)^{1/(2 - 2 alpha)}`` (``2 G b^2`` for HKK), which
+sets the sharper sticking barrier of :func:`_integrate`. The first touch is analytic in ``s`` with
+``t = s^m`` (:attr:`physics.laws.ReducedForm.m`). A law carries ``gravity=True`` in the registry when
+this is defined for it (:func:`gravity_laws`).
+
 Direct integration is used, not a 2-D table in ``(beta, G)``: one contact costs ~3 ms at
 ``rtol = 1e-10`` (2-core machine; bound checked in ``tests/test_gravity.py``). A whole drop
 (1-33 rebounds for MCC, d = 0.1-10 mm) takes 0.08-0.18 s, a 100-point Fig. 5a curve 0.27-0.5 s;
@@ -57,7 +73,7 @@ from . import _validate as V
 from . import laws as _laws
 from .api import Collision, Material
 from .geometry import ContactGeometry
-from .reduced import beta as _beta, length_scale, time_scale
+from .reduced import length_scale, time_scale
 
 __all__ = [
     "STANDARD_GRAVITY",
@@ -78,6 +94,8 @@ __all__ = [
     "cutoff_velocity",
     "restitution_with_gravity",
     "settle",
+    "gravity_laws",
+    "check_gravity_law",
 ]
 
 #: Default bound on the rebounds :func:`drop` integrates one by one: one contact costs ~4 ms on an
@@ -91,6 +109,20 @@ V_SEARCH_MAX = 1e8
 #: Standard gravity [m/s^2] (CGPM 1901, exact). The paper's ``sqrt(2 g H) = 4.43 m/s`` at
 #: ``H = 1 m`` holds for any ``g`` between 9.79 and 9.83.
 STANDARD_GRAVITY = 9.80665
+
+
+def gravity_laws() -> tuple[str, ...]:
+    """The registered damping laws for which the ball drop is defined (``gravity=True``)."""
+    return tuple(n for n, lw in _laws.LAWS.items() if lw.gravity)
+
+
+def check_gravity_law(damping: str) -> "_laws.DampingLaw":
+    """The law ``damping``, or ``ValueError`` naming it and the laws the ball drop supports."""
+    lw = _laws.get(damping)
+    if not lw.gravity:
+        raise ValueError(f"damping = {damping!r} has no ball drop with gravity; valid: "
+                         f"{', '.join(gravity_laws())}")
+    return lw
 
 
 def gravity_group(geom: ContactGeometry, v, g: float = STANDARD_GRAVITY):
@@ -126,7 +158,7 @@ class GravityContact:
     Attributes
     ----------
     beta, G : float
-        The two groups.
+        The two groups (``beta``: the law's damping group ``b``).
     separates : bool
         True if the contact force returned to zero (force criterion) while the energy was still
         positive.
@@ -147,7 +179,9 @@ class GravityContact:
         Maximum overlap (``nan`` when sticking is proven at first touch and nothing is integrated);
         overlap at separation (``nan`` if none).
     work : float
-        Dissipated work per unit mass, ``int beta sqrt(x) x'^2 dt`` (unit ``v^2``).
+        Dissipated work per unit mass, ``int b x^alpha x'^2 dt`` (unit ``v^2``).
+    law : str
+        The damping law (:data:`physics.laws.LAWS`).
     """
 
     beta: float
@@ -160,6 +194,7 @@ class GravityContact:
     x_max: float
     x_end: float
     work: float
+    law: str = "hkk"
 
     @property
     def energy_residual(self) -> float:
@@ -171,33 +206,44 @@ class GravityContact:
 
 
 def _integrate(b: float, G: float, *, rtol: float, settle: bool = False, s_end: float | None = None,
-               dense: bool = False):
-    """Integrate ``x'' = -x^{3/2} - b sqrt(x) x' + G`` with ``t = s^2`` and the scaling of integrate.py.
+               dense: bool = False, form: "_laws.ReducedForm | None" = None):
+    """Integrate ``x'' = -x^{3/2} - b x^alpha x' + G`` with ``t = s^m`` and the scaling of integrate.py.
 
-    Events (unless ``settle``): 0 the contact force returns to zero (terminal), 1 the turning point,
-    2 the energy ``x'^2/2 + (2/5) x^{5/2} - G x`` falls to zero (terminal: the sphere can no longer
-    clear the surface). With ``settle`` the contact force is clamped at zero and nothing stops it.
+    ``form`` is the law's :class:`physics.laws.ReducedForm` (default HKK's). Events (unless
+    ``settle``): 0 the contact force returns to zero (terminal), 1 the turning point, 2 the energy
+    ``x'^2/2 + (2/5) x^{5/2} - G x`` falls below the sticking barrier (terminal: the sphere can no
+    longer clear the surface). With ``settle`` the contact force is clamped at zero and nothing stops
+    it. Returns ``(solution, q, m)``: the scaled state is ``X = q x`` at ``S = q t = s^m``.
     """
-    q = max(1.0, b) ** (2.0 / 3.0)
+    form = _laws.FORMS["sqrt"] if form is None else form
+    al, m = form.alpha, form.m
+    q = max(1.0, b) ** (1.0 / (1.0 + al))
     a = q**-2.5
-    bb = b * q**-1.5
+    bb = b * q ** (-1.0 - al)
     Gq = G / q
+    ex = 1.5 - al
 
-    kernel = _laws.FORMS["sqrt"].kernel  # the HKK form's kernel (physics.laws), with gravity added
+    kernel = form.kernel  # the law's reduced kernel (physics.laws), with gravity added
 
     def rhs(s, y):
         p = y[1]
-        ts = 2.0 * s
+        ts = m * s ** (m - 1)
         fe, fd = kernel(y[0], p, a, bb)
         f = fe + fd
         if settle and f < 0.0:
             f = 0.0
         return [ts * p, ts * (Gq - f), ts * fd * p]
 
-    def end(s, y):
-        # contact force divided by sqrt(x): positive at first touch (x = 0, p = 1)
-        x = y[0] if y[0] > 0.0 else 0.0
-        return a * x + bb * y[1]
+    if b > 0.0:
+        def end(s, y):
+            # contact force divided by x^alpha: positive at first touch (x = 0, p = 1)
+            x = y[0] if y[0] > 0.0 else 0.0
+            return a * x**ex + bb * y[1]
+    else:
+        def end(s, y):
+            # undamped: the force vanishes only with the overlap; X / S is 1 at first touch, 0 at the end
+            sm = s**m
+            return y[0] / sm if sm > 0.0 else 1.0
 
     end.terminal = True
     end.direction = -1
@@ -207,12 +253,12 @@ def _integrate(b: float, G: float, *, rtol: float, settle: bool = False, s_end: 
 
     turn.direction = -1
 
-    # Clearing needs eps^2 > 2 G x_end at a separation, where x + b x' = 0, so x_end > X_c = 2 G b^2.
-    # Once x < X_c and the energy is below the potential U(X_c) = (2/5) X_c^(5/2) - G X_c, the
-    # overlap can never again reach X_c (U rises beyond x_0 = G^(2/3)): the sphere sticks for good.
-    # With L = max(0, U(X_c)) this sharpens the plain "energy <= 0" test, which alone would follow
-    # the overdamped creep of large b (a stiff crawl lasting ~ b ln b) to the end.
-    X_c = 2.0 * G * b * b
+    # Clearing needs eps^2 > 2 G x_end at a separation, where x^(3/2 - alpha) + b x' = 0, so
+    # x_end > X_c = (2 G b^2)^(1/(2 - 2 alpha)). Once x < X_c and the energy is below the potential
+    # U(X_c) = (2/5) X_c^(5/2) - G X_c, the overlap can never again reach X_c: the sphere sticks for
+    # good. With L = max(0, U(X_c)) this sharpens the plain "energy <= 0" test, which alone would
+    # follow the overdamped creep of large b (a stiff crawl lasting ~ b ln b) to the end.
+    X_c = (2.0 * G * b * b) ** (1.0 / (2.0 - 2.0 * al))
     L = max(0.0, 0.4 * X_c * X_c * math.sqrt(X_c) - G * X_c)
 
     def energy(s, y):
@@ -224,37 +270,41 @@ def _integrate(b: float, G: float, *, rtol: float, settle: bool = False, s_end: 
     energy.terminal = True
     energy.direction = -1
     if L >= 0.5 and not settle:
-        return None, q  # below the barrier at first touch (E = 1/2): stuck from the start
+        return None, q, m  # below the barrier at first touch (E = 1/2): stuck from the start
 
     if s_end is None:
         # Generous bound on the scaled duration; the energy event always ends a sticking contact
         # (the energy tends to -(3/5) x_0^(5/2) < 0), reaching the bound is an error.
-        s_end = math.sqrt(400.0 + 40.0 * math.log1p(b) + 200.0 * q * (1.0 + b) * max(G, 1e-300) ** -0.5)
+        s_end = (400.0 + 40.0 * math.log1p(b) + 200.0 * q * (1.0 + b) * max(G, 1e-300) ** -0.5) ** (1.0 / m)
     sol = solve_ivp(rhs, (0.0, s_end), [0.0, 1.0, 0.0], method="DOP853", rtol=rtol, atol=1e-40,
                     events=None if settle else [end, turn, energy], dense_output=dense)
-    return sol, q
+    return sol, q, m
 
 
-def solve_contact_gravity(beta: float, G: float, *, rtol: float = 1e-10) -> GravityContact:
+def solve_contact_gravity(beta: float, G: float, *, rtol: float = 1e-10, law: str = "hkk") -> GravityContact:
     """One reduced contact under gravity with the force criterion (see the module docstring).
 
     Parameters
     ----------
     beta : float
-        HKK group ``c k^(-3/5) v^(1/5)`` [-], ``> 0``.
+        The law's damping group ``b`` [-], ``>= 0`` (HKK: ``c k^(-3/5) v^(1/5)``; 0: no damping, the
+        contact ends with the overlap and conserves energy).
     G : float
         Gravity group ``g k^(-2/5) v^(-6/5)`` [-], ``>= 0``.
     rtol : float
         Relative tolerance of the DOP853 integration.
+    law : str
+        A damping law of :data:`physics.laws.LAWS` with ``gravity=True`` (:func:`gravity_laws`).
     """
-    b = V.positive("beta", beta)
+    form = check_gravity_law(law).form
+    b = V.nonnegative("beta", beta)
     G = V.nonnegative("G", G)
     rtol = V.in_range("rtol", rtol, 1e-14, 1e-3)
-    sol, q = _integrate(b, G, rtol=rtol)
+    sol, q, m = _integrate(b, G, rtol=rtol, form=form)
     if sol is None:  # proven stuck at first touch (see _integrate); nothing to integrate
         nan = float("nan")
         return GravityContact(beta=b, G=G, separates=False, clears=False, eps=nan, eps_rebound=nan, tau=0.0,
-                              x_max=nan, x_end=nan, work=0.0)
+                              x_max=nan, x_end=nan, work=0.0, law=law)
     if sol.status != 1:
         raise RuntimeError(f"contact under gravity did not end (beta={b!r}, G={G!r}): {sol.message}")
     turn = sol.y_events[1]
@@ -267,18 +317,30 @@ def solve_contact_gravity(beta: float, G: float, *, rtol: float = 1e-10) -> Grav
         clears = disc > 0.0
         return GravityContact(
             beta=b, G=G, separates=True, clears=bool(clears), eps=float(eps),
-            eps_rebound=float(math.sqrt(disc)) if clears else float("nan"), tau=float(s * s / q),
-            x_max=x_max, x_end=float(x_end), work=float(w),
+            eps_rebound=float(math.sqrt(disc)) if clears else float("nan"), tau=float(s**m / q),
+            x_max=x_max, x_end=float(x_end), work=float(w), law=law,
         )
     s = sol.t_events[2][0]
     w = sol.y_events[2][0][2]
     nan = float("nan")
     return GravityContact(beta=b, G=G, separates=False, clears=False, eps=nan, eps_rebound=nan,
-                          tau=float(s * s / q), x_max=x_max, x_end=nan, work=float(w))
+                          tau=float(s**m / q), x_max=x_max, x_end=nan, work=float(w), law=law)
 
 
-def _plane_collision(E, nu, rho, d, D) -> Collision:
-    return Collision(Material(E=E, nu=nu, rho=rho, D=D), d=d, target="plane")
+def _plane_collision(E, nu, rho, d, D, damping="hkk", eps0=None, eta0=None, *, damped=True) -> Collision:
+    """The sphere on a plane with the damping law ``damping`` (which must have a ball drop). With
+    ``damped`` a law without losses (its parameter at the no-loss value) is refused: it would bounce
+    for ever."""
+    lw = check_gravity_law(damping)
+    lw.check({"D": D, "eps0": eps0, "eta0": eta0})
+    col = Collision(Material(E=E, nu=nu, rho=rho, D=0.0 if D is None else D), d=d, target="plane",
+                    damping=damping, eps0=eps0, eta0=eta0)
+    if damped and not float(col.group(1.0)) > 0.0:
+        vals = ", ".join(f"{k} = {v!r}" for k, v in col.values.items())
+        raise ValueError(f"{vals} is out of range for a ball drop (damping = {damping!r}): without damping the "
+                         "sphere never comes to rest; valid: a damping parameter with losses (D > 0, eta0 > 0 "
+                         "or eps0 < 1)")
+    return col
 
 
 @dataclass(frozen=True)
@@ -390,11 +452,13 @@ class DropResult:
 
 def _contact_at(col: Collision, v: float, g: float, rtol: float) -> GravityContact:
     geom = col.geometry
-    return solve_contact_gravity(float(col.group(v)), float(gravity_group(geom, v, g)), rtol=rtol)
+    return solve_contact_gravity(float(col.group(v)), float(gravity_group(geom, v, g)), rtol=rtol,
+                                 law=col.damping)
 
 
-def cutoff_velocity(*, E: float, nu: float, rho: float, d: float, D: float,
-                    g: float = STANDARD_GRAVITY, rtol: float = 1e-10, xtol: float = 1e-6) -> float:
+def cutoff_velocity(*, E: float, nu: float, rho: float, d: float, D: float | None = None,
+                    g: float = STANDARD_GRAVITY, rtol: float = 1e-10, xtol: float = 1e-6,
+                    damping: str = "hkk", eps0: float | None = None, eta0: float | None = None) -> float:
     """The impact velocity [m/s] below which a sphere dropped on a plane does not rebound.
 
     Found by bisection in ``ln v`` on "clears the surface" (:class:`GravityContact`), to relative
@@ -402,10 +466,10 @@ def cutoff_velocity(*, E: float, nu: float, rho: float, d: float, D: float,
     any impact velocity up to :data:`V_SEARCH_MAX` (a tiny or strongly damped sphere).
     Parameters as :func:`drop`.
     """
-    col = _plane_collision(E, nu, rho, d, D)
+    col = _plane_collision(E, nu, rho, d, D, damping, eps0, eta0, damped=False)
     g = V.positive("g", g, "m/s^2")
     xtol = V.in_range("xtol", xtol, 1e-12, 0.1)
-    if col.material.D == 0.0:
+    if float(col.group(1.0)) == 0.0:
         return 0.0
     # bracket: low enough that it sticks, high enough that it rebounds
     lo = hi = math.sqrt(g * equilibrium_overlap(col.geometry, g))
@@ -431,8 +495,9 @@ def cutoff_velocity(*, E: float, nu: float, rho: float, d: float, D: float,
 _CONTINUUM_RATE = 1e-2
 
 
-def bounce_series(*, E: float, nu: float, rho: float, d: float, D: float, v_from: float, v_to: float,
-                  g: float = STANDARD_GRAVITY, points: int = 400) -> tuple[float, float]:
+def bounce_series(*, E: float, nu: float, rho: float, d: float, D: float | None = None, v_from: float, v_to: float,
+                  g: float = STANDARD_GRAVITY, points: int = 400,
+                  damping: str = "hkk", eps0: float | None = None, eta0: float | None = None) -> tuple[float, float]:
     """Estimated rebounds and flight time [s] from an impact at ``v_from`` down to ``v_to`` [m/s].
 
     Between impacts ``v_{n+1} = eps(beta(v_n)) v_n`` with ``eps`` from the master curve without
@@ -455,14 +520,16 @@ def bounce_series(*, E: float, nu: float, rho: float, d: float, D: float, v_from
     bounces, agrees to 0.2 %.
     ``v_to = 0`` gives ``inf``.
     """
-    from . import master
+    from .api import collide
 
-    col = _plane_collision(E, nu, rho, d, D)
-    geom, Dm = col.geometry, col.material.D
+    col = _plane_collision(E, nu, rho, d, D, damping, eps0, eta0)
+    if v_to <= 0.0:
+        return math.inf, math.inf
 
     def rate(v):
-        ome = master.lookup(np.asarray(_beta(geom, Dm, v), dtype=float), "force")[1]
-        return -np.log1p(-np.minimum(ome, 1.0 - 1e-16))
+        ome = collide(np.atleast_1d(np.asarray(v, dtype=float)), target="plane", E=E, nu=nu, rho=rho, d=d,
+                      D=col.material.D, damping=col.damping, eps0=col.eps0, eta0=col.eta0).one_minus_eps
+        return -np.log1p(-np.minimum(ome, 1.0 - 1e-16)).reshape(np.shape(v))
 
     n = t = 0.0
     v = float(v_from)
@@ -475,8 +542,6 @@ def bounce_series(*, E: float, nu: float, rho: float, d: float, D: float, v_from
         t += 2.0 * v / g
     if not v > v_to:
         return n, t
-    if v_to <= 0.0:
-        return math.inf, math.inf
     u = np.linspace(math.log(v_to), math.log(v), int(points))
     vv = np.exp(u)
     dn = 1.0 / rate(vv)
@@ -514,27 +579,28 @@ CUTOFF_MAX_CONTACTS = 160
 
 
 @functools.lru_cache(maxsize=256)
-def _cutoff_cached(E, nu, rho, d, D, g, rtol):
-    return cutoff_velocity(E=E, nu=nu, rho=rho, d=d, D=D, g=g, rtol=rtol)
+def _cutoff_cached(E, nu, rho, d, D, g, rtol, damping="hkk", eps0=None, eta0=None):
+    return cutoff_velocity(E=E, nu=nu, rho=rho, d=d, D=D, g=g, rtol=rtol, damping=damping, eps0=eps0, eta0=eta0)
 
 
-def drop_cost(*, E: float, nu: float, rho: float, d: float, D: float, H: float | None = None,
+def drop_cost(*, E: float, nu: float, rho: float, d: float, D: float | None = None, H: float | None = None,
               g: float = STANDARD_GRAVITY, max_rebounds: int = DROP_MAX_REBOUNDS,
-              rtol: float = 1e-10) -> DropCost:
+              rtol: float = 1e-10,
+              damping: str = "hkk", eps0: float | None = None, eta0: float | None = None) -> DropCost:
     """A-priori cost of :func:`drop` with the same arguments (one cutoff search, ~0.1-0.5 s).
 
     A caller with a time budget calls this first and refuses, or lowers ``max_rebounds``, before
     starting the drop: the drop's rebound list then ends at that bound and reports the remainder.
     """
-    col = _plane_collision(E, nu, rho, d, D)
-    V.positive("D", D, "Pa s")
+    col = _plane_collision(E, nu, rho, d, D, damping, eps0, eta0)
     H = 100.0 * col.d if H is None else V.positive("H", H, "m")
     g = V.positive("g", g, "m/s^2")
     m = _check_max_rebounds(max_rebounds)
     m_ = col.material
-    vc = _cutoff_cached(m_.E, m_.nu, m_.rho, col.d, m_.D, g, float(rtol))
+    vc = _cutoff_cached(m_.E, m_.nu, m_.rho, col.d, m_.D, g, float(rtol), col.damping, col.eps0, col.eta0)
     v0 = math.sqrt(2.0 * g * H)
-    n = 0.0 if vc >= v0 else bounce_series(E=E, nu=nu, rho=rho, d=d, D=D, v_from=v0, v_to=vc, g=g)[0]
+    n = 0.0 if vc >= v0 else bounce_series(E=E, nu=nu, rho=rho, d=d, D=D, v_from=v0, v_to=vc, g=g,
+                                                    damping=damping, eps0=eps0, eta0=eta0)[0]
     follow = m if not math.isfinite(n) else min(m, int(math.ceil(n)) + 1)
     return DropCost(rebounds=n, contacts=int(follow + 1 + CUTOFF_MAX_CONTACTS), truncated=bool(n > m),
                     v_cutoff=vc)
@@ -551,9 +617,10 @@ def _check_max_rebounds(max_rebounds) -> int:
     return int(max_rebounds)
 
 
-def drop(*, E: float, nu: float, rho: float, d: float, D: float, H: float | None = None,
+def drop(*, E: float, nu: float, rho: float, d: float, D: float | None = None, H: float | None = None,
          g: float = STANDARD_GRAVITY, max_rebounds: int = DROP_MAX_REBOUNDS, h_min: float | None = None,
-         rtol: float = 1e-10, progress=None) -> DropResult:
+         rtol: float = 1e-10, progress=None,
+         damping: str = "hkk", eps0: float | None = None, eta0: float | None = None) -> DropResult:
     """Drop a sphere on a plane of the same material from height ``H`` and follow its rebounds.
 
     Each impact is one :func:`solve_contact_gravity`; between impacts the flight is ballistic, so the
@@ -574,8 +641,12 @@ def drop(*, E: float, nu: float, rho: float, d: float, D: float, H: float | None
         Density [kg/m^3].
     d : float
         Sphere diameter [m].
-    D : float
-        Damping constant of eq. 5 [Pa s], ``> 0``.
+    D : float, optional
+        Damping constant of eq. 5 [Pa s], ``> 0`` (read by ``damping="hkk"``).
+    damping : str
+        The damping law (:data:`physics.laws.LAWS`; one with a ball drop, :func:`gravity_laws`).
+    eps0, eta0 : float, optional
+        The law's own parameter where it reads one instead of ``D`` (see :class:`physics.api.Collision`).
     H : float, optional
         Drop height [m] of the lowest point of the sphere above the plane; default ``100 d``
         (Sec. IV B).
@@ -588,8 +659,7 @@ def drop(*, E: float, nu: float, rho: float, d: float, D: float, H: float | None
     progress : callable, optional
         Called as ``progress(n, v)`` after each rebound ``n`` with the next impact velocity ``v``.
     """
-    col = _plane_collision(E, nu, rho, d, D)
-    V.positive("D", D, "Pa s")
+    col = _plane_collision(E, nu, rho, d, D, damping, eps0, eta0)
     H = 100.0 * col.d if H is None else V.positive("H", H, "m")
     g = V.positive("g", g, "m/s^2")
     m = _check_max_rebounds(max_rebounds)
@@ -618,10 +688,11 @@ def drop(*, E: float, nu: float, rho: float, d: float, D: float, H: float | None
             stopped = "h_min"
             break
     m_ = col.material
-    vc = _cutoff_cached(m_.E, m_.nu, m_.rho, col.d, m_.D, g, float(rtol))
+    vc = _cutoff_cached(m_.E, m_.nu, m_.rho, col.d, m_.D, g, float(rtol), col.damping, col.eps0, col.eta0)
     rem = rem_t = 0.0
     if stopped != "rest" and v > vc:
-        rem, rem_t = bounce_series(E=E, nu=nu, rho=rho, d=d, D=D, v_from=v, v_to=vc, g=g)
+        rem, rem_t = bounce_series(E=E, nu=nu, rho=rho, d=d, D=D, v_from=v, v_to=vc, g=g, damping=damping,
+                                   eps0=eps0, eta0=eta0)
     return DropResult(H=H, rebounds=tuple(out), v_final=v, v_cutoff=vc,
                       delta_0=equilibrium_overlap(geom, g), energy_dissipated=work, g=g, stopped=stopped,
                       remaining=rem, remaining_time=rem_t)
@@ -654,12 +725,12 @@ class GravityCurve:
     G: np.ndarray
 
 
-def restitution_with_gravity(v, *, E: float, nu: float, rho: float, d: float, D: float,
-                             g: float = STANDARD_GRAVITY, rtol: float = 1e-10) -> GravityCurve:
+def restitution_with_gravity(v, *, E: float, nu: float, rho: float, d: float, D: float | None = None,
+                             g: float = STANDARD_GRAVITY, rtol: float = 1e-10,
+                             damping: str = "hkk", eps0: float | None = None, eta0: float | None = None) -> GravityCurve:
     """``eps(v)`` of single impacts on a plane with gravity (Fig. 5a curves). Parameters as :func:`drop`."""
     v = V.velocities("v", v)
-    col = _plane_collision(E, nu, rho, d, D)
-    V.positive("D", D, "Pa s")
+    col = _plane_collision(E, nu, rho, d, D, damping, eps0, eta0)
     g = V.positive("g", g, "m/s^2")
     flat = v.ravel()
     res = [_contact_at(col, float(vi), g, rtol) for vi in flat]
@@ -694,20 +765,22 @@ class SettleTrace:
     delta_0: float
 
 
-def settle(v: float, *, E: float, nu: float, rho: float, d: float, D: float, g: float = STANDARD_GRAVITY,
-           periods: float = 20.0, points: int = 2000, rtol: float = 1e-10) -> SettleTrace:
+def settle(v: float, *, E: float, nu: float, rho: float, d: float, D: float | None = None, g: float = STANDARD_GRAVITY,
+           periods: float = 20.0, points: int = 2000, rtol: float = 1e-10,
+           damping: str = "hkk", eps0: float | None = None, eta0: float | None = None) -> SettleTrace:
     """Follow an impact at ``v`` [m/s] below the cutoff as it settles towards ``delta_0``.
 
     The duration is ``periods`` small-oscillation periods ``2 pi / sqrt((3/2) k sqrt(delta_0))``.
     If the sphere separates (``v`` above the cutoff) a ``ValueError`` names ``v``.
     """
     vv = V.velocity("v", v)
-    col = _plane_collision(E, nu, rho, d, D)
+    col = _plane_collision(E, nu, rho, d, D, damping, eps0, eta0)
     g = V.positive("g", g, "m/s^2")
     geom = col.geometry
-    b = float(_beta(geom, col.material.D, vv))
+    form = col.law.form
+    b = float(col.group(vv))
     G = float(gravity_group(geom, vv, g))
-    r = solve_contact_gravity(b, G, rtol=rtol)
+    r = solve_contact_gravity(b, G, rtol=rtol, law=col.damping)
     if r.separates and r.clears:
         raise ValueError(f"v = {vv!r} m/s is out of range; valid range: below the cutoff "
                          f"(the sphere rebounds at this velocity)")
@@ -717,10 +790,11 @@ def settle(v: float, *, E: float, nu: float, rho: float, d: float, D: float, g: 
     omega = math.sqrt(1.5 * geom.k * math.sqrt(d0))
     t_total = periods * 2.0 * math.pi / omega / T + r.tau
     # the contact force is clamped at zero: it acts only if the sphere separates without clearing
-    q = max(1.0, b) ** (2.0 / 3.0)  # the scaling of _integrate: S = q t, s = sqrt(S)
-    sol, _ = _integrate(b, G, rtol=rtol, settle=True, s_end=math.sqrt(t_total * q), dense=True)
-    s = np.linspace(0.0, math.sqrt(t_total * q), int(points))
+    q = max(1.0, b) ** (1.0 / (1.0 + form.alpha))  # the scaling of _integrate: S = q t = s^m
+    m = form.m
+    sol, _, _ = _integrate(b, G, rtol=rtol, settle=True, s_end=(t_total * q) ** (1.0 / m), dense=True, form=form)
+    s = np.linspace(0.0, (t_total * q) ** (1.0 / m), int(points))
     X = np.maximum(sol.sol(s)[0], 0.0) / q
     P = sol.sol(s)[1]
-    f = np.maximum(X**1.5 + b * np.sqrt(X) * P, 0.0)
-    return SettleTrace(t=s * s / q * T, delta=X * L, F_contact=f / G, delta_0=d0)
+    f = np.maximum(form.force(X, P, b), 0.0)
+    return SettleTrace(t=s**m / q * T, delta=X * L, F_contact=f / G, delta_0=d0)

@@ -442,12 +442,14 @@ for _law in (
         lambda g, p: float(log_damping_coefficient(p["eps0"])) * math.sqrt(5.0 / 3.0)
         * math.sqrt(g.E_eff * g.m_eff * math.sqrt(g.r_eff)),
         cohesion=("critical",), never_separates=_critical_eq6,
+        gravity=True,
         doc="F_dis = C(eps0) sqrt(5/3) sqrt(E_eff m_eff sqrt(r_eff delta)) ddelta",
     ),
     DampingLaw(
         "velocity", "LAMMPS velocity (constant eta)", "LAMMPS pair_style granular, damping velocity",
         FORMS["dashpot"], (Parameter("eta0", "kg/s", 0.0, math.inf, "the constant damping coefficient eta_n0"),),
         lambda g, p: p["eta0"],
+        gravity=True,
         doc="F_dis = eta0 ddelta",
     ),
     DampingLaw(
@@ -455,6 +457,7 @@ for _law in (
         "LAMMPS pair_style granular, damping mass_velocity", FORMS["dashpot"],
         (Parameter("eta0", "1/s", 0.0, math.inf, "eta_n0: damping per unit effective mass"),),
         lambda g, p: p["eta0"] * g.m_eff,
+        gravity=True,
         doc="F_dis = eta0 m_eff ddelta",
     ),
     DampingLaw(
@@ -468,6 +471,7 @@ for _law in (
         "tsuji", "LAMMPS tsuji (eta from eps0 by Tsuji's fit)", "LAMMPS pair_style granular, damping tsuji",
         FORMS["quarter"], (_EPS0,),
         lambda g, p: TSUJI_MASS_FACTOR * tsuji_alpha(p["eps0"]) * _hertz_root(g),
+        gravity=True,
         doc="F_dis = alpha(eps0) sqrt(m_eff (4/3) E_eff sqrt(r_eff delta)) ddelta",
     ),
     DampingLaw(
@@ -477,6 +481,7 @@ for _law in (
         # constants multiply to sqrt(5/3) times eq. 6's C(e), so this is eq. 6 exactly.
         lambda g, p: math.sqrt(1.5) * 2.0 * math.sqrt(5.0 / 6.0) * float(log_damping_coefficient(p["eps0"]))
         / 2.0 * _hertz_root(g),
+        gravity=True,
         doc="F_dis = sqrt(3/2) 2 sqrt(5/6) (-ln eps0)/sqrt(pi^2 + ln^2 eps0) sqrt(m_eff (4/3) E_eff sqrt(r_eff delta)) ddelta",
     ),
 ):
