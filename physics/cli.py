@@ -63,11 +63,6 @@ def _restitution(args) -> int:
     if args.gamma is not None:
         from . import cohesion
 
-        if args.damping is not None and not laws.get(args.damping).cohesion:
-            paired = ", ".join(n for n, lw in laws.LAWS.items() if lw.cohesion)
-            raise ValueError(f"damping = {args.damping!r} has no cohesive (JKR) pairing defined; valid with "
-                             f"--gamma: {paired}")
-
         if args.criterion is not None:
             raise ValueError(
                 f"criterion = {args.criterion!r} does not apply with --gamma; a JKR contact ends by "
@@ -75,7 +70,8 @@ def _restitution(args) -> int:
             )
         res = cohesion.cohesive_collide(
             args.v, gamma=args.gamma, adhesion_convention=args.adhesion_convention,
-            break_at=args.break_at, damping=args.jkr_damping, **common,
+            break_at=args.break_at, damping=args.jkr_damping, law=args.damping, eps0=args.eps0, eta0=args.eta0,
+            **common,
         )
         out = {"v": list(map(float, res.v)), "eps": list(map(float, res.eps)),
                # a captured pair has no collision time: null, not the moment capture became certain
@@ -103,7 +99,7 @@ def _restitution(args) -> int:
         head += "  captured"
     if args.gamma is not None:
         print(f"# target={args.target} JKR gamma={args.gamma:g} J/m^2 ({args.adhesion_convention}) "
-              f"break-at={args.break_at} damping={args.jkr_damping}")
+              f"break-at={args.break_at} damping={args.damping or laws.DEFAULT} jkr-damping={res.damping}")
     else:
         print(f"# target={args.target} criterion={args.criterion or 'force'} damping={args.damping or laws.DEFAULT}")
     print(head)
@@ -160,9 +156,11 @@ def build_parser() -> argparse.ArgumentParser:
                    default="surface-energy", help="w = 2 gamma (surface-energy) or w = gamma")
     r.add_argument("--break-at", choices=("delta-c", "max-tension"), default="delta-c",
                    help="JKR separation rule")
-    r.add_argument("--jkr-damping", choices=("eq10", "eq16", "critical"), default="eq10",
-                   help="dissipation with cohesion: eq. 10 (D a ddelta, default), eq. 16, or the critically "
-                   "damped spring of eq. 6 with eps = 0")
+    r.add_argument("--jkr-damping", choices=("eq10", "eq16", "critical", "own"), default=None,
+                   help="dissipation with cohesion: eq. 10 (D a ddelta, the default without --damping), eq. 16, "
+                   "the critically damped spring of eq. 6 with eps = 0, or own (the --damping law's force, its "
+                   "default); pairs: " + "; ".join(f"{n}: {', '.join(lw.cohesion)}" for n, lw in laws.LAWS.items()
+                                                   if lw.cohesion))
     fmt = r.add_mutually_exclusive_group()
     fmt.add_argument("--json", action="store_true", help='print {"v": [...], "eps": [...], "tau": [...]} (SI)')
     fmt.add_argument("--csv", action="store_true", help="print the table as CSV (header with units)")

@@ -24,6 +24,14 @@ with the dissipative laws of :data:`DAMPINGS`:
     the "completely inelastic" option of Sec. V: the critically damped Hertzian spring, eq. 6 with
     ``eps = 0`` (prefactor 2), ``F_dis = 2 sqrt(5/3) sqrt(E_eff m_eff a) ddelta`` with ``a`` the JKR
     radius in place of ``sqrt(r_eff delta)`` (identical to eq. 6 when ``gamma = 0``).
+``own``
+    the damping law's own force (:mod:`physics.laws`), ``F_dis = K delta^alpha ddelta``, added to the
+    JKR force: defined for every law, since the two forces simply sum. In the JKR neck (``delta < 0``)
+    the overlap power is taken at 0 (the laws' kernel clips the overlap), so a law with ``alpha > 0``
+    does not damp there and the constant dashpot (``alpha = 0``) does. Reduced, ``b x^alpha x'`` with
+    the law's group ``b`` (:meth:`physics.laws.DampingLaw.group`) and ``t = s^m`` of its form. A law
+    lists the dissipations it pairs with in its registry entry (``cohesion``); the API and the CLI
+    refuse any other pair, naming the law and the supported ones (:func:`check_pair`).
 
 Reduced units (the HKK units of :mod:`physics.reduced`, ``L = (v^2/k)^(2/5)``, ``T = L/v``,
 ``x = delta/L``, ``alpha = a/sqrt(r_eff L)``):
@@ -32,7 +40,7 @@ Reduced units (the HKK units of :mod:`physics.reduced`, ``L = (v^2/k)^(2/5)``, `
           x(0) = 0,\\ x'(0) = 1,\\ \\alpha(0) = (2\\kappa/3)^{2/3},
 
 with ``g = alpha`` (eq. 10), ``alpha (1 - 2/(6 zeta - 1))`` (eq. 16), ``b = sqrt(5)``, ``g = sqrt(alpha)``
-(critical). Two groups: HKK's ``beta = c k^(-3/5) v^(1/5)`` and the JKR group
+(critical); ``own`` has ``b x^alpha x'`` in place of ``beta g x'``. Two groups: HKK's ``beta = c k^(-3/5) v^(1/5)`` and the JKR group
 
 .. math:: \\kappa = \\left(\\frac{a_0}{\\sqrt{r_\\mathrm{eff}L}}\\right)^{3/2}
           = \\sqrt{\\frac{9\\pi w}{2E_\\mathrm{eff}}}\\;r_\\mathrm{eff}^{1/4}k^{3/10}v^{-3/5}.
@@ -100,9 +108,11 @@ __all__ = [
     "fig6",
     "Fig6Table",
     "fig6_table",
+    "check_pair",
+    "cohesion_laws",
 ]
 
-DAMPINGS = ("eq10", "eq16", "critical")
+DAMPINGS = ("eq10", "eq16", "critical", "own")
 BREAK_RULES = ("delta-c", "max-tension")
 
 #: (3/4)^(3/2) sqrt(9 pi / 2): the prefactor of chi = beta^3 kappa (module docstring).
@@ -112,6 +122,36 @@ BETA_MAX = 1e3
 
 CHI_PREFACTOR = 0.75**1.5 * math.sqrt(4.5 * math.pi)
 _SQRT5 = math.sqrt(5.0)  # eq. 6 group at eps0 = 0: (sqrt 5 / 2) * 2 (physics.reduced.prescribed_group)
+
+
+# --- pairs with the damping laws ---------------------------------------------------------------
+
+def cohesion_laws() -> tuple[str, ...]:
+    """The registered damping laws that pair with at least one JKR dissipation."""
+    from . import laws
+
+    return tuple(n for n, lw in laws.LAWS.items() if lw.cohesion)
+
+
+def check_pair(law: str, damping: str | None = None) -> str:
+    """The JKR dissipation for damping law ``law`` (``damping``, or the law's first pairing).
+
+    ``ValueError`` naming the law and what it supports if the pair is not registered
+    (:attr:`physics.laws.DampingLaw.cohesion`).
+    """
+    from . import laws
+
+    lw = laws.get(law)
+    if not lw.cohesion:
+        raise ValueError(f"damping = {law!r} has no cohesive (JKR) pairing defined; valid with cohesion: "
+                         f"{', '.join(cohesion_laws())}")
+    if damping is None:
+        return lw.cohesion[0]
+    V.choice("jkr_damping", damping, DAMPINGS)
+    if damping not in lw.cohesion:
+        raise ValueError(f"jkr_damping = {damping!r} does not pair with damping = {law!r}; valid: "
+                         f"{', '.join(lw.cohesion)}")
+    return damping
 
 
 # --- groups -----------------------------------------------------------------------------------
@@ -198,26 +238,35 @@ def solve_cohesive_reduced(
     break_at: str = "delta-c",
     rtol: float = 1e-12,
     trace_points: int = 0,
+    law: str = "hkk",
 ) -> ReducedCohesive:
     """Integrate one reduced cohesive collision (DOP853, event location).
 
     Parameters
     ----------
     beta : float
-        HKK group ``>= 0`` (ignored by ``critical``, whose group is ``sqrt(5)``).
+        HKK group ``>= 0`` (ignored by ``critical``, whose group is ``sqrt(5)``); with ``own`` the
+        group ``b`` of ``law``.
     kappa : float
-        JKR group ``>= 0``; 0 is HKK with the overlap end criterion.
-    damping : {"eq10", "eq16", "critical"}
+        JKR group ``>= 0``; 0 is the damping law with the overlap end criterion.
+    damping : {"eq10", "eq16", "critical", "own"}
     break_at : {"delta-c", "max-tension"}
     rtol : float
         Relative tolerance of DOP853.
     trace_points : int
         If positive, return a trace (dict of arrays) with this many samples.
+    law : str
+        The damping law whose force ``own`` adds (:data:`physics.laws.LAWS`).
     """
     beta = V.nonnegative("beta", beta)
     kappa = V.nonnegative("kappa", kappa)
     V.choice("damping", damping, DAMPINGS)
     V.choice("break_at", break_at, BREAK_RULES)
+    own = None
+    if damping == "own":
+        from . import laws
+
+        own = laws.get(law).form
     a_snap, a_brk, x_brk, level = _levels(kappa, damping, break_at)
     u_snap = float(jkr.reduced_energy(a_snap, kappa))
     u_brk = float(jkr.reduced_energy(a_brk, kappa))
@@ -225,6 +274,9 @@ def solve_cohesive_reduced(
     k = kappa
     if damping == "critical":
         b, mexp, gfun = _SQRT5, 4, (lambda al: math.sqrt(al))
+    elif own is not None:
+        b, mexp, gfun = beta, max(2, own.m), None
+        own_kernel = own.kernel
     else:
         b, mexp, gfun = beta, 2, (lambda al: al)
     A = 2.0 * b / 3.0  # eq. 16 in reduced form: f_dis = (2/3) beta df/dt
@@ -241,7 +293,7 @@ def solve_cohesive_reduced(
         ts = mexp * s ** (mexp - 1)
         if P_form:
             return [ts * (y[1] - A * f), -ts * f, ts * f * f]
-        d = b * gfun(al) * y[1]
+        d = own_kernel(x, y[1], 0.0, b)[1] if gfun is None else b * gfun(al) * y[1]
         return [ts * y[1], -ts * (f + d), ts * d * y[1]]
 
     f_snap = force(a_snap)
@@ -285,13 +337,15 @@ def solve_cohesive_reduced(
     t_max = 200.0 + 50.0 * bb * bb * (1.0 + math.log1p(bb))
     sol = solve_ivp(rhs, (0.0, t_max ** (1.0 / mexp)), y0, method="DOP853", rtol=rtol, atol=1e-40,
                     events=(brk, cap, turn), dense_output=trace_points > 0)
-    if sol.status == 0 and damping == "critical" and kappa == 0.0:
-        # the critically damped Hertzian spring creeps towards delta = 0 and never comes out:
-        # completely inelastic (Sec. V), eps = 0 without adhesion
+    if sol.status == 0 and damping in ("critical", "own") and kappa == 0.0:
+        # the critically damped Hertzian spring (or a law's damping that holds the bodies, physics.laws'
+        # never_separates) creeps towards delta = 0 and never comes out: completely inelastic (Sec. V),
+        # eps = 0 without adhesion
         y_end = sol.y[:, -1]
         kin, st = 0.5 * y_end[1] ** 2, 0.4 * max(y_end[0], 0.0) ** 2.5
+        who = "the critically damped spring" if damping == "critical" else f"the {law} damping"
         return ReducedCohesive(beta, kappa, damping, break_at, 0.0, False,
-                               "completely inelastic: the critically damped spring creeps to "
+                               f"completely inelastic: {who} creeps to "
                                f"delta = 0 (residual speed {abs(y_end[1]):.3g} v at t* = {t_max:g})",
                                t_max, float(sol.y_events[2][0][0]), kin, st, y_end[2], 0.0, 0.0,
                                0.5 - (kin + st + y_end[2]), int(sol.nfev))
@@ -337,8 +391,8 @@ def solve_cohesive_reduced(
 
 
 @functools.lru_cache(maxsize=8192)
-def _solve_cached(beta: float, kappa: float, damping: str, break_at: str, rtol: float):
-    return solve_cohesive_reduced(beta, kappa, damping=damping, break_at=break_at, rtol=rtol)
+def _solve_cached(beta: float, kappa: float, damping: str, break_at: str, rtol: float, law: str = "hkk"):
+    return solve_cohesive_reduced(beta, kappa, damping=damping, break_at=break_at, rtol=rtol, law=law)
 
 
 # --- SI boundary ------------------------------------------------------------------------------
@@ -368,7 +422,8 @@ class CohesiveResult:
     residual : ndarray
         ``m_eff v^2/2`` minus the sum [J] (integration error).
     chi : float
-        Velocity-free group ``beta^3 kappa`` [-].
+        Velocity-free group ``beta^3 kappa`` [-] (nan where ``b^3 kappa`` depends on ``v``: with
+        ``own``, a law whose group is not ``~ v^(1/5)``).
     w, a0 : float
         Work of adhesion [J/m^2] and zero-force JKR radius [m].
     damping, break_at, adhesion_convention : str
@@ -396,13 +451,37 @@ class CohesiveResult:
     adhesion_convention: str
 
 
-def _setup(target, E, nu, rho, d, D, gamma, adhesion_convention, break_at, damping):
-    V.choice("damping", damping, DAMPINGS)
+def _setup(target, E, nu, rho, d, D, gamma, adhesion_convention, break_at, damping, law=None, eps0=None,
+           eta0=None):
+    """``(geom, D, w, jkr_damping, group)``: the checked pair and ``group(v)``, the damping group of
+    the pair (HKK's ``beta`` from ``D`` for eq. 10/16 and critical, the law's own for ``own``).
+    Without a ``law`` the dissipation is one of the paper's (eq. 10 by default), read from ``D``."""
+    from .api import Collision, Material
+
+    if law is None:
+        damping = "eq10" if damping is None else damping
+        V.choice("damping", damping, DAMPINGS[:3])
+    else:
+        damping = check_pair(law, damping)
     V.choice("break_at", break_at, BREAK_RULES)
-    D = V.material("D", D)
     w = jkr.work_of_adhesion(gamma, adhesion_convention)
     geom = target_geometry(target, E=E, nu=nu, rho=rho, d=d)
-    return geom, D, w
+    if damping == "own":
+        col = Collision(Material(E=E, nu=nu, rho=rho, D=0.0 if D is None else D), d=d, target=target,
+                        damping=law, eps0=eps0, eta0=eta0)
+        D = float(col.material.D)
+        return geom, D, w, damping, col.group
+    D = V.material("D", 0.0 if D is None and damping == "critical" else D)
+    return geom, D, w, damping, (lambda v: _beta(geom, D, v))
+
+
+def _chi_of_pair(geom: ContactGeometry, D: float, w: float, damping: str, group) -> float:
+    """``chi = b^3 kappa`` where it is free of ``v`` (a group ``~ v^(1/5)``, i.e. ``alpha = 1/2``), else nan."""
+    if damping != "own":
+        return chi(geom, D, w)
+    b1, k1 = float(group(1.0)), float(groups(geom, D, w, 1.0)[1])
+    b2, k2 = float(group(2.0)), float(groups(geom, D, w, 2.0)[1])
+    return b1**3 * k1 if math.isclose(b1**3 * k1, b2**3 * k2, rel_tol=1e-12) else math.nan
 
 
 def cohesive_collide(
@@ -413,12 +492,15 @@ def cohesive_collide(
     nu: float,
     rho: float,
     d: float,
-    D: float,
+    D: float | None = None,
     gamma: float,
     adhesion_convention: str = "surface-energy",
     break_at: str = "delta-c",
-    damping: str = "eq10",
+    damping: str | None = None,
     rtol: float = 1e-12,
+    law: str | None = None,
+    eps0: float | None = None,
+    eta0: float | None = None,
 ) -> CohesiveResult:
     """Restitution coefficient or capture of cohesive viscoelastic spheres (Sec. V).
 
@@ -436,23 +518,31 @@ def cohesive_collide(
         Density [kg/m^3].
     d : float
         Sphere diameter [m].
-    D : float
-        Damping constant of eq. 5/10 [Pa s], ``>= 0``.
+    D : float, optional
+        Damping constant of eq. 5/10 [Pa s], ``>= 0`` (read by eq. 10/16 and by ``law = "hkk"``).
     gamma : float
         Surface energy (or work of adhesion, see ``adhesion_convention``) [J/m^2], ``>= 0``.
     adhesion_convention : {"surface-energy", "work-of-adhesion"}
         ``w = 2 gamma`` or ``w = gamma`` (:func:`physics.jkr.work_of_adhesion`).
     break_at : {"delta-c", "max-tension"}
         Separation at the end of the stable JKR branch (paper) or at maximum tension.
-    damping : {"eq10", "eq16", "critical"}
-        Dissipative law (module docstring).
+    damping : {"eq10", "eq16", "critical", "own"}, optional
+        JKR dissipation (module docstring). With ``law``: one that pairs with it (its registry
+        entry's ``cohesion``), by default the law's first; without: eq. 10, 16 or critical (default
+        eq. 10).
     rtol : float
         DOP853 relative tolerance.
+    law : str, optional
+        The damping law (:data:`physics.laws.LAWS`) whose pairings apply.
+    eps0, eta0 : float, optional
+        The law's own parameter where it reads one instead of ``D`` (:class:`physics.api.Collision`).
     """
     v = V.velocities("v", v)
-    geom, D, w = _setup(target, E, nu, rho, d, D, gamma, adhesion_convention, break_at, damping)
+    geom, D, w, damping, group = _setup(target, E, nu, rho, d, D, gamma, adhesion_convention, break_at, damping,
+                                        law, eps0, eta0)
     rtol = V.in_range("rtol", rtol, 1e-14, 1e-3)
-    beta, kappa = groups(geom, D, w, v)
+    _, kappa = groups(geom, D, w, v)
+    beta = group(v)
     beta, kappa = np.broadcast_to(beta, v.shape), np.broadcast_to(kappa, v.shape)
     if beta.size and np.max(beta) > BETA_MAX:
         i = int(np.argmax(beta))
@@ -464,7 +554,7 @@ def cohesive_collide(
     cap = np.empty(v.shape, dtype=bool)
     reason = np.empty(v.shape, dtype=object)
     for idx in np.ndindex(v.shape):
-        r = _solve_cached(float(beta[idx]), float(kappa[idx]), damping, break_at, rtol)
+        r = _solve_cached(float(beta[idx]), float(kappa[idx]), damping, break_at, rtol, law or "hkk")
         for n in names:
             out[n][idx] = getattr(r, n)
         cap[idx], reason[idx] = r.captured, r.reason
@@ -474,7 +564,7 @@ def cohesive_collide(
         delta_max=out["x_max"] * L, beta=np.array(beta), kappa=np.array(kappa),
         kinetic=out["kinetic"] * Eu, stored=out["stored"] * Eu, viscous=out["viscous"] * Eu,
         snap_in_loss=out["snap_in_loss"] * Eu, break_loss=out["break_loss"] * Eu,
-        residual=out["residual"] * Eu, chi=chi(geom, D, w), w=w,
+        residual=out["residual"] * Eu, chi=_chi_of_pair(geom, D, w, damping, group), w=w,
         a0=float(jkr.equilibrium_radius(w, geom.E_eff, geom.r_eff)), damping=damping,
         break_at=break_at, adhesion_convention=adhesion_convention)
 
@@ -506,17 +596,22 @@ class CohesiveTrace:
 
 
 def cohesive_trace(v: float, *, points: int = 400, target: str = "free-sphere", E: float, nu: float,
-                   rho: float, d: float, D: float, gamma: float, adhesion_convention: str = "surface-energy",
-                   break_at: str = "delta-c", damping: str = "eq10") -> CohesiveTrace:
-    """One cohesive collision at impact velocity ``v`` [m/s] sampled at ``points`` times (SI)."""
+                   rho: float, d: float, D: float | None = None, gamma: float,
+                   adhesion_convention: str = "surface-energy", break_at: str = "delta-c",
+                   damping: str | None = None, law: str | None = None, eps0: float | None = None,
+                   eta0: float | None = None) -> CohesiveTrace:
+    """One cohesive collision at impact velocity ``v`` [m/s] sampled at ``points`` times (SI).
+    Parameters as :func:`cohesive_collide`."""
     vv = float(V.velocities("v", v).ravel()[0]) if np.ndim(v) == 0 else None
     if vv is None:
         raise ValueError(f"v = {v!r} must be a single velocity for a trace")
     points = int(V.in_range("points", points, 2, 1e6))
-    geom, D, w = _setup(target, E, nu, rho, d, D, gamma, adhesion_convention, break_at, damping)
-    b, k = groups(geom, D, w, vv)
+    geom, D, w, damping, group = _setup(target, E, nu, rho, d, D, gamma, adhesion_convention, break_at, damping,
+                                        law, eps0, eta0)
+    _, k = groups(geom, D, w, vv)
+    b = group(vv)
     r = solve_cohesive_reduced(float(b), float(k), damping=damping, break_at=break_at,
-                               trace_points=points)
+                               trace_points=points, law=law or "hkk")
     tr = r.trace
     L, T, Eu = float(length_scale(geom, vv)), float(time_scale(geom, vv)), geom.m_eff * vv * vv
     return CohesiveTrace(

@@ -43,7 +43,8 @@ must provide:
     are *measured* from it (:meth:`DampingLaw.exponents`), never typed in.
 
 and may set ``gravity`` (the ball drop of :mod:`physics.gravity` is defined for it), ``cohesion``
-(the JKR dissipations of :mod:`physics.cohesion` that pair with it; empty if none is defined) and
+(the JKR dissipations of :mod:`physics.cohesion` that pair with it, the first the default: ``own``,
+its own force summed with the JKR force, is defined for every law of this form; empty if none is) and
 ``never_separates(values, criterion)`` (a parameter set for which the overlap never returns to zero).
 
 The group, the SI force, the Table II exponents and ``pure_shift`` follow from these; the
@@ -434,14 +435,14 @@ for _law in (
     DampingLaw(
         "hkk", "HKK (Kuwabara-Kono)", "eq. 5", FORMS["sqrt"], (_D,),
         lambda g, p: p["D"] * math.sqrt(g.r_eff),
-        gravity=True, cohesion=("eq10", "eq16"),
+        gravity=True, cohesion=("eq10", "eq16", "own"),
         doc="F_dis = D sqrt(r_eff delta) ddelta",
     ),
     DampingLaw(
         "prescribed", "prescribed eps (eq. 6)", "eq. 6", FORMS["quarter"], (_EPS0,),
         lambda g, p: float(log_damping_coefficient(p["eps0"])) * math.sqrt(5.0 / 3.0)
         * math.sqrt(g.E_eff * g.m_eff * math.sqrt(g.r_eff)),
-        cohesion=("critical",), never_separates=_critical_eq6,
+        cohesion=("own", "critical"), never_separates=_critical_eq6,
         gravity=True,
         doc="F_dis = C(eps0) sqrt(5/3) sqrt(E_eff m_eff sqrt(r_eff delta)) ddelta",
     ),
@@ -449,7 +450,7 @@ for _law in (
         "velocity", "LAMMPS velocity (constant eta)", "LAMMPS pair_style granular, damping velocity",
         FORMS["dashpot"], (Parameter("eta0", "kg/s", 0.0, math.inf, "the constant damping coefficient eta_n0"),),
         lambda g, p: p["eta0"],
-        gravity=True,
+        gravity=True, cohesion=("own",),
         doc="F_dis = eta0 ddelta",
     ),
     DampingLaw(
@@ -457,21 +458,21 @@ for _law in (
         "LAMMPS pair_style granular, damping mass_velocity", FORMS["dashpot"],
         (Parameter("eta0", "1/s", 0.0, math.inf, "eta_n0: damping per unit effective mass"),),
         lambda g, p: p["eta0"] * g.m_eff,
-        gravity=True,
+        gravity=True, cohesion=("own",),
         doc="F_dis = eta0 m_eff ddelta",
     ),
     DampingLaw(
         "viscoelastic", "LAMMPS viscoelastic (eta = eta0 m_eff a)",
         "LAMMPS pair_style granular, damping viscoelastic (HKK with D = eta0 m_eff)", FORMS["sqrt"],
         (Parameter("eta0", "1/(m s)", 0.0, math.inf, "eta_n0: damping per unit effective mass and contact radius"),),
-        lambda g, p: p["eta0"] * g.m_eff * math.sqrt(g.r_eff), gravity=True,
+        lambda g, p: p["eta0"] * g.m_eff * math.sqrt(g.r_eff), gravity=True, cohesion=("own",),
         doc="F_dis = eta0 m_eff sqrt(r_eff delta) ddelta",
     ),
     DampingLaw(
         "tsuji", "LAMMPS tsuji (eta from eps0 by Tsuji's fit)", "LAMMPS pair_style granular, damping tsuji",
         FORMS["quarter"], (_EPS0,),
         lambda g, p: TSUJI_MASS_FACTOR * tsuji_alpha(p["eps0"]) * _hertz_root(g),
-        gravity=True,
+        gravity=True, cohesion=("own",),
         doc="F_dis = alpha(eps0) sqrt(m_eff (4/3) E_eff sqrt(r_eff delta)) ddelta",
     ),
     DampingLaw(
@@ -481,7 +482,7 @@ for _law in (
         # constants multiply to sqrt(5/3) times eq. 6's C(e), so this is eq. 6 exactly.
         lambda g, p: math.sqrt(1.5) * 2.0 * math.sqrt(5.0 / 6.0) * float(log_damping_coefficient(p["eps0"]))
         / 2.0 * _hertz_root(g),
-        gravity=True,
+        gravity=True, cohesion=("own",),
         doc="F_dis = sqrt(3/2) 2 sqrt(5/6) (-ln eps0)/sqrt(pi^2 + ln^2 eps0) sqrt(m_eff (4/3) E_eff sqrt(r_eff delta)) ddelta",
     ),
 ):
