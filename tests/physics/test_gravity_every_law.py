@@ -169,3 +169,34 @@ def test_a_law_without_the_ball_drop_is_refused_naming_the_supported_ones():
 def test_a_lossless_parameter_is_refused_for_a_drop():
     with pytest.raises(ValueError, match=r"eta0 = 0.0 is out of range for a ball drop \(damping = 'velocity'\)"):
         gravity.drop(**MAT, d=D_SPHERE, damping="velocity", eta0=0.0)
+
+
+def _clears_without_barrier(law: str, b: float, G: float) -> bool:
+    """Follow the reduced contact to its end with no sticking proof: separation (force zero), then the
+    climb to delta = 0 (eps^2 > 2 G x_end); a contact whose energy stays below zero never clears."""
+    form = laws.LAWS[law].form
+
+    def rhs(t, y):
+        return [y[1], G - float(form.force(y[0], y[1], b))]
+
+    def sep(t, y):
+        return float(form.force(y[0], y[1], b)) if y[1] < 0.0 else 1.0
+
+    sep.terminal, sep.direction = True, -1
+    sol = solve_ivp(rhs, (0.0, 2000.0), [0.0, 1.0], method="DOP853", rtol=1e-11, atol=1e-14, events=sep)
+    if sol.status != 1:
+        return False
+    x, p = sol.y_events[0][0]
+    return p * p > 2.0 * G * max(x, 0.0)
+
+
+@pytest.mark.parametrize("law, b", [("velocity", 0.4), ("velocity", 3.0), ("prescribed", 0.5), ("prescribed", 2.0),
+                                     ("hkk", 2.0)])
+def test_the_sticking_proof_agrees_with_following_the_contact_to_its_end(law, b):
+    """Near the cutoff the sticking barrier (x below X_c with too little energy) decides early; it
+    must agree with the contact followed without it."""
+    Gs = np.geomspace(1e-3, 3.0, 14)
+    got = [gravity.solve_contact_gravity(b, float(G), law=law, rtol=1e-11).clears for G in Gs]
+    want = [_clears_without_barrier(law, b, float(G)) for G in Gs]
+    assert got == want
+    assert any(got) and not all(got)  # the scan crosses the cutoff
