@@ -199,7 +199,7 @@ def trace_columns(law: str = "hkk", criterion: str = "force", dtype=np.float64) 
     """``{"scalars", "nodes"}`` of one trace table flattened per knot, for a ColumnDataSource."""
     from physics import trace_table as TT
 
-    a = TT.table().arrays(law, criterion)
+    a = TT.table().arrays(law, criterion, fields=TT.DRAWN_FIELDS)
     n = a["u"].size
     return {"scalars": np.ascontiguousarray(a["scalars"], dtype=np.float64).reshape(n, -1),
             "nodes": np.ascontiguousarray(a["nodes"], dtype=dtype).reshape(n, -1)}

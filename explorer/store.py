@@ -27,7 +27,7 @@ import numpy as np
 import physics
 from physics import closed_forms, reduced, scaling, trace_table
 from physics.api import Collision, Material
-from physics.energy import EnergyTrace, energy_fractions, table_energy
+from physics.energy import EnergyTrace, energy_fractions, table_energy, in_table as energy_in_table
 
 from .presets import DEFAULT_PRESET, PRESETS
 
@@ -219,8 +219,10 @@ def _trace(E, nu, rho, D, d, target, criterion, v, points) -> TraceData:
 
 
 def trace_from_table(*, criterion: str, beta: float) -> bool:
-    """Is the trace at ``beta`` a table lookup (else :func:`trace` integrates it)?"""
-    return 0.0 <= beta <= trace_table.RANGES[("hkk", criterion)][1]
+    """Are the trace at ``beta`` and its energy table lookups (else :func:`trace` and :func:`energy`
+    integrate them)? The energy's table keeps 1e-9 over a shorter range than the trace's
+    (:data:`physics.energy.TABLE_MAX`)."""
+    return 0.0 <= beta <= trace_table.RANGES[("hkk", criterion)][1] and energy_in_table(beta, "hkk", criterion)
 
 
 def trace(*, E, nu, rho, D, d, target, criterion="force", v, points=400) -> TraceData:
@@ -255,7 +257,7 @@ def _energy(beta, criterion, points) -> EnergyTrace:
 def energy(*, beta: float, criterion: str = "force", points: int = 400) -> EnergyTrace:
     """Kinetic, stored elastic and dissipated energy in time at the reduced group ``beta`` (cached).
 
-    Within the trace tables' range a lookup (:func:`physics.energy.table_energy`, ~1 ms), beyond it
+    Where the table keeps 1e-9 a lookup (:func:`physics.energy.table_energy`, ~1 ms), beyond it
     an integration (:func:`physics.energy.energy_fractions`, ~15 ms): in a server session that one
     runs in the worker pool with the trace, :func:`trace_with_energy`.
     """

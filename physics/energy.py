@@ -22,10 +22,18 @@ the Hertz potential ``(2/5) k delta^(5/2)`` of the elastic force ``k delta^(3/2)
 Before first touch the bodies approach at constant speed (``K = 1``); after separation ``K``,
 ``U`` and ``Q`` keep their values at separation.
 
-Without gravity and cohesion the same fractions are a lookup: :func:`table_energy` reads ``K`` and
-``U`` from the trace table's normalised columns (:mod:`physics.trace_table`: ``x' = p`` and
-``x = x_max y^m``) and integrates ``Q = 2 b x_max^alpha \\int y p^2 dt`` over each contact phase's own
-coordinate (Simpson panels, cubic Hermite in between, since ``dQ/dc`` is known at every point).
+Without gravity and cohesion the same fractions are a lookup: :func:`table_energy` reads ``K``,
+``U`` and ``Q`` from the trace table's columns (:mod:`physics.trace_table`: ``x' = p``,
+``x = x_max y^m`` and the dissipated fraction ``q = 2 w``, tabulated from the solver's integrated
+damping work), each interpolated on its own, so each is accurate to the table's 1e-9 and
+``K + U + Q = 1`` remains a check (``K`` is the square of an interpolated value, not a column: the
+sum holds only where every fraction does). Below the table's first knot (``b < 1e-7``) the damping
+acts to first order in ``b``: the fractions at equal normalised time ``t / tau`` follow by linear
+extrapolation in ``b`` from the two lowest knots (at ``b = 0`` exactly ``Q = 0``, ``K + U = 1``).
+
+The browser's copy of the table drops ``q`` (smaller pages); it integrates the damping power
+``dQ/dt = 2 b x^alpha x'^2`` of the drawn ``y, p`` by Simpson panels instead
+(:func:`quadrature_energy_at`, the arithmetic it runs).
 """
 
 from __future__ import annotations
@@ -38,9 +46,25 @@ from . import trace_table as TT
 from .integrate import solve_reduced
 from .laws import LAWS
 
-__all__ = ["EnergyTrace", "energy_fractions", "table_energy", "table_energy_at", "PANELS"]
+__all__ = ["EnergyTrace", "energy_fractions", "table_energy", "table_energy_at", "quadrature_energy_at",
+           "PANELS", "TABLE_MAX", "in_table"]
 
-#: Simpson panels per contact phase of :func:`table_energy`'s dissipation quadrature.
+#: Largest group per (law, criterion) up to which :func:`table_energy` keeps every fraction to 1e-9
+#: of the impact energy (measured in ``tests/physics/test_energy_columns.py``). Beyond it, and for a
+#: pair not listed, the fractions are integrated (:func:`energy_fractions`): for HKK's force criterion
+#: above ``b = 1e5`` the dissipated column's boundary layer at first touch is resolved by the 41
+#: Chebyshev nodes only to 4e-10 .. 5e-9; eq. 6's overlap criterion keeps its elastic share only to
+#: 5e-9 (the overlap is ``y^4`` of the tabulated ``y``).
+TABLE_MAX = {("hkk", "force"): 1e5, ("hkk", "overlap"): 1e3, ("prescribed", "force"): 0.7}
+
+
+def in_table(group: float, law: str = "hkk", criterion: str = "force") -> bool:
+    """Does :func:`table_energy` answer the group ``b`` of ``law`` and ``criterion`` to 1e-9?"""
+    hi = TABLE_MAX.get((law, criterion))
+    return hi is not None and 0.0 <= group <= hi
+
+
+#: Simpson panels per contact phase of :func:`quadrature_energy_at` (the browser's dissipation quadrature).
 PANELS = 128
 
 
@@ -117,7 +141,7 @@ def energy_fractions(group: float, *, criterion: str = "force", law: str = "hkk"
 def _dissipation_rate(point: TT.TracePoint, phase: int, c: np.ndarray) -> np.ndarray:
     """``dQ/dc = 2 b x_max^alpha y p^2 dt/dc`` on the coordinate ``c`` of a contact phase (0: compression)."""
     m = LAWS[point.law].m
-    y, p = TT.barycentric(point.nodes[phase], c)
+    y, p = TT.barycentric(point.nodes[phase][:2], c)  # the drawn fields y, p (the browser has no q)
     y = np.maximum(y, 0.0)
     if phase == 0:  # t = t_max w^m
         dt = m * point.t_max * c ** (m - 1)
@@ -141,13 +165,16 @@ def _dissipated_knots(point: TT.TracePoint, panels: int):
     return out
 
 
-def table_energy_at(point: TT.TracePoint, t, *, panels: int = PANELS) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """``(kinetic, elastic, dissipated)`` of a table trace at reduced times ``0 <= t <= tau``.
+def quadrature_energy_at(point: TT.TracePoint, t, *, panels: int = PANELS) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(kinetic, elastic, dissipated)`` of a table trace at reduced times ``0 <= t <= tau`` from its
+    drawn fields alone: the dissipation by composite Simpson quadrature of the damping power, cubic
+    Hermite between panel ends (the browser's arithmetic; accurate to about 1e-7).
 
     Parameters
     ----------
     point : physics.trace_table.TracePoint
-        The looked-up trace (:func:`physics.trace_table.lookup`).
+        The looked-up trace (:func:`physics.trace_table.lookup`), with at least the fields
+        :data:`physics.trace_table.DRAWN_FIELDS`.
     t : array_like
         Reduced times ``t/T`` [-] within the contact.
     panels : int
@@ -172,15 +199,57 @@ def table_energy_at(point: TT.TracePoint, t, *, panels: int = PANELS) -> tuple[n
     return cur["p"] ** 2, 0.8 * x**2.5, q.reshape(t.shape)
 
 
+def _columns_energy_at(point: TT.TracePoint, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(x'^2, (4/5) x^(5/2), q)`` from the three tabulated fields at reduced times ``t`` in the contact."""
+    m = LAWS[point.law].m
+    a, c = TT.phase_coordinates(t.ravel(), point.t_max, point.tau - point.t_max, point.t_v - point.t_max, m)
+    out = np.empty((3, c.size))
+    for phase, sel in ((0, a), (1, ~a)):
+        if np.any(sel):
+            out[:, sel] = TT.barycentric(point.nodes[phase], c[sel])
+    x = point.x_max * np.maximum(out[0], 0.0) ** m
+    return (out[1] ** 2).reshape(t.shape), (0.8 * x**2.5).reshape(t.shape), out[2].reshape(t.shape)
+
+
+def table_energy_at(point: TT.TracePoint, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(kinetic, elastic, dissipated)`` of a table trace at reduced times ``0 <= t <= tau``.
+
+    Each fraction is interpolated from its own table column (see the module docstring), to 1e-9 of
+    the impact energy against direct integration (``tests/physics/test_energy_columns.py``). Below
+    the table (``point.group`` under its first knot) the fractions at the normalised times
+    ``t / point.tau`` are extrapolated linearly in ``b`` from the two lowest knots.
+
+    Parameters
+    ----------
+    point : physics.trace_table.TracePoint
+        The looked-up trace (:func:`physics.trace_table.lookup`).
+    t : array_like
+        Reduced times ``t/T`` [-] within the contact.
+    """
+    t = np.asarray(t, float)
+    k0, k1 = TT.first_knots(point.law, point.criterion)
+    if point.group >= k0.group:
+        return _columns_energy_at(point, t)
+    s = t / point.tau
+    e0, e1 = _columns_energy_at(k0, s * k0.tau), _columns_energy_at(k1, s * k1.tau)
+    r = (point.group - k0.group) / (k1.group - k0.group)
+    return tuple(a + r * (b - a) for a, b in zip(e0, e1))
+
+
 def table_energy(group: float, *, criterion: str = "force", law: str = "hkk", points: int = 400) -> EnergyTrace:
     """:func:`energy_fractions` of the reduced collision ``group`` as a trace-table lookup (no integration).
 
     Sampled at the times of :meth:`physics.trace_table.TracePoint.sample` (ending at separation
-    exactly). Valid within the table's range (:data:`physics.trace_table.RANGES`); the fractions agree
-    with :func:`energy_fractions` to the accuracy measured in the tests.
+    exactly). Valid where :func:`in_table` holds (:data:`TABLE_MAX`); there every fraction agrees with
+    :func:`energy_fractions` to 1e-9 of the impact energy.
     """
     if not (isinstance(points, (int, np.integer)) and 4 <= points <= 100_000):
         raise ValueError(f"points = {points!r} is out of range; valid range: integers in [4, 100000]")
+    if not in_table(group, law, criterion):
+        hi = TABLE_MAX.get((law, criterion))
+        where = f"0 <= group <= {hi:g}" if hi is not None else "none (integrate: energy_fractions)"
+        raise ValueError(f"group = {group!r} is out of range for the {law}/{criterion} energy table; "
+                         f"valid range: {where}")
     pt = TT.lookup(group, law, criterion)
     t, _ = pt.sample(int(points))
     k, u, q = table_energy_at(pt, t)

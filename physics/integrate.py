@@ -136,7 +136,8 @@ class ReducedCollision:
         The sampled time series (``trace_points > 0``).
     at : callable or None
         With ``dense=True``: ``at(t) -> (x, x')`` at reduced times ``0 <= t <= tau`` (array), the
-        solver's dense output (same order as the steps).
+        solver's dense output (same order as the steps); ``at(t, work=True) -> (x, x', w)`` adds the
+        damping work ``w`` of :class:`ReducedTrace`.
     """
 
     group: float
@@ -373,11 +374,12 @@ def solve_reduced(
     if dense:
         dsol = sol.sol
 
-        def at(t):
+        def at(t, work=False):
             ss = np.clip(q * np.asarray(t, dtype=float), 0.0, s_end**m) ** (1.0 / m)
             ys = dsol(np.ravel(ss))
             P = ys[1] - mu * ys[0] if gform else (ys[1] - mu * np.maximum(ys[0], 0.0) ** ex if hform else ys[1])
-            return np.maximum(ys[0], 0.0).reshape(ss.shape) / q, P.reshape(ss.shape)
+            out = np.maximum(ys[0], 0.0).reshape(ss.shape) / q, P.reshape(ss.shape)
+            return (*out, ys[2].reshape(ss.shape)) if work else out
     return ReducedCollision(
         group=b, law=law, criterion=criterion, method=method, eps=float(eps),
         one_minus_eps=float(one_minus), tau=float(s_end**m / q), x_max=float(x_max),

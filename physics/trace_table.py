@@ -6,6 +6,10 @@ This table holds, per damping law and end criterion, the normalised trace of Fig
 
 * ``y = (x / x_max)^alpha`` (the overlap's power in the damping force; ``alpha = 1/2`` for eq. 5,
   ``1/4`` for eq. 6) and ``x'`` (the rate; its maximum is the impact value 1),
+* ``q``, the dissipated fraction of the impact energy, ``2 w`` with ``w = int b x^alpha x'^2 dt`` the
+  damping work per unit mass integrated by the solver alongside the motion (eq. 5's damping power;
+  :mod:`physics.energy` reads it so that kinetic, elastic and dissipated energy are each accurate
+  and their sum is a check),
 
 from which the normalised overlap ``X = y^m`` (``m = 1/alpha``), elastic force ``X^(3/2)``,
 dissipative force ``b x_max^alpha y x' / max|F_dis|`` and total force follow without cancellation
@@ -61,9 +65,9 @@ from .reduced import CRITERIA
 
 __all__ = ["TraceTable", "TracePoint", "load", "build", "table", "lookup", "map_params", "phase_times",
            "phase_coordinates", "barycentric", "SPEC", "FORMAT", "RANGES",
-           "KNOTS_PER_DECADE", "NODES", "ORDER", "FIELDS", "CURVES", "SCALARS"]
+           "KNOTS_PER_DECADE", "NODES", "ORDER", "FIELDS", "DRAWN_FIELDS", "CURVES", "SCALARS", "first_knots"]
 
-FORMAT = 1
+FORMAT = 2
 GENERATOR = "python -m physics tables --rebuild --only trace_tables --out physics/data"
 RTOL = 1e-13
 #: Lowest tabulated group; below it the first knot's trace is used.
@@ -79,15 +83,22 @@ RANGES = {
     ("prescribed", "overlap"): (B_MIN, 0.7),
 }
 #: Knots per decade of ``b``: the overlap criterion's end, where the attraction nearly stops the
-#: separation (HKK ``b`` ~ 1 to 10, eq. 6 towards its upper end), needs twice the density.
-KNOTS_PER_DECADE = {("hkk", "force"): 20, ("hkk", "overlap"): 40, ("prescribed", "force"): 20,
+#: separation (HKK ``b`` ~ 1 to 10, eq. 6 towards its upper end), needs three times the density
+#: for the energy fractions' 1e-9 (at 40 the trace moves by 5e-9 between knots near HKK's b = 3).
+KNOTS_PER_DECADE = {("hkk", "force"): 20, ("hkk", "overlap"): 60, ("prescribed", "force"): 20,
                     ("prescribed", "overlap"): 40}
-#: Chebyshev-Lobatto intervals per phase (``NODES + 1`` points).
-NODES = 32
-#: Knots of the Lagrange stencil in ``ln b``.
-ORDER = 6
-#: Tabulated trace fields: ``(x / x_max)^alpha`` and ``x'``.
-FIELDS = ("y", "p")
+#: Chebyshev-Lobatto intervals per phase (``NODES + 1`` points): 40 keeps the compression's
+#: boundary layer at ``b = 1e7`` to 2e-10 in ``x'^2`` (32 gave 2e-8).
+NODES = 40
+#: Knots of the Lagrange stencil in ``ln b``: between knots the energy fractions of
+#: :mod:`physics.energy` move by up to 3e-9 with 8 (HKK's overlap criterion near ``b = 3``, eq. 6
+#: near its upper end), 4e-10 with 10 and 6e-11 with 12.
+ORDER = 12
+#: Tabulated trace fields: ``(x / x_max)^alpha``, ``x'`` and the dissipated fraction ``q = 2 w``.
+FIELDS = ("y", "p", "q")
+#: The fields the browser reads (:mod:`physics.energy`'s quadrature of the damping power replaces ``q``
+#: there, which keeps the embedded tables small).
+DRAWN_FIELDS = ("y", "p")
 #: Normalised curves of :meth:`TracePoint.at` (each over the maximum of its absolute value).
 CURVES = ("x", "p", "f_el", "f_dis", "f_total")
 #: Tabulated scalars (natural logarithms, reduced units).
@@ -160,10 +171,10 @@ def phase_coordinates(t: np.ndarray, tmax: float, dB: float, dV: float, m: int):
 
 # --------------------------------------------------------------------------------------- build
 def _fields(r, b: float, alpha: float, t: np.ndarray) -> np.ndarray:
-    """Unnormalised ``x, x', F_dis, F_total`` (per unit mass, reduced) at times ``t``."""
-    x, p = r.at(t)
+    """Unnormalised ``x, x', F_dis, F_total, 2 w`` (per unit mass, reduced) at times ``t``."""
+    x, p, w = r.at(t, work=True)
     fd = b * x**alpha * p
-    return np.array([x, p, fd, x**1.5 + fd])
+    return np.array([x, p, fd, x**1.5 + fd, 2.0 * w])
 
 
 def _abs_max(f, t_lo: float, t_hi: float) -> float:
@@ -194,12 +205,14 @@ def knot(args) -> tuple[np.ndarray, np.ndarray]:
     nd = lobatto()
     tA, tB = phase_times(tmax, tau - tmax, dV, lw.m, nd, nd)
     tB[-1] = tau
-    raw = np.stack([_fields(r, b, lw.alpha, tA), _fields(r, b, lw.alpha, tB)])  # (2, 4, N+1)
+    raw = np.stack([_fields(r, b, lw.alpha, tA), _fields(r, b, lw.alpha, tB)])  # (2, 5, N+1)
     if criterion == "overlap":
         # x(tau) = 0 by definition; the dense output's rounding there, raised to the power alpha,
         # would be noise of order 1e-4 (eq. 6) that no interpolation in b could follow
+        q_end = raw[1, 4, -1]
         raw[1, :, -1] = 0.0
         raw[1, 1, -1] = -r.eps
+        raw[1, 4, -1] = q_end
     # Maxima of the positive (repulsive) and the negative part of each force, over each phase's own
     # coordinate: each is smooth in b, while their larger one switches branch (the attraction at the
     # end of the overlap criterion overtakes the damping's push) and would not be.
@@ -213,7 +226,7 @@ def knot(args) -> tuple[np.ndarray, np.ndarray]:
                     return np.maximum(sign * _fields(r, b, lw.alpha, ta if ph == 0 else tb)[j], 0.0)
                 best = max(best, _abs_max(f, 0.0, 1.0))
             fmax.append(best)
-    nodes = np.stack([(raw[:, 0] / r.x_max) ** lw.alpha, raw[:, 1]], axis=1)  # (2, 2, N+1)
+    nodes = np.stack([(raw[:, 0] / r.x_max) ** lw.alpha, raw[:, 1], raw[:, 4]], axis=1)  # (2, 3, N+1)
     scal = np.array([math.log(tmax), math.log(tau - tmax), math.log(dV), math.log(r.x_max), math.log(r.eps),
                      math.log(fmax[0]), fmax[1] / fmax[0], math.log(fmax[2]), fmax[3] / fmax[2]])
     return scal, nodes
@@ -250,7 +263,8 @@ def build(path, progress=sys.stderr, *, workers: int | None = None):
 def _meta(seconds=None) -> dict:
     return {
         "format": FORMAT,
-        "what": "normalised reduced Fig. 1 traces x/x_max, x', F_dis/max, F_total/max vs (ln b, phase coordinate)",
+        "what": "normalised reduced Fig. 1 traces (x/x_max)^alpha, x' and the dissipated fraction 2w vs "
+                "(ln b, phase coordinate), with t_max, tau, x_max, eps and the force maxima",
         "paper": "Antypov, Elliott & Hancock, Phys. Rev. E 84, 021303 (2011), Secs. III B-C, Fig. 1",
         "generator": GENERATOR,
         "solver": f"scipy.integrate.solve_ivp DOP853 dense output, rtol={RTOL}, atol=1e-40, t = s^m substitution",
@@ -345,7 +359,7 @@ class TracePoint:
         t = np.asarray(t, float)
         m = LAWS[self.law].m
         a, c = phase_coordinates(t.ravel(), self.t_max, self.tau - self.t_max, self.t_v - self.t_max, m)
-        out = np.empty((len(FIELDS), c.size))
+        out = np.empty((self.nodes.shape[1], c.size))
         if np.any(a):
             out[:, a] = barycentric(self.nodes[0], c[a])
         if np.any(~a):
@@ -382,10 +396,23 @@ class TraceTable:
         return TracePoint(group=b, law=law, criterion=criterion, t_max=tmax, tau=tmax + dB, t_v=tmax + dV,
                           x_max=xm, eps=eps, f_dis_max=fd, f_total_max=ft, nodes=nodes)
 
-    def arrays(self, law: str, criterion: str) -> dict:
-        """The raw grid, scalars and node values of one (law, criterion), e.g. to embed in a page."""
+    def arrays(self, law: str, criterion: str, fields: tuple[str, ...] = FIELDS) -> dict:
+        """The raw grid, scalars and node values of one (law, criterion), e.g. to embed in a page.
+
+        ``fields`` selects the node fields (in :data:`FIELDS` order; :data:`DRAWN_FIELDS` for the
+        browser's copy)."""
         key = _key(law, criterion)
-        return {k: self.data[f"{key}_{k}"] for k in ("u", "scalars", "nodes")}
+        nodes = self.data[f"{key}_nodes"]
+        if tuple(fields) != FIELDS:
+            nodes = nodes[:, :, [FIELDS.index(f) for f in fields]]
+        return {"u": self.data[f"{key}_u"], "scalars": self.data[f"{key}_scalars"], "nodes": nodes}
+
+    def first_knots(self, law: str = "hkk", criterion: str = "force") -> tuple[TracePoint, TracePoint]:
+        """The traces at the two lowest knots (``b = B_MIN`` and the next): below the table the
+        damping acts to first order in ``b``, so quantities at equal normalised time ``t / tau``
+        follow from these two by linear extrapolation in ``b`` (:mod:`physics.energy`)."""
+        u = self.data[f"{_key(law, criterion)}_u"]
+        return self.point(math.exp(u[0]), law, criterion), self.point(math.exp(u[1]), law, criterion)
 
 
 _META = _meta()
@@ -419,3 +446,9 @@ def table() -> TraceTable:
 def lookup(group: float, law: str = "hkk", criterion: str = "force") -> TracePoint:
     """The interpolated trace at group ``b`` from the process-wide table."""
     return table().point(group, law, criterion)
+
+
+@functools.lru_cache(maxsize=16)
+def first_knots(law: str = "hkk", criterion: str = "force") -> tuple[TracePoint, TracePoint]:
+    """:meth:`TraceTable.first_knots` of the process-wide table."""
+    return table().first_knots(law, criterion)

@@ -176,7 +176,7 @@ def test_embedded_trace_tables_are_the_physics_tables_to_float32():
     tab = TT.table()
     for crit in ("force", "overlap"):
         d = doc.get_model_by_name(f"trace_table_{crit}").data
-        a = tab.arrays("hkk", crit)
+        a = tab.arrays("hkk", crit, fields=TT.DRAWN_FIELDS)  # the page's copy: the drawn fields
         np.testing.assert_array_equal(np.asarray(d["scalars"]).ravel(), a["scalars"].ravel())
         nodes = np.asarray(d["nodes"], float).reshape(a["nodes"].shape)
         assert np.max(np.abs(nodes - a["nodes"])) <= 6e-8 * np.max(np.abs(a["nodes"]))

@@ -77,8 +77,8 @@ def test_js_frames_equal_python_animation_frames(target):
 
 @pytest.mark.parametrize("criterion", ["force", "overlap"])
 def test_js_energy_equals_python_on_the_same_points(criterion):
-    """The static page's energy bars (clientside.ENERGY_JS) against physics.energy.table_energy_at."""
-    from physics.energy import PANELS, table_energy_at
+    """The static page's energy bars (clientside.ENERGY_JS) against physics.energy.quadrature_energy_at."""
+    from physics.energy import PANELS, quadrature_energy_at
 
     lo, hi = TT.RANGES[("hkk", criterion)]
     rng = np.random.default_rng(23)
@@ -104,7 +104,7 @@ def test_js_energy_equals_python_on_the_same_points(criterion):
         pt = tabl.point(float(b), "hkk", criterion)
         ts = np.array(ts)
         inside = ts[1:-1]
-        k, u, q = table_energy_at(pt, inside)
+        k, u, q = quadrature_energy_at(pt, inside)
         for key, py in (("kin", k), ("el", u), ("dis", q)):
             worst = max(worst, float(np.max(np.abs(np.array(o[key][1:-1]) - py))))
         assert (o["kin"][0], o["el"][0], o["dis"][0]) == (1.0, 0.0, 0.0)  # approach

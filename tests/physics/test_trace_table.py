@@ -94,7 +94,7 @@ def test_bad_group_names_parameter_value_and_range():
 
 def test_size_is_stated_and_small():
     size = sum(a.nbytes for a in TT.table().data.values())
-    assert size < 1.5e6, size
+    assert size < 2.8e6, size  # 2.66 MB: three fields (the dissipated fraction too), 41 nodes per phase
     assert TT.table().meta["generator"] == TT.GENERATOR
 
 

@@ -20,7 +20,7 @@ from physics.api import Collision, Material
 from explorer import animation, clientside, store
 from explorer.export import TRACE_POINTS, export_html, trace_tables
 from physics import trace_table as TT
-from physics.energy import table_energy_at
+from physics.energy import quadrature_energy_at
 from physics.reduced import length_scale, time_scale
 from explorer.presets import PRESETS
 
@@ -175,7 +175,8 @@ def _embedded_table():
     tab = TT.table()
     data = dict(tab.data)
     for crit, cols in trace_tables().items():
-        data[f"hkk_{crit}_nodes"] = np.asarray(cols["nodes"], float).reshape(tab.data[f"hkk_{crit}_nodes"].shape)
+        data[f"hkk_{crit}_nodes"] = np.asarray(cols["nodes"], float).reshape(
+            tab.arrays("hkk", crit, fields=TT.DRAWN_FIELDS)["nodes"].shape)
     return TT.TraceTable(data=data, meta=tab.meta)
 
 
@@ -208,10 +209,10 @@ def _check_trace_against_table(page):
     assert got["magnification"] == fr.magnification
     for k in ("t", "x1", "x2", "force_n"):
         np.testing.assert_allclose(np.asarray(got["frame_" + k], float), getattr(fr, k), rtol=1e-9, atol=1e-9 * fr.radius)
-    # the energy bars: physics.energy.table_energy_at of the same table trace at the frames' times
+    # the energy bars: physics.energy.quadrature_energy_at of the same table trace at the frames' times
     tf = np.asarray(got["frame_t"], float)
     kin, el, dis = (np.asarray(got["frame_" + k], float) for k in ("kin", "el", "dis"))
-    k, u, q = table_energy_at(pt, np.clip(tf, 0.0, pt.tau))
+    k, u, q = quadrature_energy_at(pt, np.clip(tf, 0.0, pt.tau))
     before = tf < 0
     np.testing.assert_allclose(kin, np.where(before, 1.0, k), rtol=0, atol=1e-12)
     np.testing.assert_allclose(el, np.where(before, 0.0, u), rtol=0, atol=1e-12)

@@ -13,7 +13,7 @@ from physics.api import Collision, Material
 from physics.reduced import time_scale
 from explorer import animation, store
 from explorer.serving import wait_for_curves
-from physics.energy import table_energy_at
+from physics.energy import quadrature_energy_at
 
 pytestmark = pytest.mark.ui
 
@@ -67,9 +67,9 @@ def test_D_drag_moves_trace_and_frames_to_the_table_values(app_page, server_url)
         for k in ("t", "x1", "x2", "force_n"):
             np.testing.assert_allclose(np.asarray(o["frame_" + k], float), getattr(fr, k), rtol=1e-9,
                                        atol=1e-9 * fr.radius)
-        # the energy bars follow the drag: physics.energy.table_energy_at of the same table trace
+        # the energy bars follow the drag: physics.energy.quadrature_energy_at of the same table trace
         tf = np.asarray(o["frame_t"], float)
-        k_, u_, q_ = table_energy_at(pt, np.clip(tf, 0.0, pt.tau))
+        k_, u_, q_ = quadrature_energy_at(pt, np.clip(tf, 0.0, pt.tau))
         before = tf < 0
         for key, want in (("kin", np.where(before, 1.0, k_)), ("el", np.where(before, 0.0, u_)),
                           ("dis", np.where(before, 0.0, q_))):
