@@ -92,8 +92,9 @@ def create_app(state: DashboardState | None = None) -> pn.viewable.Viewable:
 
     sections = pn.FlexBox(
         section("Preset", pn.Row(dash.preset, dash.reset, margin=0), dash.source_note),
-        section("Material", c["E"].panel, c["D"].panel, c["rho"].panel,
+        section("Material", c["E"].panel, c["rho"].panel,
                 pn.Row(dash.nu, pn.widgets.TooltipIcon(value=state.param.nu.doc, margin=(16, 0, 0, 0)), margin=0)),
+        section("Damping law (the dissipative force)", dash.laws.panel, dash.overlay.toggle),
         section("Size and target (Table I)", c["d"].panel, pn.Row(dash.target, dash.target_pic, margin=0)),
         section("End of collision (Sec. III C)", dash.criterion),
         section("Gravity and cohesion", dash.gravity, c["gamma"].panel, dash.physics_notes),
@@ -135,7 +136,7 @@ def create_app(state: DashboardState | None = None) -> pn.viewable.Viewable:
         help_card.visible = not big
         # projector: the curves first (on the first screen of a 1024 x 768 projector), the tour below them
         first = [plots, rule_row, tour_row] if big else [tour_row, rule_row, plots]
-        main.objects = [dash.alert, *first, gravity_view.slot, cohesion_view.slot, trace_row, anim_card,
+        main.objects = [dash.alert, *first, dash.overlay.panel, gravity_view.slot, cohesion_view.slot, trace_row, anim_card,
                         size_map.panel, downloads.panel, dem_card.panel, help_card]
 
     state.param.watch(projector, "projector")

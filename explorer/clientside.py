@@ -1,45 +1,102 @@
 """The dashboard's only JavaScript: Table II rescaling of the eps(v) and tau(v) curves in the browser.
 
 While a slider is dragged the server does nothing (it recomputes on ``value_throttled``, drag end);
-the browser moves the curves at frame rate with the exact factors of :mod:`physics.scaling`:
+the browser moves the curves at frame rate with the exact factors of :mod:`physics.scaling`. Every
+damping law of :mod:`physics.laws` has a group ``b = K/m_eff k^(-2(1+alpha)/5) v^n``, a monomial in
+the material, the size and its parameter ``P``: with the ratios ``r_X`` new/base,
 
 .. math::
 
-    v' = s\\,v, \\qquad \\tau' = u\\,\\tau, \\qquad
-    s = \\left(\\frac{c\\,k'^{3/5}}{c'\\,k^{3/5}}\\right)^5, \\qquad u = (k/k')^{2/5} s^{-1/5}.
+    \\frac{b'(1)}{b(1)} = g_b\\, r_{E'}^{e_E}\\, r_P^{e_P}\\, r_d^{e_d}\\, r_\\rho^{e_\\rho}, \\qquad
+    s = \\left(\\frac{b(1)}{b'(1)}\\right)^{1/n}, \\qquad
+    u = \\left(\\frac{k}{k'}\\right)^{2/5} s^{-1/5},
 
-With ``k ∝ a_E d^(-5/2)/rho`` and ``c ∝ a_D d^(-5/2)/rho`` where ``a_E = g_t E/(1 - nu^2)`` and
-``a_D = g_t D`` (``g_t = sqrt(r_eff/d) m/m_eff``, the Table I factor of ``E*`` and ``D*``), these are
-
-.. math:: s = r_E^3\\, r_D^{-5}\\, r_d^5\\, r_\\rho^2, \\qquad u = r_D / r_E,
-
-with ``r_X`` the ratio new/base: the rows of Table II (``E x alpha: s = alpha^3, u = 1/alpha``;
-``D: s = alpha^-5, u = alpha``; ``d: s = alpha^5, u = 1``; ``rho: s = alpha^2, u = 1``). The target
-factors ``g_t`` are not typed in here: :func:`explorer.store.target_factors` reads them from the
-backend and they are passed in as data. This module is shared by the served app and a static export.
+with ``E' = E/(1 - nu^2)`` (every law reads ``E`` and ``nu`` only through ``E_eff``, which is
+proportional to it) and ``g_b`` the ratio of the Table I target factors of the group. The exponents
+``e_X`` and ``n`` are the registry's own (:meth:`physics.laws.DampingLaw.exponents`, Table II measured
+from the law's coefficient), the exponents of ``k`` and both target factors are measured from
+:mod:`physics.geometry` (:func:`shift_exponents`): none is typed in here. For HKK this is
+``s = r_E^3 r_D^-5 r_d^5 r_rho^2``, ``u = r_D / r_E``: the rows of Table II. A law whose group is
+free of ``v`` (``pure_shift`` false: eq. 6 and its kin) has no shift: its curves are recomputed on
+release. This module is shared by the served app and a static export.
 """
 
 from __future__ import annotations
 
+import functools
 import json
+import math
 
 import numpy as np
 
 __all__ = ["SHIFT_JS", "TAU_AXIS_JS", "TAU_PAD", "TAU_FILL", "TRACE_JS", "rescale_code", "shift_factors_js", "trace_spec",
-           "trace_columns", "FRAMES_JS", "ENERGY_JS", "trace_drag_code"]
+           "trace_columns", "FRAMES_JS", "ENERGY_JS", "trace_drag_code", "shift_exponents", "shift_json", "LAW_SLIDERS"]
 
-#: ``hkk_shift(base, cur, gt) -> [s, u]``; ``base``/``cur`` hold ``E, nu, rho, d, D, target``.
+#: ``law_shift(base, cur, X) -> [s, u]``; ``base``/``cur`` hold ``E, nu, rho, d, P, target`` (``P``: the
+#: law's parameter), ``X`` is :func:`shift_exponents` of the law.
 SHIFT_JS = """
-function hkk_shift(base, cur, gt) {
-  const aE = (p) => gt[p.target] * p.E / (1.0 - p.nu * p.nu);
-  const aD = (p) => gt[p.target] * p.D;
-  const rE = aE(cur) / aE(base), rD = aD(cur) / aD(base);
-  const rd = cur.d / base.d, rr = cur.rho / base.rho;
-  const s = Math.pow(rE, 3) * Math.pow(rD, -5) * Math.pow(rd, 5) * Math.pow(rr, 2);
-  const u = rD / rE;
+function law_shift(base, cur, X) {
+  const aE = (p) => p.E / (1.0 - p.nu * p.nu);
+  const rE = aE(cur) / aE(base), rd = cur.d / base.d, rr = cur.rho / base.rho;
+  const rP = X.eP === 0 ? 1.0 : cur.P / base.P;
+  const rb = (X.gb[cur.target] / X.gb[base.target]) * Math.pow(rE, X.eE) * Math.pow(rP, X.eP)
+    * Math.pow(rd, X.ed) * Math.pow(rr, X.erho);
+  const rk = (X.gk[cur.target] / X.gk[base.target]) * Math.pow(rE, X.kE) * Math.pow(rd, X.kd) * Math.pow(rr, X.krho);
+  const s = Math.pow(1.0 / rb, 1.0 / X.ev);
+  const u = Math.pow(1.0 / rk, 0.4) * Math.pow(s, -0.2);
   return [s, u];
 }
 """
+
+
+#: The law parameters with a log slider whose drag moves the curves by a shift (``eps0`` sets the level
+#: of a flat curve: no shift).
+LAW_SLIDERS = ("D", "eta0")
+
+
+def _measured_exponent(f, base: dict, name: str) -> float:
+    x = math.log(f({**base, name: 2.0 * base[name]}) / f(base)) / math.log(2.0)
+    return 0.0 if abs(x) < 1e-12 else round(x, 12)
+
+
+@functools.lru_cache(maxsize=None)
+def _shift_exponents(name: str, _law) -> dict:
+    from physics import TARGETS
+    from physics.geometry import target_geometry
+    from physics.laws import LAWS
+
+    law = LAWS[name]
+    ex = law.exponents()
+    pname = next((p.name for p in law.params if p.name in ex), None)
+    vals = {p.name: (0.5 if p.hi == 1.0 else 1.0) for p in law.params}
+    base = {"E": 6e9, "nu": 0.3, "rho": 1560.0, "d": 1e-3}
+    k = lambda m, t="plane": target_geometry(t, **m).k  # noqa: E731
+    b = lambda t: float(law.group(target_geometry(t, **base), vals, 1.0))  # noqa: E731
+    return {
+        "law": name, "pure": bool(law.pure_shift), "pname": pname, "eE": ex["E"], "eP": ex.get(pname, 0.0),
+        "ed": ex["d"], "erho": ex["rho"], "ev": ex["v"],
+        "kE": _measured_exponent(k, base, "E"), "kd": _measured_exponent(k, base, "d"),
+        "krho": _measured_exponent(k, base, "rho"),
+        "gb": {t: b(t) / b("plane") for t in TARGETS}, "gk": {t: k(base, t) / k(base) for t in TARGETS},
+    }
+
+
+def shift_exponents(name: str) -> dict:
+    """What the browser's :data:`SHIFT_JS` needs to rescale law ``name``'s curves (plain numbers).
+
+    ``eE, eP, ed, erho, ev``: the group's exponents in ``E``, the law's parameter ``pname``, ``d``,
+    ``rho`` and ``v`` (:meth:`physics.laws.DampingLaw.exponents`); ``kE, kd, krho``: those of
+    ``k``; ``gb``, ``gk``: per target, the group's and ``k``'s factor relative to the plane;
+    ``pure``: :attr:`physics.laws.DampingLaw.pure_shift`.
+    """
+    from physics.laws import LAWS
+
+    return dict(_shift_exponents(name, LAWS[name]))
+
+
+def shift_json(name: str) -> str:
+    """:func:`shift_exponents` as JSON (a ColumnDataSource cell the browser parses)."""
+    return json.dumps(shift_exponents(name), sort_keys=True)
 
 
 #: Padding factor of the tau axis around the visible curves (log axis), and the least share of the
@@ -65,12 +122,12 @@ function hkk_tau_axis(v, tau, tau_el, vwin, range, keep) {{
 """
 
 
-def shift_factors_js(target_factors: dict[str, float]) -> str:
-    """JS defining ``GT`` (the target factors), ``hkk_shift`` and ``hkk_tau_axis``."""
-    return f"const GT = {json.dumps(target_factors)};\n{SHIFT_JS}{TAU_AXIS_JS}"
+def shift_factors_js() -> str:
+    """JS defining ``law_shift`` and ``hkk_tau_axis``."""
+    return f"{SHIFT_JS}{TAU_AXIS_JS}"
 
 
-def rescale_code(target_factors: dict[str, float], v_window: tuple[float, float]) -> str:
+def rescale_code(v_window: tuple[float, float]) -> str:
     """Body of the ``CustomJS`` run on every slider ``value`` change.
 
     Arguments expected in the callback's ``args``:
@@ -79,22 +136,28 @@ def rescale_code(target_factors: dict[str, float], v_window: tuple[float, float]
         the curves' ColumnDataSource (columns ``v0, tau0, tau_el0`` = server's exact base data,
         ``v, tau, tau_el`` = what is drawn);
     ``base``
-        one-row ColumnDataSource with the base parameters ``E, nu, rho, d, D, target``;
+        one-row ColumnDataSource with the base parameters ``E, nu, rho, d, P, target`` and ``shift``
+        (:func:`shift_json` of the law shown: nothing moves for a law whose curves are no shift);
     ``arrows_eps``, ``arrows_tau``
         ColumnDataSources of the shift arrows (``x1_0, y1_0, tau_scaled``: 1 if ``y1`` scales with ``u``);
-    ``sE, sD, sd, srho``
-        the log10 sliders; ``snu`` the linear nu slider;
+    ``sE, sd, srho``
+        the log10 sliders; ``snu`` the linear nu slider; ``sP_D``, ``sP_eta0``: the log10 sliders of
+        the laws' parameters that shift their curves (:data:`LAW_SLIDERS`);
     ``tau_y``
         the tau axis' Range1d, fitted to the visible curves (``v_window`` [m/s]) as the server fits it.
 
     The arrays are changed in place and ``change.emit()`` re-renders without a server round trip.
     """
-    return shift_factors_js(target_factors) + f"const VWIN = {json.dumps(list(v_window))};" + """
+    sliders = ", ".join(f"{n}: sP_{n}" for n in LAW_SLIDERS)
+    return shift_factors_js() + f"const VWIN = {json.dumps(list(v_window))};\nconst sP = {{{sliders}}};" + """
 const b = base.data;
-const bp = {E: b.E[0], nu: b.nu[0], rho: b.rho[0], d: b.d[0], D: b.D[0], target: b.target[0]};
-const cur = {E: Math.pow(10, sE.value), D: Math.pow(10, sD.value), d: Math.pow(10, sd.value),
-             rho: Math.pow(10, srho.value), nu: snu.value, target: bp.target};
-const f = hkk_shift(bp, cur, GT);
+if (!b.shift || !b.shift.length) { return; }
+const X = JSON.parse(b.shift[0]);
+if (!X.pure) { return; }  // a law whose curves are no shift: the server recomputes them on release
+const bp = {E: b.E[0], nu: b.nu[0], rho: b.rho[0], d: b.d[0], P: b.P[0], target: b.target[0]};
+const cur = {E: Math.pow(10, sE.value), P: X.eP === 0 ? bp.P : Math.pow(10, sP[X.pname].value),
+             d: Math.pow(10, sd.value), rho: Math.pow(10, srho.value), nu: snu.value, target: bp.target};
+const f = law_shift(bp, cur, X);
 const s = f[0], u = f[1];
 if (!(isFinite(s) && isFinite(u) && s > 0 && u > 0)) { return; }
 const d = src.data;
@@ -311,7 +374,7 @@ def trace_drag_code(specs: dict, anim: dict) -> str:
 const B = trace_base.data;
 if (B.trace_on.length && B.trace_on[0] && trace_tab.data.scalars.length) {
   const crit = B.criterion[0], spec = TSPECS[crit];
-  const beta = B.beta[0] * Math.pow(s, -0.2);
+  const beta = B.beta[0] * Math.pow(s, -X.ev);
   if (spec && beta <= spec.hi) {
     const P = hkk_trace_point(trace_tab.data, spec, beta);
     const c = hkk_trace_sample(P, trace_src.data.t.length);

@@ -306,8 +306,8 @@ if (cb_obj === reset_w || (cb_obj && cb_obj.origin === reset_w)) {  // js_on_eve
 }
 const crit = P.criterion[0];
 const bank = (crit === "force" ? bank_force : bank_overlap).data;
-const cur = {E: P.E[0], nu: P.nu[0], rho: P.rho[0], d: P.d[0], D: P.D[0], target: P.target[0]};
-const f = hkk_shift(REF, cur, GT);
+const cur = {E: P.E[0], nu: P.nu[0], rho: P.rho[0], d: P.d[0], D: P.D[0], P: P.D[0], target: P.target[0]};
+const f = law_shift(REF, cur, X);
 const s = f[0], u = f[1];
 const n = bank.beta.length;
 const v = new Float64Array(n), tau = new Float64Array(n), tau_el = new Float64Array(n);
@@ -337,7 +337,7 @@ rule.text = "<b>Table II shift from the preset (grey curves):</b> " + rule_text
   + " <span class='hkk-note'>(s = " + fmt_si(s, 4) + ", u = " + fmt_si(u, 4) + ")</span>";
 // the traced collision: beta exact, eps/tau/delta_max interpolated from the embedded master curve
 const vt = P.v[0];
-const beta = B0 * Math.pow(vt / s, 0.2);
+const beta = B0 * Math.pow(vt / s, X.ev);
 const q = interp(bank, beta);
 const T = u * Math.pow(K0, -0.4) * Math.pow(vt / s, -0.2);
 const L = u * s * Math.pow((vt / s) * (vt / s) / K0, 0.4);
@@ -458,7 +458,7 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
     from bokeh.models import Button, ColumnDataSource, CustomJS, Div, InlineStyleSheet, Label, RadioButtonGroup, Slider
 
     import physics
-    from physics import closed_forms, energy, reduced, scaling
+    from physics import closed_forms, energy, laws, reduced, scaling
     from physics.api import Collision, Material
 
     from . import animation, clientside, figures, store
@@ -541,7 +541,9 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
 
     geom = ref.geometry
     consts = {
-        "REF": {"E": pre.E, "nu": pre.nu, "rho": pre.rho, "d": pre.d, "D": pre.D, "target": pre.target},
+        "REF": {"E": pre.E, "nu": pre.nu, "rho": pre.rho, "d": pre.d, "D": pre.D, "P": pre.D, "target": pre.target},
+        # the page's law (the default) rescales by its registry exponents (Table II)
+        "X": clientside.shift_exponents(laws.DEFAULT),
         "EXPORTED": {k: p[k] for k in PARAMETERS}, "K0": geom.k,
         "B0": float(reduced.beta(geom, pre.D, 1.0)), "C1": closed_forms.C1_SMALL_DAMPING,
         "TAU_EL": closed_forms.TAU_ELASTIC, "X_EL": closed_forms.X_MAX_ELASTIC,
@@ -556,7 +558,7 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
     tr0, e0 = store.trace_with_energy(E=p["E"], nu=p["nu"], rho=p["rho"], D=p["D"], d=p["d"], target=p["target"],
                                       criterion=p["criterion"], v=p["v"], points=TRACE_POINTS)
     anim = animation.Animation(tr0, p["target"], d=p["d"], energy=e0)
-    code = (clientside.shift_factors_js(store.target_factors())
+    code = (clientside.shift_factors_js()
             + "".join(f"const {k} = {json.dumps(v)};\n" for k, v in consts.items()) + PAGE_JS
             + clientside.TRACE_JS + clientside.FRAMES_JS + clientside.ENERGY_JS + ANIM_JS + UPDATE_JS)
     cb = CustomJS(code=code, args=dict(

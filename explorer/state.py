@@ -14,6 +14,7 @@ from urllib.parse import parse_qsl, urlencode
 import param
 
 import physics
+from physics import laws
 from physics.api import Collision, Material
 
 from .presets import DEFAULT_PRESET, PRESETS
@@ -26,12 +27,12 @@ __all__ = ["DashboardState", "LOG_PARAMETERS", "URL_PARAMETERS", "URL_ALIASES", 
 LOG_PARAMETERS = ("E", "D", "d", "rho", "gamma", "v")
 
 #: Parameters synced with the URL query string (SI values), query name -> parameter name.
-URL_PARAMETERS = {n: n for n in ("preset", "E", "D", "d", "rho", "nu", "gamma", "target", "criterion", "v",
-                                 "gravity", "projector", "tour")}
+URL_PARAMETERS = {n: n for n in ("preset", "damping", "E", "D", "eta0", "eps0", "d", "rho", "nu", "gamma", "target",
+                                 "criterion", "v", "gravity", "projector", "tour", "overlay")}
 #: Older query names still accepted on load: ``?teaching=true`` is ``?projector=true``.
 URL_ALIASES = {"teaching": "projector"}
 
-UNITS = {"E": "Pa", "D": "Pa s", "d": "m", "rho": "kg/m^3", "gamma": "J/m^2", "v": "m/s", "nu": ""}
+UNITS = {"E": "Pa", "D": "Pa s", "d": "m", "rho": "kg/m^3", "gamma": "J/m^2", "v": "m/s", "nu": "", "eta0": "", "eps0": ""}
 
 _MCC = PRESETS[DEFAULT_PRESET]
 
@@ -108,6 +109,16 @@ def _parse_number(p: param.Number, name: str, text) -> tuple[float | None, str]:
 
 _TRUE, _FALSE = ("true", "1", "yes", "on"), ("false", "0", "no", "off")
 
+#: Choices read from a registry when asked (a law registered after import is offered too).
+_REGISTRY_CHOICES = {"damping": laws.names}
+
+
+def choices(name: str) -> list:
+    """The valid values of the choice parameter ``name`` (the damping laws: the registry's, now)."""
+    reader = _REGISTRY_CHOICES.get(name)
+    return list(reader()) if reader is not None else list(DashboardState.param[name].objects)
+
+
 
 def _parse_value(name: str, text: str):
     """``(value, "")`` for one link parameter's text, or ``(None, message)`` naming it, its value and
@@ -119,9 +130,10 @@ def _parse_value(name: str, text: str):
             return t in _TRUE, ""
         return None, f"{name} = {shown(text)} is not valid; valid values: true, false"
     if isinstance(p, param.Selector):
-        if text in p.objects:
+        objects = choices(name)
+        if text in objects:
             return text, ""
-        opts = ", ".join(o if o else "'' (none)" for o in p.objects)
+        opts = ", ".join(o if o else "'' (none)" for o in objects)
         return None, f"{name} = {shown(text)} is not valid; valid values: {opts}"
     return _parse_number(p, name, text)
 
@@ -186,9 +198,16 @@ class DashboardState(param.Parameterized):
 
     preset = param.Selector(default=DEFAULT_PRESET, objects=list(PRESETS), doc=(
         "Material preset: sets every parameter and becomes the reference (ghost) curve."))
+    damping = param.Selector(default=laws.DEFAULT, objects=list(laws.names()), doc=(
+        "Damping law (physics.laws): the dissipative force of the contact; each law reads its own parameter."))
     E = param.Number(default=_MCC.E, bounds=(1e6, 1e12), doc="Young's modulus E [Pa] (eq. 2).")
     D = param.Number(default=_MCC.D, bounds=(1e-1, 1e7), doc=(
         "Kuwabara-Kono damping constant D [Pa s] (eq. 5): dissipative force D sqrt(r_eff delta) d(delta)/dt."))
+    eta0 = param.Number(default=1.0, bounds=(0.0, 1e30), doc=(
+        "LAMMPS's damping coefficient eta_n0 of the velocity, mass_velocity and viscoelastic laws (SI; the "
+        "unit depends on the law)."))
+    eps0 = param.Number(default=0.5, bounds=(0.0, 1.0), doc=(
+        "The restitution coefficient a prescribed-eps law (eq. 6, tsuji, coeff_restitution) is built for [-]."))
     d = param.Number(default=_MCC.d, bounds=(1e-7, 1.0), doc="Sphere diameter d [m].")
     rho = param.Number(default=_MCC.rho, bounds=(10.0, 3e4), doc="Density rho [kg/m^3].")
     nu = param.Number(default=_MCC.nu, bounds=(0.0, 0.49), doc="Poisson's ratio nu [-] (0 <= nu < 0.5).")
@@ -202,18 +221,40 @@ class DashboardState(param.Parameterized):
     gravity = param.Boolean(default=False, doc="Include gravity during the contact (physics.gravity).")
     v = param.Number(default=_MCC.v, bounds=(1e-6, 1e3), doc=(
         "Impact velocity v [m/s] of the traced collision (Fig. 1) and the readout."))
+    overlay = param.Boolean(default=False, doc=(
+        "Overlay the other damping laws, each calibrated to the same eps at the traced v and d."))
     projector = param.Boolean(default=False, doc=(
         "Projector mode: large type, thick lines, high-contrast light theme, no toolbars or side notes."))
     tour = param.Selector(default="", objects=("",) + TOUR_KEYS, doc=(
         "Guided-tour step (a figure or table of the paper); '' = no tour. Choosing one sets its parameters."))
 
+    def __init__(self, **params):
+        super().__init__(**params)
+        # the laws registered now (also one registered after this module was imported)
+        self.param.damping.objects = choices("damping")
+
     def physical(self) -> dict:
         """The parameters the backend needs, as a plain dict."""
         return {k: getattr(self, k) for k in ("E", "nu", "rho", "D", "d", "target")}
 
+    @property
+    def law(self) -> laws.DampingLaw:
+        """The selected damping law (:data:`physics.laws.LAWS`)."""
+        return laws.get(self.damping)
+
+    def law_values(self) -> dict:
+        """The selected law's parameters by name (SI), as the state holds them."""
+        return {p.name: getattr(self, p.name) for p in self.law.params}
+
+    def law_kw(self) -> dict:
+        """``damping`` and the selected law's parameters: the keywords of :func:`physics.collide`."""
+        return {"damping": self.damping, **self.law_values()}
+
     def collision(self) -> Collision:
         """The current collision as a :class:`physics.Collision` (validated by the backend)."""
-        return Collision(Material(E=self.E, nu=self.nu, rho=self.rho, D=self.D), d=self.d, target=self.target)
+        extra = {k: v for k, v in self.law_values().items() if k != "D"}
+        return Collision(Material(E=self.E, nu=self.nu, rho=self.rho, D=self.D), d=self.d, target=self.target,
+                         damping=self.damping, **extra)
 
     def reference(self) -> Collision:
         """The preset's collision: the ghost curve the current one is compared with."""

@@ -18,9 +18,10 @@ from bokeh.events import Tap
 from bokeh.models import ColumnDataSource, CustomJSTickFormatter, TapTool
 
 import physics
+from physics import laws
 from physics.energy import PANELS as ENERGY_PANELS
 
-from . import clientside, figures, pool, store, transport
+from . import clientside, figures, law_caption, law_store, pool, store, transport
 from .animation import Animation
 from .figures import REF_WIDTH, V_WINDOW, target_icon
 from .presets import PRESETS
@@ -32,7 +33,8 @@ __all__ = ["Dashboard", "LogControl", "tau_axis_range", "html_pane", "card", "se
 LABELS = {
     "E": ("E", "Young's modulus"), "D": ("D", "damping constant"), "d": ("d", "diameter"),
     "rho": ("\u03c1", "density"), "gamma": ("\u03b3", "surface energy"), "v": ("v", "impact velocity"),
-    "nu": ("\u03bd", "Poisson's ratio"),
+    "nu": ("\u03bd", "Poisson's ratio"), "eta0": ("\u03b7\u2080", "damping coefficient"),
+    "eps0": ("\u03b5\u2080", "prescribed restitution coefficient"),
 }
 
 #: Delay [ms] between sending the curves and integrating the trace (see Dashboard._schedule_trace):
@@ -231,7 +233,7 @@ class Dashboard:
                                  "eps_small", "eps_large")}
         self.src = ColumnDataSource(data=dict(empty), name="curves")
         self.ref_src = ColumnDataSource(data={"v": [], "eps": [], "tau": []}, name="reference")
-        self.base_src = ColumnDataSource(data={k: [] for k in ("E", "nu", "rho", "d", "D", "target")},
+        self.base_src = ColumnDataSource(data={k: [] for k in ("E", "nu", "rho", "d", "D", "P", "target", "shift")},
                                          name="curve_base")
         arrow_cols = {k: [] for k in ("x0", "y0", "x1", "y1", "x1_0", "y1_0", "tau_scaled")}
         self.arrow_eps = ColumnDataSource(data=dict(arrow_cols), name="arrow_eps")
@@ -246,8 +248,12 @@ class Dashboard:
         self.trace_base = ColumnDataSource(data={k: [] for k in ("beta", "T", "v", "criterion", "trace_on", "anim_on")},
                                            name="trace_base")
         self._tab_criterion = None
+        self._jobs: dict[str, pool.Latest] = {}  # another law's curves and point, when they integrate
         # --- controls ------------------------------------------------------------------------
         self.controls = {n: LogControl(st, n) for n in ("E", "D", "d", "rho")}
+        # the other laws' parameters (their slider ranges and units follow the law: explorer.law_controls)
+        self.controls["eta0"] = LogControl(st, "eta0", lo=1e-12)
+        self.controls["eps0"] = LogControl(st, "eps0", lo=1e-3)
         self.controls["gamma"] = LogControl(st, "gamma", lo=1e-3, zero_is_off=True)
         self.controls["v"] = LogControl(st, "v")
         self.nu = pn.widgets.FloatSlider(label="\u03bd [-]", start=0.0, end=0.49, step=0.01, value=st.nu,
@@ -297,11 +303,17 @@ class Dashboard:
         self.trace_card.param.watch(lambda e: self._schedule_trace() if not e.new else None, "collapsed")
         # --- wiring --------------------------------------------------------------------------
         st.param.watch(lambda *_e: self._request("curves"), ["E", "nu", "rho", "D", "d", "target", "criterion",
-                                                           "preset"])
+                                                           "preset", "damping", "eta0", "eps0"])
         st.param.watch(lambda *_e: self._request("point"), ["v"])
         st.param.watch(lambda *_e: self.update_notes(), ["gamma", "gravity"])
         st.param.watch(lambda *_e: self.apply_projector(), ["projector"])
         st.param.watch(lambda *_e: setattr(self.target_pic, "object", self._target_svg()), ["target"])
+        # the damping-law selector and the overlay of the other laws (they compose this dashboard)
+        from .law_controls import LawControls
+        from .law_overlay import LawOverlay
+
+        self.laws = LawControls(st, self)
+        self.overlay = LawOverlay(st, self)
         self.update_curves()
         self.update_notes()
         self.apply_projector()
@@ -330,20 +342,21 @@ class Dashboard:
     def _install_clientside(self):
         from .animation import N_FRAMES, POST, PRE
 
-        specs = {c: clientside.trace_spec("hkk", c) for c in physics.CRITERIA}
-        code = (clientside.rescale_code(store.target_factors(), V_WINDOW)
+        specs = {c: clientside.trace_spec(laws.DEFAULT, c) for c in physics.CRITERIA}
+        code = (clientside.rescale_code(V_WINDOW)
                 + clientside.trace_drag_code(specs, {"pre": PRE, "post": POST, "n": N_FRAMES,
                                                              "energy_panels": ENERGY_PANELS}))
         c = self.controls
         an = self.animation
         args = {"src": self.src, "base": self.base_src, "arrows_eps": self.arrow_eps, "arrows_tau": self.arrow_tau,
                 "tau_y": self.tau_fig.y_range,
-                "sE": c["E"].slider, "sD": c["D"].slider, "sd": c["d"].slider, "srho": c["rho"].slider,
+                "sE": c["E"].slider, "sd": c["d"].slider, "srho": c["rho"].slider,
+                **{f"sP_{n}": c[n].slider for n in clientside.LAW_SLIDERS},
                 "snu": self.nu, "trace_tab": self.trace_tab, "trace_base": self.trace_base,
                 "trace_src": self.trace_src, "trace_end": self.trace_end, "end_span": self.end_span,
                 "trace_x": self.trace_fig.x_range, "frames": an.frames, "meta": an.meta, "sph": an.sph,
                 "tsph": an.tsph, "aslider": an.slider}
-        for w in (c["E"].slider, c["D"].slider, c["d"].slider, c["rho"].slider, self.nu):
+        for w in (c["E"].slider, c["d"].slider, c["rho"].slider, self.nu, *(c[n].slider for n in clientside.LAW_SLIDERS)):
             w.jscallback(value=code, args=args)
 
     def _target_svg(self):
@@ -397,19 +410,75 @@ class Dashboard:
                            f"{html.escape(type(exc).__name__)}: {html.escape(str(exc))}")
 
     # ------------------------------------------------------------------ updates
+    def _default_law(self) -> bool:
+        """Is the default law (HKK) selected? It keeps its specialised path (canonical grid, trace tables)."""
+        return self.state.damping == laws.DEFAULT
+
+    def _law_kw(self) -> dict:
+        """The selected law's collision as :mod:`explorer.law_store` takes it."""
+        st = self.state
+        return dict(damping=st.damping, criterion=st.criterion, E=st.E, nu=st.nu, rho=st.rho, d=st.d,
+                    target=st.target, values=st.law_values())
+
+    def _off_loop(self, kind: str, fn, kwargs: dict, apply, what: str) -> None:
+        """``apply(fn(**kwargs))`` with ``fn`` run in the worker pool (the newest request of ``kind`` wins)."""
+        job = self._jobs.get(kind)
+        if job is None:
+            job = self._jobs[kind] = pool.Latest(pn.state.curdoc, apply, lambda exc: self._error(what, exc),
+                                                 lambda _flag: None, what)
+        job.start(fn, **kwargs)
+
+    def _reference_curves(self):
+        st = self.state
+        refp = PRESETS[st.preset].parameters()
+        refp.pop("v")
+        return store.curves(**refp, criterion=st.criterion)
+
     @bokeh_edit
     def update_curves(self):
         st = self.state
+        if not self._default_law():
+            self._update_law_curves()
+            return
         try:
             cur_col, ref_col = st.collision(), st.reference()
             cur = store.curves(**st.physical(), criterion=st.criterion)
-            refp = PRESETS[st.preset].parameters()
-            refp.pop("v")
-            ref = store.curves(**refp, criterion=st.criterion)
+            ref = self._reference_curves()
             sh = store.curve_shift(ref_col, cur_col)
         except Exception as exc:  # noqa: BLE001 - any backend failure: keep the last good view
             self._error("Recomputing the curves", exc)
             return
+        rule = (f"<b>Table II shift from the preset:</b> {sh.rule} "
+                f"<span class='hkk-note'>(s = {format_si(sh.v_factor, 4)}, "
+                f"u = {format_si(sh.tau_factor, 4)}; backend: {cur.method})</span>")
+        self._show_curves(cur, ref, rule, arrows=True)
+
+    def _update_law_curves(self):
+        """Another law's curves: a lookup here, or (a flat law beyond its trace table) from the pool."""
+        kw = self._law_kw()
+        if served_doc() is not None and not law_store.is_lookup(**kw):
+            self._off_loop("curves", law_store.curves, kw, self._show_law_curves, "Recomputing the curves")
+            return
+        try:
+            cur = law_store.curves(**kw)
+        except Exception as exc:  # noqa: BLE001 - any backend failure: keep the last good view
+            self._error("Recomputing the curves", exc)
+            return
+        self._show_law_curves(cur)
+
+    @bokeh_edit
+    def _show_law_curves(self, cur):
+        if self._default_law():  # an answer for a law no longer selected
+            return
+        try:
+            ref = self._reference_curves()
+        except Exception as exc:  # noqa: BLE001
+            self._error("Recomputing the curves", exc)
+            return
+        self._show_curves(cur, ref, law_caption.table_ii(self.state.damping), arrows=False)
+
+    def _show_curves(self, cur, ref, rule: str, *, arrows: bool):
+        st = self.state
         self._notice("compute", "")
         self.src.data = {
             "v": cur.v, "v0": cur.v.copy(), "eps": cur.eps, "tau": cur.tau, "tau0": cur.tau.copy(),
@@ -417,7 +486,10 @@ class Dashboard:
             "eps_large": cur.eps_large,
         }
         p = st.physical()
-        self.base_src.data = {k: [p[k]] for k in ("E", "nu", "rho", "d", "D", "target")}
+        shift = clientside.shift_exponents(st.damping)
+        self.base_src.data = {**{k: [p[k]] for k in ("E", "nu", "rho", "d", "D", "target")},
+                              "P": [float(getattr(st, shift["pname"])) if shift["pname"] else 0.0],
+                              "shift": [clientside.shift_json(st.damping)]}
         yr = self.tau_fig.y_range
         rng = tau_axis_range(cur.v, cur.tau, cur.tau_el,
                              current=(yr.start, yr.end) if self._tau_fitted else None)
@@ -430,19 +502,22 @@ class Dashboard:
         if self._last_ref is not ref:  # the reference changes only with preset or criterion
             self.ref_src.data = {"v": ref.v, "eps": ref.eps, "tau": ref.tau}
             self._last_ref = ref
-        # the arrow joins equal-beta points: reference -> current, at the point nearest the window's middle
-        mid = math.sqrt(V_WINDOW[0] * V_WINDOW[1])
-        i = int(np.argmin(np.abs(np.log(cur.v / mid))))
-        self.arrow_eps.data = {"x0": [ref.v[i]], "y0": [ref.eps[i]], "x1": [cur.v[i]], "y1": [cur.eps[i]],
-                               "x1_0": [cur.v[i]], "y1_0": [cur.eps[i]], "tau_scaled": [0]}
-        self.arrow_tau.data = {"x0": [ref.v[i]], "y0": [ref.tau[i]], "x1": [cur.v[i]], "y1": [cur.tau[i]],
-                               "x1_0": [cur.v[i]], "y1_0": [cur.tau[i]], "tau_scaled": [1]}
-        large = f"large v: \u03b5 \u221d v^{cur.slope_large}"
+        if arrows:
+            # the arrow joins equal-beta points: reference -> current, at the point nearest the window's middle
+            mid = math.sqrt(V_WINDOW[0] * V_WINDOW[1])
+            i = int(np.argmin(np.abs(np.log(cur.v / mid))))
+            self.arrow_eps.data = {"x0": [ref.v[i]], "y0": [ref.eps[i]], "x1": [cur.v[i]], "y1": [cur.eps[i]],
+                                   "x1_0": [cur.v[i]], "y1_0": [cur.eps[i]], "tau_scaled": [0]}
+            self.arrow_tau.data = {"x0": [ref.v[i]], "y0": [ref.tau[i]], "x1": [cur.v[i]], "y1": [cur.tau[i]],
+                                   "x1_0": [cur.v[i]], "y1_0": [cur.tau[i]], "tau_scaled": [1]}
+        else:  # the preset's curve is another law's: no shift joins them
+            empty = {k: [] for k in ("x0", "y0", "x1", "y1", "x1_0", "y1_0", "tau_scaled")}
+            self.arrow_eps.data, self.arrow_tau.data = dict(empty), dict(empty)
+        large = (f"large v: \u03b5 \u221d v^{cur.slope_large}" if cur.slope_large
+                 else "large v: asymptote derived for HKK only")
         if getattr(self._eps_legend.items[3].label, "value", None) != large:  # re-renders the legend
             self._eps_legend.items[3].label = {"value": large}
-        self.rule.object = (f"<b>Table II shift from the preset:</b> {sh.rule} "
-                            f"<span class='hkk-note'>(s = {format_si(sh.v_factor, 4)}, "
-                            f"u = {format_si(sh.tau_factor, 4)}; backend: {cur.method})</span>")
+        self.rule.object = rule
         p0 = PRESETS[st.preset]
         self.source_note.object = (f"<b>{p0.label}</b>: E, \u03bd, \u03c1 from {p0.source}. "
                                    f"D: {p0.D_source}. {self._default_v_text(p0)}")
@@ -469,10 +544,21 @@ class Dashboard:
     def update_point(self):
         st = self.state
         try:
-            pt = store.point(**st.physical(), criterion=st.criterion, v=st.v)
+            if self._default_law():
+                pt = store.point(**st.physical(), criterion=st.criterion, v=st.v)
+            else:
+                kw = {**self._law_kw(), "v": st.v}
+                if served_doc() is not None and not law_store.is_lookup(**kw):
+                    self._off_loop("point", law_store.point, kw, self._show_point, "The readout")
+                    return
+                pt = law_store.point(**kw)
         except Exception as exc:  # noqa: BLE001
             self._error("The readout", exc)
             return
+        self._show_point(pt)
+
+    @bokeh_edit
+    def _show_point(self, pt):
         self.marker_src.data = {"v": [pt.v], "eps": [pt.eps], "tau": [pt.tau]}
         self._point = pt
         self._schedule_trace()
@@ -512,7 +598,7 @@ class Dashboard:
         """
         doc = served_doc()
         pt = getattr(self, "_point", None)
-        if doc is None or (pt is not None and store.trace_from_table(criterion=self.state.criterion, beta=pt.beta)):
+        if doc is None or (pt is not None and self._trace_lookup(pt)):
             self.update_trace()  # a table lookup (~1 ms): in the same message as the curves
             return
         if not self._trace_pending:
@@ -537,7 +623,14 @@ class Dashboard:
             self._trace_job = pool.Latest(pn.state.curdoc, lambda got: self._show_trace(*got), self._trace_failed,
                                           self._trace_busy, "The collision trace")
         # the animation's energy integrates in the same job: nothing integrates on the event loop
-        self._trace_job.start(store.trace_with_energy, **st.physical(), criterion=st.criterion, v=st.v)
+        if self._default_law():
+            self._trace_job.start(store.trace_with_energy, **st.physical(), criterion=st.criterion, v=st.v)
+        else:
+            self._trace_job.start(law_store.trace_with_energy, **self._law_kw(), v=st.v)
+
+    def _trace_lookup(self, pt) -> bool:
+        """Is the trace at the readout point ``pt`` a trace-table lookup (the default law's)?"""
+        return self._default_law() and store.trace_from_table(criterion=self.state.criterion, beta=pt.beta)
 
     def _trace_busy(self, flag: bool):
         self.trace_pane.loading = flag
@@ -551,6 +644,10 @@ class Dashboard:
         """The session is gone: drop pool requests still on the way (their results have no page)."""
         if self._trace_job is not None:
             self._trace_job.close()
+        for job in self._jobs.values():
+            job.close()
+        self.laws.close()
+        self.overlay.close()
 
     @bokeh_edit
     def update_trace(self):
@@ -563,11 +660,14 @@ class Dashboard:
                 self.trace_base.data = {**self.trace_base.data, "trace_on": [0]}
             return
         try:
-            tr = store.trace(**st.physical(), criterion=st.criterion, v=st.v)
+            if self._default_law():
+                tr, energy = store.trace(**st.physical(), criterion=st.criterion, v=st.v), None
+            else:  # outside a server session (a session integrates in the pool: _deferred_trace)
+                tr, energy = law_store.trace_with_energy(**self._law_kw(), v=st.v)
         except Exception as exc:  # noqa: BLE001
             self._trace_failed(exc)
             return
-        self._show_trace(tr)
+        self._show_trace(tr, energy)
 
     @bokeh_edit
     def _show_trace(self, tr, energy=None):
@@ -579,9 +679,9 @@ class Dashboard:
         self.trace_src.data = {"t": tr.t, "delta": tr.delta, "ddelta": tr.ddelta, "F_el": tr.F_el,
                                "F_dis": tr.F_dis, "F_total": tr.F_total}
         pt = getattr(self, "_point", None)
-        lookup = pt is not None and store.trace_from_table(criterion=st.criterion, beta=pt.beta)
+        lookup = pt is not None and self._trace_lookup(pt)
         if lookup and self._tab_criterion != st.criterion:
-            self.trace_tab.data = clientside.trace_columns("hkk", st.criterion)
+            self.trace_tab.data = clientside.trace_columns(laws.DEFAULT, st.criterion)
             self._tab_criterion = st.criterion
         self.trace_end.data = {"t": [tr.t_end], "y": [tr.delta_end_rel]}
         self.end_span.location = tr.t_end
@@ -608,7 +708,8 @@ class Dashboard:
         pt = getattr(self, "_point", None)
         rows = []
         if pt is not None:
-            rows += [("\u03b2", pt.beta, "", "Sec. III D"), ("\u03b5", pt.eps, "", "eq. 1"),
+            group = ("\u03b2", "Sec. III D") if self._default_law() else ("b", f"group of {self.state.damping}")
+            rows += [(group[0], pt.beta, "", group[1]), ("\u03b5", pt.eps, "", "eq. 1"),
                      ("\u03c4", pt.tau, "s", f"end: {self.state.criterion}"), ("\u03b4max", pt.delta_max, "m", "")]
         if tr is not None:
             rows += [("T", tr.time_unit, "s", "time unit"),

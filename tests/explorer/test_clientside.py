@@ -26,9 +26,10 @@ def test_browser_shift_factors_equal_the_backend_shift():
     """explorer.clientside's JS gives the same (s, u) as physics.scaling.shift for random pairs."""
     rng = np.random.default_rng(5)
     pairs = [(_random_params(rng), _random_params(rng)) for _ in range(40)]
-    js = clientside.shift_factors_js(store.target_factors()) + (
-        f"const pairs = {json.dumps(pairs)};\n"
-        "console.log(JSON.stringify(pairs.map(p => hkk_shift(p[0], p[1], GT))));")
+    js = clientside.shift_factors_js() + (
+        f"const pairs = {json.dumps(pairs)}; const X = {json.dumps(clientside.shift_exponents('hkk'))};\n"
+        "const P = (p) => Object.assign({}, p, {P: p.D});\n"
+        "console.log(JSON.stringify(pairs.map(p => law_shift(P(p[0]), P(p[1]), X))));")
     out = json.loads(subprocess.run(["node", "-e", js], capture_output=True, text=True, check=True, timeout=30).stdout)
     for (a, b), (s, u) in zip(pairs, out):
         col = lambda p: Collision(Material(E=p["E"], nu=p["nu"], rho=p["rho"], D=p["D"]), d=p["d"], target=p["target"])

@@ -125,7 +125,7 @@ def test_no_external_resource_in_the_page(page_html):
         if "<" in s and ">" in s:
             assert _external_attributes(s) == [], s[:200]
         assert not re.search(r"@import|url\(\s*['\"]?(?:https?:)?//", s)
-    codes = [s for s in _strings(doc) if "hkk_shift" in s or "fmt_si" in s]
+    codes = [s for s in _strings(doc) if "law_shift" in s or "fmt_si" in s]
     assert codes
     for code in codes:  # our JavaScript never asks the network for anything
         assert not re.search(r"fetch\(|XMLHttpRequest|WebSocket|import\(|https?://|sendBeacon", code)
@@ -210,7 +210,7 @@ def _same_rule(js: str, py: str) -> None:
 
 @pytest.mark.skipif(NODE is None, reason="node (to run the page's JavaScript without a browser) not installed")
 def test_page_javascript_reproduces_backend_shift_rule_and_formats():
-    """The JS ports (hkk_shift, rule text, fmt_si) against physics.scaling.shift and format_si."""
+    """The JS ports (law_shift, rule text, fmt_si) against physics.scaling.shift and format_si."""
     rng = np.random.default_rng(20260102)
     base = dict(E=6e9, nu=0.3, rho=1560.0, d=1e-4, D=12000.0, target="free-sphere")
     cases = []
@@ -222,9 +222,11 @@ def test_page_javascript_reproduces_backend_shift_rule_and_formats():
     cases.append(dict(base, E=6e10))  # E x10
     cases.append(dict(base))  # no change
     numbers = [float(x) for x in 10 ** rng.uniform(-12, 12, 40)] + [1.0, 12000.0, 6e9, 0.3, 1e-3, 99999.0]
-    js = (clientside.shift_factors_js(store.target_factors()) + "const C1 = 0, TAU_EL = 0, X_EL = 0;\n" + PAGE_JS
+    js = (clientside.shift_factors_js() + "const C1 = 0, TAU_EL = 0, X_EL = 0;\n" + PAGE_JS
+          + f"const X = {json.dumps(clientside.shift_exponents('hkk'))};\n"
           + f"const base = {json.dumps(base)}; const cases = {json.dumps(cases)}; const nums = {json.dumps(numbers)};\n"
-          + "const out = cases.map((c) => { const f = hkk_shift(base, c, GT); return [f[0], f[1], "
+          + "const P = (p) => Object.assign({}, p, {P: p.D});\n"
+          + "const out = cases.map((c) => { const f = law_shift(P(base), P(c), X); return [f[0], f[1], "
             "shift_rule(base, c, f[0], f[1])]; });\n"
           + "console.log(JSON.stringify({out: out, fmt: nums.map((x) => fmt_si(x, 3)), fmt4: nums.map((x) => fmt_si(x, 4))}));")
     r = subprocess.run([NODE, "-e", js], capture_output=True, text=True, timeout=60)
