@@ -59,6 +59,7 @@ class LawControls:
         """Select law ``name`` with its parameter calibrated to the current eps at the traced (v, d)."""
         kw = self._kw()
         self._pending = name
+        self._why = ("", "")
         if served_doc() is None:
             try:
                 values = law_store.calibrated(name=name, **kw)
@@ -87,22 +88,22 @@ class LawControls:
         update = {"damping": name}
         if values is not None:
             update.update({k: float(f"{x:.6g}") for k, x in values.items()})
-        self._why = why
+        self._why = (name, why)  # the state's value of the law's parameter stays: the note says why
         apply_soon(lambda: self.state.param.update(**update))
-        if values is None:  # the state's value of the law's parameter stays: say why
-            self.note.object = self._note_text(law)
+        self.note.object = self._note_text(law)
 
     def close(self):
         if self._job is not None:
             self._job.close()
 
     # ------------------------------------------------------------------ showing the selected law
-    _why = ""
+    _why = ("", "")  # (law, why its parameter was not calibrated on the last switch to it)
 
     def _note_text(self, law: laws.DampingLaw) -> str:
         text = f"{html.escape(law.label)}: {html.escape(law.reference)}. {html.escape(law.doc)}"
-        if self._why:
-            text += (f"<br><b>Not calibrated to the previous law's \u03b5:</b> {html.escape(self._why)} "
+        name, why = self._why
+        if why and name == law.name:
+            text += (f"<br><b>Not calibrated to the previous law's \u03b5:</b> {html.escape(why)} "
                      "(the parameter keeps its value).")
         return text
 
@@ -133,7 +134,6 @@ class LawControls:
                 ctl.slider.param.update(start=lo, end=hi)
                 ctl._on_state(None)
         self.note.object = self._note_text(law)
-        self._why = ""
 
 
 def _calibrate_or_say(*, name: str, **kw):

@@ -273,16 +273,6 @@ def trace_with_energy(*, E, nu, rho, D, d, target, criterion="force", v, points=
             energy(beta=beta, criterion=criterion))
 
 
-def target_factors() -> dict[str, float]:
-    """Per-target factor ``sqrt(r_eff/d) m/m_eff`` multiplying ``E*`` and ``D*`` (Table I, eq. 9).
-
-    Read from the backend's :func:`physics.reduced_coefficients` (``D* = 6 D x factor``), for the
-    browser-side rescaling of :mod:`explorer.clientside`.
-    """
-    return {t: physics.reduced_coefficients(t, E=1.0, nu=0.0, rho=1.0, d=1.0, D=1.0)[1] / 6.0
-            for t in physics.TARGETS}
-
-
 # --- gravity (Fig. 5a) and cohesion (Fig. 6) views -------------------------------------------------
 # The two modules are imported lazily (inside the functions): nothing is imported at import time.
 

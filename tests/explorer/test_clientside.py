@@ -13,7 +13,7 @@ import pytest
 import physics
 from physics import scaling
 from physics.api import Collision, Material
-from explorer import clientside, store
+from explorer import clientside
 
 
 def _random_params(rng):
