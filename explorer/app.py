@@ -14,6 +14,8 @@ import panel as pn
 if not __package__:  # `panel serve explorer/app.py` runs this file as a script, outside its package
     sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
+from physics import laws  # noqa: E402
+
 from explorer.dem_card import DemCard  # noqa: E402
 from explorer.downloads import DataDownloads  # noqa: E402
 from explorer.physics_views import CohesionView, GravityView  # noqa: E402
@@ -71,6 +73,10 @@ def create_app(state: DashboardState | None = None) -> pn.viewable.Viewable:
         apply_step(state, state.tour, keep=given - {"tour"})
     dash = Dashboard(state)
     holder.append(dash)
+    law = state.law
+    if "damping" in given and not given & set(law.param_names) and state.damping != laws.DEFAULT:
+        # a link naming a law but not its parameter: calibrated to the preset's eps at the traced point
+        dash.laws.switch(state.damping, source=(laws.DEFAULT, {"D": state.D}))
     if readings:
         _url_error(dash, readings[0])
     c = dash.controls

@@ -55,9 +55,15 @@ class LawControls:
         return dict(damping=st.damping, criterion=st.criterion, E=st.E, nu=st.nu, rho=st.rho, d=st.d,
                     target=st.target, values=st.law_values(), v=st.v)
 
-    def switch(self, name: str) -> None:
-        """Select law ``name`` with its parameter calibrated to the current eps at the traced (v, d)."""
+    def switch(self, name: str, *, source: tuple[str, dict] | None = None) -> None:
+        """Select law ``name`` with its parameter calibrated to the current eps at the traced (v, d).
+
+        ``source`` = ``(law, values)`` calibrates to that law's eps instead of the selected one's (a
+        link that names a law but not its parameter: calibrated to the preset's HKK).
+        """
         kw = self._kw()
+        if source is not None:
+            kw.update(damping=source[0], values=dict(source[1]))
         self._pending = name
         self._why = ("", "")
         if served_doc() is None:
@@ -71,7 +77,7 @@ class LawControls:
         if self._job is None:
             self._job = pool.Latest(pn.state.curdoc, lambda got: self._apply(*got), self._failed,
                                     lambda _flag: None, "Calibrating the law")
-        self._job.start(_calibrate_or_say, name=name, **kw)
+        self._job.start(_calibrate_or_say, name=name, **law_store.pool_kw(kw))
 
     def _failed(self, exc: Exception):
         if isinstance(exc, pool.StillComputing):

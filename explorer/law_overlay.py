@@ -44,7 +44,7 @@ class LawOverlay:
         for i, name in enumerate(laws.LAWS):
             src = ColumnDataSource(data={"v": [], "eps": []}, name=f"overlay_{name}")
             r = fig.line("v", "eps", source=src, line_color=PALETTE[i % len(PALETTE)], line_width=1.6,
-                         line_dash=DASHES[i % len(DASHES)], line_alpha=0.95, name=f"overlay_{name}", visible=False)
+                         line_dash=DASHES[i % len(DASHES)], line_alpha=0.95, name=f"overlay_line_{name}", visible=False)
             self.sources[name], self.renderers[name] = src, r
         self.legend = Legend(items=[], location="top_right", background_fill_alpha=0.85, label_text_font_size="8.5pt",
                              spacing=0, padding=4, visible=False, name="overlay_legend")
@@ -84,7 +84,7 @@ class LawOverlay:
             return
         if self._job is None:
             self._job = pool.Latest(pn.state.curdoc, self.show, self._failed, self._busy, "The law overlay")
-        self._job.start(law_store.overlay, **kw)
+        self._job.start(law_store.overlay, **law_store.pool_kw(kw))
 
     def _busy(self, flag: bool):
         self.table.loading = flag

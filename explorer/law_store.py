@@ -28,7 +28,7 @@ from physics.geometry import target_geometry
 from .store import CurveData, PointData, TraceData, quantise
 
 __all__ = ["GROUP_GRID", "N_LAW", "FLAT_V", "SMALL_GROUP", "SIZE_RATIO", "curves", "point", "is_lookup",
-           "trace", "trace_with_energy", "OverlayLaw", "Overlay", "overlay", "values_key", "calibrated"]
+           "trace", "trace_with_energy", "OverlayLaw", "Overlay", "overlay", "values_key", "calibrated", "pool_kw"]
 
 #: Group range of a law's curve grid: from deep in the small-damping regime up to the top of its
 #: master table (capped), where eps has fallen to a few per cent or less.
@@ -43,9 +43,15 @@ SMALL_GROUP = 0.3
 SIZE_RATIO = 0.1
 
 
-def values_key(values: dict) -> tuple:
-    """A law's parameters as a hashable, quantised cache key."""
-    return tuple(sorted((k, quantise(v)) for k, v in values.items()))
+def values_key(values) -> tuple:
+    """A law's parameters (a dict, or ``(name, value)`` pairs) as a hashable, quantised cache key."""
+    return tuple(sorted((k, quantise(v)) for k, v in dict(values).items()))
+
+
+def pool_kw(kw: dict) -> dict:
+    """Keywords of a function here with ``values`` as ``(name, value)`` pairs: hashable, as a worker-pool
+    request's key needs (every function here accepts either form)."""
+    return {**kw, "values": tuple(sorted(dict(kw["values"]).items()))}
 
 
 def _grid_groups(law: laws.DampingLaw, criterion: str) -> np.ndarray:
@@ -58,6 +64,7 @@ def is_lookup(*, damping: str, criterion: str, E, nu, rho, d, target, values: di
     """Are this law's curves (and its readout point at ``v`` [m/s], if given) table lookups, or do
     they integrate? Invalid parameters count as a lookup: they fail at once, without integrating."""
     law = laws.get(damping)
+    values = dict(values)
     rng = calibration.lookup_range(law, criterion)
     if rng is None:
         return False
@@ -72,7 +79,7 @@ def is_lookup(*, damping: str, criterion: str, E, nu, rho, d, target, values: di
 
 
 @functools.lru_cache(maxsize=64)
-def _curves(damping, criterion, E, nu, rho, d, target, vkey) -> CurveData:
+def _curves(damping, criterion, E, nu, rho, d, target, vkey, _law) -> CurveData:
     law = laws.get(damping)
     values = law.check(dict(vkey))
     g = target_geometry(target, E=E, nu=nu, rho=rho, d=d)
@@ -99,11 +106,11 @@ def _curves(damping, criterion, E, nu, rho, d, target, vkey) -> CurveData:
 def curves(*, damping: str, criterion: str = "force", E, nu, rho, d, target, values: dict) -> CurveData:
     """eps(v) and tau(v) of any registered law (cached); ``values`` its parameters by name (SI)."""
     q = quantise
-    return _curves(damping, criterion, q(E), q(nu), q(rho), q(d), target, values_key(values))
+    return _curves(damping, criterion, q(E), q(nu), q(rho), q(d), target, values_key(values), laws.get(damping))
 
 
 @functools.lru_cache(maxsize=256)
-def _point(damping, criterion, E, nu, rho, d, target, vkey, v) -> PointData:
+def _point(damping, criterion, E, nu, rho, d, target, vkey, v, _law) -> PointData:
     law = laws.get(damping)
     kw = dict(vkey)
     D = kw.pop("D", 0.0)
@@ -127,7 +134,7 @@ def _point(damping, criterion, E, nu, rho, d, target, vkey, v) -> PointData:
 def point(*, damping: str, criterion: str = "force", E, nu, rho, d, target, values: dict, v) -> PointData:
     """The readout of any law at impact velocity ``v`` [m/s] (cached)."""
     q = quantise
-    return _point(damping, criterion, q(E), q(nu), q(rho), q(d), target, values_key(values), q(v))
+    return _point(damping, criterion, q(E), q(nu), q(rho), q(d), target, values_key(values), q(v), laws.get(damping))
 
 
 #: Solver tolerance of a law's drawn trace (as :data:`explorer.store.TRACE_RTOL`).
@@ -140,7 +147,7 @@ def _norm(a: np.ndarray) -> np.ndarray:
 
 
 @functools.lru_cache(maxsize=32)
-def _trace(damping, criterion, E, nu, rho, d, target, vkey, v, points) -> TraceData:
+def _trace(damping, criterion, E, nu, rho, d, target, vkey, v, points, _law) -> TraceData:
     kw = dict(vkey)
     D = kw.pop("D", 0.0)
     tr = physics.trace(v, target=target, E=E, nu=nu, rho=rho, d=d, D=D, criterion=criterion, points=points,
@@ -159,7 +166,8 @@ def trace(*, damping: str, criterion: str = "force", E, nu, rho, d, target, valu
           points: int = 400) -> TraceData:
     """One collision of any law at ``v`` [m/s], normalised as in Fig. 1 (integrated, ~10-50 ms; cached)."""
     q = quantise
-    return _trace(damping, criterion, q(E), q(nu), q(rho), q(d), target, values_key(values), q(v), int(points))
+    return _trace(damping, criterion, q(E), q(nu), q(rho), q(d), target, values_key(values), q(v), int(points),
+                  laws.get(damping))
 
 
 def trace_with_energy(*, damping: str, criterion: str = "force", E, nu, rho, d, target, values: dict, v,
@@ -169,7 +177,7 @@ def trace_with_energy(*, damping: str, criterion: str = "force", E, nu, rho, d, 
 
     law = laws.get(damping)
     g = target_geometry(target, E=quantise(E), nu=quantise(nu), rho=quantise(rho), d=quantise(d))
-    b = float(law.group(g, law.check(values), quantise(v)))
+    b = float(law.group(g, law.check(dict(values)), quantise(v)))
     tr = trace(damping=damping, criterion=criterion, E=E, nu=nu, rho=rho, d=d, target=target, values=values, v=v,
                points=points)
     return tr, energy_fractions(b, criterion=criterion, law=damping, points=points, rtol=TRACE_RTOL)
@@ -226,7 +234,7 @@ def _eps_at(law: laws.DampingLaw, geom, values: dict, v: float, criterion: str) 
 
 
 @functools.lru_cache(maxsize=32)
-def _overlay(damping, criterion, E, nu, rho, d, target, vkey, v) -> Overlay:
+def _overlay(damping, criterion, E, nu, rho, d, target, vkey, v, _registry) -> Overlay:
     sel = laws.get(damping)
     vals = sel.check(dict(vkey))
     g = target_geometry(target, E=E, nu=nu, rho=rho, d=d)
@@ -255,7 +263,8 @@ def overlay(*, damping: str, criterion: str = "force", E, nu, rho, d, target, va
     its eps at ``SIZE_RATIO d`` (cached). A calibration is two 1-D root finds on the tables; a flat
     law whose eps lies beyond its trace table integrates (bounded: :data:`physics.calibration.MAX_SOLVES`)."""
     q = quantise
-    return _overlay(damping, criterion, q(E), q(nu), q(rho), q(d), target, values_key(values), q(v))
+    return _overlay(damping, criterion, q(E), q(nu), q(rho), q(d), target, values_key(values), q(v),
+                    tuple(laws.LAWS.values()))
 
 
 def calibrated(*, name: str, damping: str, criterion: str = "force", E, nu, rho, d, target, values: dict,

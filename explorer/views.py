@@ -305,7 +305,7 @@ class Dashboard:
         st.param.watch(lambda *_e: self._request("curves"), ["E", "nu", "rho", "D", "d", "target", "criterion",
                                                            "preset", "damping", "eta0", "eps0"])
         st.param.watch(lambda *_e: self._request("point"), ["v"])
-        st.param.watch(lambda *_e: self.update_notes(), ["gamma", "gravity"])
+        st.param.watch(lambda *_e: self.update_notes(), ["gamma", "gravity", "damping"])
         st.param.watch(lambda *_e: self.apply_projector(), ["projector"])
         st.param.watch(lambda *_e: setattr(self.target_pic, "object", self._target_svg()), ["target"])
         # the damping-law selector and the overlay of the other laws (they compose this dashboard)
@@ -426,7 +426,7 @@ class Dashboard:
         if job is None:
             job = self._jobs[kind] = pool.Latest(pn.state.curdoc, apply, lambda exc: self._error(what, exc),
                                                  lambda _flag: None, what)
-        job.start(fn, **kwargs)
+        job.start(fn, **law_store.pool_kw(kwargs))
 
     def _reference_curves(self):
         st = self.state
@@ -626,7 +626,7 @@ class Dashboard:
         if self._default_law():
             self._trace_job.start(store.trace_with_energy, **st.physical(), criterion=st.criterion, v=st.v)
         else:
-            self._trace_job.start(law_store.trace_with_energy, **self._law_kw(), v=st.v)
+            self._trace_job.start(law_store.trace_with_energy, **law_store.pool_kw(self._law_kw()), v=st.v)
 
     def _trace_lookup(self, pt) -> bool:
         """Is the trace at the readout point ``pt`` a trace-table lookup (the default law's)?"""
@@ -733,6 +733,10 @@ class Dashboard:
         if st.gravity:
             notes.append("Gravity is <b>on</b>: see the ball-drop view (Fig. 5a, sphere on a plane) below; "
                          "the curves above are without gravity.")
+        if not self._default_law():
+            notes.append(f"The ball-drop and cohesion views, the size map, the DEM card and the downloads use "
+                         f"{html.escape(laws.get(laws.DEFAULT).label)} with D; the curves and the trace use "
+                         f"{html.escape(st.law.label)}.")
         self.physics_notes.object = "<br>".join(notes)
 
     @bokeh_edit

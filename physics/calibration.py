@@ -164,7 +164,7 @@ class Calibrated:
 
 
 @functools.lru_cache(maxsize=512)
-def _calibrate(name: str, eps: float, geom: ContactGeometry, v: float, criterion: str) -> Calibrated:
+def _calibrate(name: str, eps: float, geom: ContactGeometry, v: float, criterion: str, _law) -> Calibrated:
     law = _laws.get(name)
     lo, hi = group_range(law, geom, v, criterion)
     count = [0]
@@ -223,4 +223,5 @@ def calibrate(law: str, eps: float, geom: ContactGeometry, v: float, criterion: 
     if len(lw.params) != 1:
         raise ValueError(f"damping = {law!r} has {len(lw.params)} parameters; a calibration to one eps "
                          "needs exactly one")
-    return _calibrate(law, float(f"{e:.15g}"), geom, float(f"{vv:.15g}"), criterion)
+    # the law object is part of the key: a law registered again under its name is calibrated anew
+    return _calibrate(law, float(f"{e:.15g}"), geom, float(f"{vv:.15g}"), criterion, lw)
