@@ -127,7 +127,7 @@ class LawOverlay:
         st = self.state
         sel = laws.get(ov.damping)
         d_small = ov.d * law_store.SIZE_RATIO
-        head = (f"<div class='hkk-note'>Each law calibrated so that \u03b5 = {formathtml_pane(ov.eps, 4)} at v = "
+        head = (f"<div class='hkk-note'>Each law calibrated so that \u03b5 = {format_html(ov.eps, 4)} at v = "
                 f"{format_si(ov.v)} m/s and d = {format_si(ov.d)} m ({html.escape(sel.label)}'s value there); "
                 f"what each then predicts for d = {format_si(d_small)} m at the same v:</div>")
         rows = [(sel.label, ", ".join(_param_text(p.name, getattr(st, p.name), p.unit) for p in sel.params),
@@ -141,7 +141,7 @@ class LawOverlay:
         body = "".join(
             f"<tr{BOLD if bold else ''}><td>{html.escape(label)}</td>"
             f"<td class='unit'>{html.escape(par)}</td>"
-            f"<td class='val'>{formathtml_pane(e, 4) if math.isfinite(e) else dash}</td>"
+            f"<td class='val'>{format_html(e, 4) if math.isfinite(e) else dash}</td>"
             f"<td class='unit'>{html.escape(why)}</td></tr>"
             for label, par, e, why, bold in rows)
         return (head + "<table class='hkk-readout'><tr><td><b>law</b></td><td><b>calibrated parameter</b></td>"
