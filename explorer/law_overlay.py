@@ -38,17 +38,11 @@ class LawOverlay:
 
     def __init__(self, state: DashboardState, dash: Dashboard):
         self.state, self.dash = state, dash
-        fig = dash.eps_fig
+        # the curves and their legend join the eps(v) figure when first shown: until then the figure is
+        # exactly the default view's
         self.sources: dict[str, ColumnDataSource] = {}
         self.renderers = {}
-        for i, name in enumerate(laws.LAWS):
-            src = ColumnDataSource(data={"v": [], "eps": []}, name=f"overlay_{name}")
-            r = fig.line("v", "eps", source=src, line_color=PALETTE[i % len(PALETTE)], line_width=1.6,
-                         line_dash=DASHES[i % len(DASHES)], line_alpha=0.95, name=f"overlay_line_{name}", visible=False)
-            self.sources[name], self.renderers[name] = src, r
-        self.legend = Legend(items=[], location="top_right", background_fill_alpha=0.85, label_text_font_size="8.5pt",
-                             spacing=0, padding=4, visible=False, name="overlay_legend")
-        fig.add_layout(self.legend)
+        self.legend: Legend | None = None
         self.toggle = pn.widgets.Checkbox(label="overlay the other laws at the same \u03b5 (traced v, d)",
                                           value=state.overlay, margin=(6, 8), css_classes=["overlay-toggle"])
         self.toggle.link(state, value="overlay", bidirectional=True)
@@ -92,9 +86,24 @@ class LawOverlay:
     def _failed(self, exc: Exception):
         self.dash._error("The law overlay", exc, kind="overlay")
 
+    def _draw(self) -> None:
+        """Add one (hidden) line per registered law and the overlay's legend to the eps(v) figure."""
+        fig = self.dash.eps_fig
+        for i, name in enumerate(laws.LAWS):
+            if name in self.renderers:
+                continue
+            src = ColumnDataSource(data={"v": [], "eps": []}, name=f"overlay_{name}")
+            r = fig.line("v", "eps", source=src, line_color=PALETTE[i % len(PALETTE)], line_width=1.6,
+                         line_dash=DASHES[i % len(DASHES)], line_alpha=0.95, name=f"overlay_line_{name}", visible=False)
+            self.sources[name], self.renderers[name] = src, r
+        if self.legend is None:
+            self.legend = Legend(items=[], location="top_right", background_fill_alpha=0.85,
+                                 label_text_font_size="8.5pt", spacing=0, padding=4, visible=False, name="overlay_legend")
+            fig.add_layout(self.legend)
+
     @bokeh_edit
     def _hide(self):
-        if self.legend.visible:
+        if self.legend is not None and self.legend.visible:
             self.legend.visible = False
         for r in self.renderers.values():
             if r.visible:
@@ -109,6 +118,7 @@ class LawOverlay:
         if "overlay" in self.dash._notices:
             self.dash._notice("overlay", "")
         self.data = ov
+        self._draw()
         items = []
         drawn = {o.name: o for o in ov.others if not o.message}
         for name, r in self.renderers.items():

@@ -139,7 +139,7 @@ def test_the_overlay_draws_every_other_law_and_answers_table_iii():
 
     dash = Dashboard(DashboardState())
     ov = dash.overlay
-    assert not ov.panel.visible and not any(r.visible for r in ov.renderers.values())  # off: nothing drawn
+    assert not ov.panel.visible and not ov.renderers and ov.legend is None  # off: nothing drawn, nothing added
     dash.state.overlay = True
     data = ov.data
     shown = [n for n, r in ov.renderers.items() if r.visible]
