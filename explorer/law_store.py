@@ -267,15 +267,14 @@ def overlay(*, damping: str, criterion: str = "force", E, nu, rho, d, target, va
                     tuple(laws.LAWS.values()))
 
 
-def calibrated(*, name: str, damping: str, criterion: str = "force", E, nu, rho, d, target, values: dict,
-               v) -> dict:
+def calibrated(*, name: str, damping: str, criterion: str = "force", E, nu, rho, d, target, values, v) -> dict:
     """Law ``name``'s parameters calibrated to the eps of law ``damping`` at ``(v, d)`` (SI, by name);
-    ``ValueError`` saying why if ``name`` cannot reach that eps. Read from :func:`overlay` (cached)."""
-    laws.get(name)
-    ov = overlay(damping=damping, criterion=criterion, E=E, nu=nu, rho=rho, d=d, target=target, values=values, v=v)
-    for o in ov.others:
-        if o.name == name:
-            if o.message:
-                raise ValueError(o.message)
-            return {o.param: o.value}
-    raise ValueError(f"name = {name!r} is the law calibrated to; valid: another law of {', '.join(laws.names())}")
+    ``ValueError`` saying why if ``name`` cannot reach that eps. One calibration (two 1-D root finds
+    on the tables), not the whole overlay."""
+    law, src = laws.get(name), laws.get(damping)
+    if name == damping:
+        raise ValueError(f"name = {name!r} is the law calibrated to; valid: another law of {', '.join(laws.names())}")
+    q = quantise
+    g = target_geometry(target, E=q(E), nu=q(nu), rho=q(rho), d=q(d))
+    eps = _eps_at(src, g, src.check(dict(values)), q(v), criterion)
+    return dict(calibration.calibrate(law.name, eps, g, q(v), criterion).values)

@@ -44,8 +44,9 @@ TRACE_DELAY_MS = 60
 #: bounces at 1 m/s (the paper's 100 um MCC: eps = 0.016; a 2 mm MCC sphere: eps = 0.51, a 1 cm one 0.86).
 LAB_SPHERE_D = 2e-3
 
-#: Most lines the link banner lists per kind (refused, repeated) before "and N more".
-BANNER_ITEMS = 16
+#: Most lines the link banner lists per kind (refused, repeated) before "and N more": a link carrying
+#: every parameter of the page (and the old alias) is listed whole.
+BANNER_ITEMS = 24
 
 def tau_axis_range(v, tau, tau_el, current=None, window=V_WINDOW, pad=clientside.TAU_PAD,
                    fill=clientside.TAU_FILL):

@@ -131,12 +131,12 @@ def _random_link(rng: random.Random):
     pairs, expect = [], {}
     for name in rng.sample(sorted(URL_PARAMETERS), 8):
         p = DashboardState.param[name]
-        if hasattr(p, "bounds") and p.bounds and name not in ("gravity", "projector"):
+        if hasattr(p, "bounds") and p.bounds and name not in ("gravity", "projector", "overlay"):
             lo, hi = p.bounds
             good = float(format_si(lo + (hi - lo) * rng.random() ** 6))
             good = min(max(good, lo), hi)
             bad = rng.choice([repr(hi * 10 + 1), "9" * 4000, rng.choice(PAYLOADS), "nan"])
-        elif name in ("gravity", "projector"):
+        elif name in ("gravity", "projector", "overlay"):
             good, bad = rng.choice([True, False]), rng.choice(["maybe", "<b>x</b>" * 500])
         else:
             opts = [o for o in p.objects if o != ""]
