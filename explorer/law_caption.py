@@ -13,7 +13,7 @@ from fractions import Fraction
 
 from physics import laws
 
-__all__ = ["power", "table_ii", "shift_rows"]
+__all__ = ["power", "table_ii", "shift_rows", "small_damping_label"]
 
 #: The quantities a caption names, with their symbols (the law's own parameter is added).
 _SYMBOLS = {"E": "E", "d": "d", "rho": "\u03c1", "D": "D", "eta0": "\u03b7\u2080", "eps0": "\u03b5\u2080"}
@@ -57,3 +57,15 @@ def table_ii(name: str) -> str:
             f"({free}), so \u03b5(v) is flat at a level "
             f"set by {pnames}; a change of it is no Table II shift. <b>This law's curves do not rescale by a "
             f"shift: they are recomputed when a slider is released.</b>")
+
+
+def small_damping_label(name: str) -> str:
+    """The eps(v) legend's small-damping guide ``1 - eps ~ C1 b`` for law ``name``, with the power of
+    ``v`` its group grows with (HKK: the figure's own ``v^1/5``, where the group is small: small v)."""
+    law = laws.get(name)
+    n = law.exponents()["v"]
+    if n == 0.0:
+        return "small damping: 1\u2212\u03b5 \u2248 C\u2081b (b free of v)"
+    where = "small v" if n > 0 else "large v"
+    sym = "\u03b2" if name == laws.DEFAULT else "b"
+    return f"{where}: 1\u2212\u03b5 \u2248 C\u2081{sym} \u221d v^{power(n)}"

@@ -38,6 +38,7 @@ class LawControls:
         self.note = html_pane("", css_classes=["hkk-note", "law-note"], width=310, margin=(0, 8))
         self.select.param.watch(self._on_select, "value")
         state.param.watch(self._on_state, "damping")
+        state.param.watch(self._on_value, [n for n in laws.PARAMETER_NAMES if n in dash.controls])
         self._job: pool.Latest | None = None
         self._pending: str | None = None
         self.controls = [dash.controls[n].panel for n in laws.PARAMETER_NAMES if n in dash.controls]
@@ -131,15 +132,31 @@ class LawControls:
             ctl.tip.value = (f"{word} of {law.label}: {p.doc}. Valid range: {p.range_text}"
                              f"{' ' + p.unit if p.unit else ''}.")
             if p.hi == math.inf and n != "D":  # open-ended: the slider spans decades around the value
-                x = getattr(st, n)
-                lo_b, hi_b = st.param[n].bounds
-                centre = math.log10(x) if x > 0 else 0.0
-                lo = max(centre - SLIDER_DECADES, math.log10(max(lo_b, 1e-300)) if lo_b > 0 else -30.0)
-                hi = min(centre + SLIDER_DECADES, math.log10(hi_b))
-                ctl._lo = lo
-                ctl.slider.param.update(start=lo, end=hi)
-                ctl._on_state(None)
+                self._centre(n)
         self.note.object = self._note_text(law)
+
+    def _centre(self, n: str) -> None:
+        """Let parameter ``n``'s log slider span :data:`SLIDER_DECADES` either side of its value."""
+        st, ctl = self.state, self.dash.controls[n]
+        x = getattr(st, n)
+        lo_b, hi_b = st.param[n].bounds
+        centre = math.log10(x) if x > 0 else 0.0
+        lo = max(centre - SLIDER_DECADES, math.log10(lo_b) if lo_b > 0 else -30.0)
+        hi = min(centre + SLIDER_DECADES, math.log10(hi_b))
+        ctl._lo = lo
+        ctl.slider.param.update(start=lo, end=hi)
+        ctl._on_state(None)
+
+    def _on_value(self, event):
+        """A value beyond its open-ended slider's ends (a calibration, a typed entry): the slider recentres."""
+        n = event.name
+        ctl = self.dash.controls[n]
+        p = next((q for q in self.state.law.params if q.name == n), None)
+        if p is None or p.hi != math.inf or n == "D" or event.new <= 0:
+            return
+        pos = math.log10(event.new)
+        if not (ctl.slider.start <= pos <= ctl.slider.end):
+            self._centre(n)
 
 
 def _calibrate_or_say(*, name: str, **kw):

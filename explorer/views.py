@@ -518,6 +518,9 @@ class Dashboard:
                  else "large v: asymptote derived for HKK only")
         if getattr(self._eps_legend.items[3].label, "value", None) != large:  # re-renders the legend
             self._eps_legend.items[3].label = {"value": large}
+        small = law_caption.small_damping_label(st.damping)
+        if getattr(self._eps_legend.items[2].label, "value", None) != small:
+            self._eps_legend.items[2].label = {"value": small}
         self.rule.object = rule
         p0 = PRESETS[st.preset]
         self.source_note.object = (f"<b>{p0.label}</b>: E, \u03bd, \u03c1 from {p0.source}. "
