@@ -271,8 +271,9 @@ class DashboardState(param.Parameterized):
         self.reset()
 
     def reset(self) -> None:
-        """Set every physical parameter back to the selected preset (gamma 0, gravity off)."""
-        self.param.update(**PRESETS[self.preset].parameters(), gamma=0.0, gravity=False)
+        """Set every physical parameter back to the selected preset (gamma 0, gravity off, the default
+        damping law: a preset's damping is HKK's D)."""
+        self.param.update(**PRESETS[self.preset].parameters(), gamma=0.0, gravity=False, damping=laws.DEFAULT)
 
     def query(self) -> str:
         """The URL query string reproducing this state (``?E=...&D=...``)."""

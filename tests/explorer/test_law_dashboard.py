@@ -168,3 +168,12 @@ def test_damping_links_are_read_one_parameter_at_a_time():
     assert r.refused == (f"damping = 'nope' is not valid; valid values: {', '.join(laws.LAWS)}",)
     st = DashboardState(damping="tsuji", eps0=0.7)
     assert read_link(st.query()).values["damping"] == "tsuji" and read_link(st.query()).values["eps0"] == 0.7
+
+
+def test_a_preset_or_reset_returns_to_the_preset_s_law():
+    st = DashboardState(damping="velocity", eta0=1e-4)
+    st.reset()
+    assert st.damping == laws.DEFAULT and st.D == 12000.0
+    st.damping = "tsuji"
+    st.apply_preset("glass")
+    assert st.damping == laws.DEFAULT
