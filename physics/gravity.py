@@ -276,7 +276,10 @@ def _integrate(b: float, G: float, *, rtol: float, settle: bool = False, s_end: 
         # Generous bound on the scaled duration; the energy event always ends a sticking contact
         # (the energy tends to -(3/5) x_0^(5/2) < 0), reaching the bound is an error.
         s_end = (400.0 + 40.0 * math.log1p(b) + 200.0 * q * (1.0 + b) * max(G, 1e-300) ** -0.5) ** (1.0 / m)
-    sol = solve_ivp(rhs, (0.0, s_end), [0.0, 1.0, 0.0], method="DOP853", rtol=rtol, atol=1e-40,
+    # Settling, the rate decays exponentially for ever: a pure relative tolerance would chase it into
+    # subnormal numbers (a strong dashpot reaches them within ten periods); 1e-15 of the impact scale
+    # ends that without touching the contact's own accuracy.
+    sol = solve_ivp(rhs, (0.0, s_end), [0.0, 1.0, 0.0], method="DOP853", rtol=rtol, atol=1e-15 if settle else 1e-40,
                     events=None if settle else [end, turn, energy], dense_output=dense)
     return sol, q, m
 

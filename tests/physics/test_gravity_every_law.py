@@ -140,7 +140,7 @@ def test_a_drop_of_every_form_comes_to_rest_within_its_bound(law, p):
     cost = gravity.drop_cost(**MAT, d=D_SPHERE, H=1e-3, damping=law, **p)
     r = gravity.drop(**MAT, d=D_SPHERE, H=1e-3, damping=law, **p)
     assert r.stopped == "rest" and 1 <= len(r.rebounds) <= cost.contacts
-    assert math.isfinite(cost.rebounds) and cost.rebounds >= 1
+    assert math.isfinite(cost.rebounds) and cost.rebounds >= len(r.rebounds)  # the series' upper estimate
     vs = [b.v for b in r.rebounds] + [r.v_final]
     assert all(b < a for a, b in zip(vs, vs[1:]))
     assert all(0.0 < b.eps_rebound < b.eps < 1.0 for b in r.rebounds)
@@ -200,3 +200,13 @@ def test_the_sticking_proof_agrees_with_following_the_contact_to_its_end(law, b)
     want = [_clears_without_barrier(law, b, float(G)) for G in Gs]
     assert got == want
     assert any(got) and not all(got)  # the scan crosses the cutoff
+
+
+def test_below_the_cutoff_a_dashpot_settles_at_the_static_overlap():
+    p = _params("velocity")
+    vc = gravity.cutoff_velocity(**MAT, d=D_SPHERE, damping="velocity", **p)
+    s = gravity.settle(0.5 * vc, **MAT, d=D_SPHERE, damping="velocity", periods=40, **p)
+    assert s.delta[-1] == pytest.approx(s.delta_0, rel=1e-9)  # (g/k)^(2/3): the weight on Hertz's spring
+    assert float(np.mean(s.F_contact[-50:])) == pytest.approx(1.0, rel=1e-9)
+    with pytest.raises(ValueError, match=r"v = .* m/s is out of range; valid range: below the cutoff"):
+        gravity.settle(2.0 * vc, **MAT, d=D_SPHERE, damping="velocity", **p)
