@@ -176,6 +176,14 @@ def _calibrate(name: str, eps: float, geom: ContactGeometry, v: float, criterion
         return math.log(max(float(reduced_eps_tau(law, math.exp(u), criterion)[0][0]), 1e-300)) - math.log(eps)
 
     ulo, uhi = math.log(lo), math.log(hi)
+    rng = lookup_range(law, criterion)
+    if rng is not None and law.form.table is not None and rng[0] <= lo and hi <= rng[1]:
+        # all lookups: one vectorised scan narrows the bracket to one grid step (fewer scalar steps)
+        u = np.linspace(ulo, uhi, 65)
+        e = reduced_eps_tau(law, np.exp(u), criterion)[0]
+        k = int(np.searchsorted(-e, -eps))  # eps(b) decreases along the grid
+        if 0 < k < u.size:
+            ulo, uhi = float(u[k - 1]), float(u[k])
     flo, fhi = f(ulo), f(uhi)
     if flo < 0.0 or fhi > 0.0:  # eps(b) decreases from ~1 at small b
         e_hi = math.exp(flo) * eps
