@@ -246,7 +246,13 @@ function hkk_aspect() {
   const xr = fig.x_range, yr = fig.y_range, w = fig.inner_width, h = fig.inner_height;
   if (!(w > 0 && h > 0)) { return; }
   const half = 0.5 * (xr.end - xr.start) * h / w;
-  if (Math.abs(yr.end - half) > 1e-9 * Math.abs(half)) { yr.start = -half; yr.end = half; }
+  // drawn for this screen only: not sent to the server (which never reads it back)
+  if (Math.abs(yr.end - half) > 1e-9 * Math.abs(half)) { yr.setv({start: -half, end: half}, {sync: false}); }
+}
+function hkk_onscreen(name) {  // is the figure of view `name` on screen (always, without a viewport)?
+  if (typeof viewport === 'undefined' || !viewport) { return true; }
+  const i = viewport.data.view.indexOf(name);
+  return i < 0 || viewport.data.shown[i] === 1;
 }
 function hkk_draw(t) {
   hkk_aspect();
@@ -282,8 +288,9 @@ function hkk_draw(t) {
   const v0 = ((F.x1[1] - F.x2[1]) - (F.x1[0] - F.x2[0])) / (F.t[1] - F.t[0]);
   const va = (F.x1[j + 1] - F.x1[j]) / dt / v0, vb = (F.x2[j + 1] - F.x2[j]) / dt / v0;
   const tip = (x, u) => Math.abs(u) > 0.02 ? x + r * u : NaN;
-  arrows.data = {x0: [x1, xc2], x1: [tip(x1, va), tip(xc2, vb)], y: [ay, ay]}; arrows.change.emit();
-  if (F.kin && F.kin.length === n) {
+  // every drawn frame (60 a second while playing): kept in the browser, never sent to the server
+  arrows.setv({data: {x0: [x1, xc2], x1: [tip(x1, va), tip(xc2, vb)], y: [ay, ay]}}, {sync: false});
+  if (F.kin && F.kin.length === n && hkk_onscreen('energy')) {
     const e = [L(F.kin), L(F.el), L(F.dis)];
     energy.data.value = e;
     energy.data.text = e.map((x) => (100 * x).toFixed(1) + ' %');
@@ -300,8 +307,10 @@ function hkk_draw(t) {
   clock.data.text[1] = after ? m.sep_text[0] : '';
   clock.change.emit();
   const inside = t >= 0 && t <= tend;
-  cursor.data.t[0] = t; cursor.data.dn[0] = inside ? L(F.delta_n) : NaN; cursor.data.fn[0] = inside ? L(F.force_n) : NaN;
-  cursor.change.emit();
+  if (hkk_onscreen('trace')) {
+    cursor.data.t[0] = t; cursor.data.dn[0] = inside ? L(F.delta_n) : NaN; cursor.data.fn[0] = inside ? L(F.force_n) : NaN;
+    cursor.change.emit();
+  }
 }
 """
 
@@ -538,8 +547,12 @@ class Animation:
                     slider=self.slider, speedw=self.speed, loopw=self.loop, back=self.back, fwd=self.fwd)
         code = f"const SPEEDS = {list(SPEEDS)};\n" + _CONTROL_JS
 
+        self._callbacks = []
+
         def cb(act):
-            return CustomJS(args={**args, "act": act}, code=code)
+            c = CustomJS(args={**args, "act": act}, code=code)
+            self._callbacks.append(c)
+            return c
 
         self.play.js_on_change("active", cb("toggle"))
         self.back.js_on_event("button_click", cb("back"))
@@ -550,6 +563,16 @@ class Animation:
         # runs once the drawing is laid out (static page, server, notebook alike): first frame + keyboard
         self.fig.js_on_change("inner_width", cb("install"))
         self.fig.js_on_change("inner_height", cb("redraw"))
+
+    def attach_viewport(self, source) -> None:
+        """Draw only what is on screen: ``source`` is a page's :class:`explorer.onscreen.Viewport`
+        source; while its view ``"energy"`` (the energy bars) or ``"trace"`` (the figure with the time
+        cursor) is off screen, drawing a frame leaves that figure alone, and it is drawn once it is
+        back. Without it (a static page) everything is drawn."""
+        for c in self._callbacks:
+            c.args = {**c.args, "viewport": source}
+        redraw = next(c for c in self._callbacks if c.args["act"] == "redraw")
+        source.js_on_change("data", redraw)
 
     @staticmethod
     def _meta_data(fr: AnimationFrames | None) -> dict:

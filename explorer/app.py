@@ -121,7 +121,7 @@ def create_app(state: DashboardState | None = None) -> pn.viewable.Viewable:
     anim_card = card(pn.pane.Bokeh(dash.animation.layout, margin=0, sizing_mode="stretch_width"),
                      title="Animation — the traced collision (space: play/pause, ← →: step)")
     dash.anim_card = anim_card  # collapsed, the animation is not updated; opened, it catches up
-    anim_card.param.watch(lambda e: dash.update_trace() if not e.new else None, "collapsed")
+    anim_card.param.watch(lambda e: dash.view_toggled(not e.new), "collapsed")
     gravity_view, cohesion_view = GravityView(state), CohesionView(state)  # shown only when switched on
     downloads, dem_card = DataDownloads(state), DemCard(state)  # compute on click / while open
     size_map = SizeMap(state)

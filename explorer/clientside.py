@@ -363,7 +363,7 @@ def trace_drag_code(specs: dict, anim: dict) -> str:
 
     With ``s, u`` of the in-drag shift, the traced ``v`` keeps ``beta = beta_0 s^(-1/5)`` and
     ``T = T_0 u s^(1/5)`` (``beta_0, T_0``: the server's values at ``v``, in ``trace_base``, with
-    ``v``, ``criterion``, ``trace_on`` and ``anim_on``, 0 while the view is collapsed); the trace is
+    ``v``, ``criterion``, ``trace_on`` and ``anim_on``, 0 while that view is collapsed or off screen); the trace is
     :data:`TRACE_JS` at that ``beta``, the frames :data:`FRAMES_JS` at the animation's magnification.
     Arguments: ``trace_tab`` (the current criterion's table), ``trace_src``, ``trace_end``,
     ``end_span``, ``trace_x`` and the animation's ``frames``, ``meta``, ``sph``, ``tsph``, ``aslider``.
@@ -372,21 +372,27 @@ def trace_drag_code(specs: dict, anim: dict) -> str:
     """
     return (TRACE_JS + FRAMES_JS + ENERGY_JS + f"const TSPECS = {json.dumps(specs)}, ANIM = {json.dumps(anim)};" + """
 const B = trace_base.data;
-if (B.trace_on.length && B.trace_on[0] && trace_tab.data.scalars.length) {
+// each view follows while it is shown (the server sets the flags: 0 while collapsed or off screen)
+const follow_trace = B.trace_on.length && B.trace_on[0], follow_anim = B.anim_on.length && B.anim_on[0];
+if ((follow_trace || follow_anim) && trace_tab.data.scalars.length) {
   const crit = B.criterion[0], spec = TSPECS[crit];
   const beta = B.beta[0] * Math.pow(s, -X.ev);
   if (spec && beta <= spec.hi) {
     const P = hkk_trace_point(trace_tab.data, spec, beta);
     const c = hkk_trace_sample(P, trace_src.data.t.length);
-    const td = trace_src.data;
-    for (const k in c) { for (let i = 0; i < c[k].length; i++) { td[k][i] = c[k][i]; } }
-    trace_src.change.emit();
-    const xe = c.delta[c.delta.length - 1];
-    trace_end.data.t[0] = P.tau; trace_end.data.y[0] = xe; trace_end.change.emit();
-    end_span.location = P.tau;
-    trace_x.end = P.tau;
+    if (follow_trace) {
+      const td = trace_src.data;
+      for (const k in c) { for (let i = 0; i < c[k].length; i++) { td[k][i] = c[k][i]; } }
+      trace_src.change.emit();
+      const xe = c.delta[c.delta.length - 1];
+      trace_end.data.t[0] = P.tau; trace_end.data.y[0] = xe; trace_end.change.emit();
+      // {sync: false}: what the browser draws for itself is not sent to the server (the release sends
+      // the exact values the other way)
+      end_span.setv({location: P.tau}, {sync: false});
+      trace_x.setv({end: P.tau}, {sync: false});
+    }
     const md = meta.data;
-    if (B.anim_on[0] && frames.data.t.length && md.mag) {
+    if (follow_anim && frames.data.t.length && md.mag) {
       const v = B.v[0], T = B.T[0] * u * Math.pow(s, 0.2);
       const F = hkk_frames(c, {te: P.tau, dmax: v * T * P.xm, d: cur.d, target: bp.target, mag: md.mag[0],
                                unit: md.unit[0], pre: ANIM.pre, post: ANIM.post, n: frames.data.t.length});
@@ -400,12 +406,12 @@ if (B.trace_on.length && B.trace_on[0] && trace_tab.data.scalars.length) {
       if (sph.data.r.length) { sph.data.r[0] = F.r; sph.change.emit(); }
       if (tsph.data.r.length) { tsph.data.r[0] = F.r; tsph.change.emit(); }
       const n = F.t.length;
-      aslider.start = F.t[0]; aslider.end = F.t[n - 1];
-      meta.data = Object.assign({}, md, {r: [F.r], t_end: [P.tau], tmin: [F.t[0]], tmax: [F.t[n - 1]],
+      aslider.setv({start: F.t[0], end: F.t[n - 1]}, {sync: false});
+      meta.setv({data: Object.assign({}, md, {r: [F.r], t_end: [P.tau], tmin: [F.t[0]], tmax: [F.t[n - 1]],
         step: [(F.t[n - 1] - F.t[0]) / 100], ghost_x: [F.ghost_x],
         box_len: [F.r * (bp.target === "free-cylinder" ? 4.0 / 3.0 : 0.9)],
         sep_text: ["separation at t/T = " + P.tau.toFixed(3) + ": residual \\u03b4 = " + F.delta_end_rel.toFixed(2)
-                   + " \\u03b4max (hatched), no force"]});
+                   + " \\u03b4max (hatched), no force"]})}, {sync: false});
     }
   }
 }

@@ -229,6 +229,12 @@ class Latest:
             loop.remove_timeout(t)
         self._timers = []
 
+    def cancel(self) -> None:
+        """Drop the request on the way (its answer came another way): it will not be applied."""
+        self._supersede()
+        self.generation += 1
+        self._hide_busy()
+
     def close(self) -> None:
         """The session is gone: drop everything still on the way."""
         self.closed = True

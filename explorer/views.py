@@ -22,6 +22,7 @@ from physics import laws
 from physics.energy import PANELS as ENERGY_PANELS
 
 from . import clientside, figures, law_caption, law_store, pool, store, transport
+from .onscreen import Viewport
 from .animation import Animation
 from .figures import REF_WIDTH, V_WINDOW, target_icon
 from .presets import PRESETS
@@ -246,10 +247,13 @@ class Dashboard:
         # the trace table of the current criterion and the traced collision's beta_0, T_0 at v: the
         # browser redraws the trace and the animation from them while a slider is dragged
         self.trace_tab = ColumnDataSource(data={"scalars": [], "nodes": []}, name="trace_table")
+        # trace_on, anim_on: 1 while the trace is a table lookup and that view is shown (collapsed or
+        # off screen, the drag code leaves it alone)
         self.trace_base = ColumnDataSource(data={k: [] for k in ("beta", "T", "v", "criterion", "trace_on", "anim_on")},
                                            name="trace_base")
         self._tab_criterion = None
         self._jobs: dict[str, pool.Latest] = {}  # another law's curves and point, when they integrate
+        self._drawn: dict[str, tuple] = {}  # view -> the state it shows ("trace", "animation")
         # --- controls ------------------------------------------------------------------------
         self.controls = {n: LogControl(st, n) for n in ("E", "D", "d", "rho")}
         # the other laws' parameters (their slider ranges and units follow the law: explorer.law_controls)
@@ -298,10 +302,17 @@ class Dashboard:
         self.tau_fig = self._tau_figure()
         self.trace_fig = self._trace_figure()
         self.animation = Animation(None, st.target, d=st.d, link_figure=self.trace_fig, strip=False)
+        # off screen, a view is neither recomputed nor sent; back in sight it updates at once
+        an = self.animation
+        self.viewport = Viewport({"trace": [self.trace_fig], "animation": [an.fig, an.energy_fig],
+                                  "energy": [an.energy_fig]})
+        an.attach_viewport(self.viewport.source)  # the browser draws only the figures on screen
+        self.viewport.watch("trace", self.view_toggled)
+        self.viewport.watch("animation", self.view_toggled)
         self._install_clientside()
         self.trace_pane = pn.pane.Bokeh(self.trace_fig, margin=0, sizing_mode="stretch_width")
         self.trace_card = card(self.trace_pane, title="Fig. 1 \u2014 one collision at v", collapsed=False)
-        self.trace_card.param.watch(lambda e: self._schedule_trace() if not e.new else None, "collapsed")
+        self.trace_card.param.watch(lambda e: self.view_toggled(not e.new), "collapsed")
         # --- wiring --------------------------------------------------------------------------
         st.param.watch(lambda *_e: self._request("curves"), ["E", "nu", "rho", "D", "d", "target", "criterion",
                                                            "preset", "damping", "eta0", "eps0"])
@@ -596,17 +607,24 @@ class Dashboard:
     def _schedule_trace(self):
         """Trace, animation and readout follow in their own message, after the curves have gone.
 
-        In a server session the curves (a table lookup) reach the browser first and render while the
-        collision integrates; outside one (tests, notebooks) the trace is computed at once. Several
-        requests before the next tick give one trace.
+        In a server session the curves (a table lookup) reach the browser first and are drawn while
+        the trace is looked up (or integrates); outside one (tests, notebooks) the trace is computed
+        at once. Several requests before the next tick give one trace.
         """
         doc = served_doc()
-        pt = getattr(self, "_point", None)
-        if doc is None or (pt is not None and self._trace_lookup(pt)):
-            self.update_trace()  # a table lookup (~1 ms): in the same message as the curves
+        if doc is None:
+            self.update_trace()
             return
-        if not self._trace_pending:
-            self._trace_pending = True
+        if self._trace_pending:
+            return
+        self._trace_pending = True
+        pt = getattr(self, "_point", None)
+        if pt is not None and self._trace_lookup(pt):
+            # a table lookup, with the animation a few ms: in a message of its own, written once the
+            # curves' message is. The browser applies and draws the curves meanwhile, instead of
+            # receiving, applying and drawing five figures before any of them shows.
+            doc.add_next_tick_callback(self._next_tick_trace)
+        else:
             # Panel writes a callback's messages when the event loop is free again: a next-tick
             # callback would integrate before the curves leave. TRACE_DELAY_MS later they have
             # gone and the browser is painting them; on 2 shared cores, integrating the trace while
@@ -614,14 +632,22 @@ class Dashboard:
             # 98 ms at 60 ms; the trace's own p95 stayed ~190-200 ms).
             doc.add_timeout_callback(self._deferred_trace, TRACE_DELAY_MS)
 
+    async def _next_tick_trace(self):
+        await transport.wait_writable(pn.state.curdoc)
+        self._deferred_trace()
+
     def _deferred_trace(self):
-        """In a server session the trace integrates in the worker pool (:mod:`explorer.pool`): the
-        event loop keeps serving every other session meanwhile, a newer request supersedes this one,
-        and the last good trace stays shown until the new one arrives."""
+        """The trace of a server session: a table lookup here, else an integration in the worker pool
+        (:mod:`explorer.pool`): the event loop keeps serving every other session meanwhile, a newer
+        request supersedes this one, and the last good trace stays shown until the new one arrives."""
         self._trace_pending = False
         st = self.state
-        if self.trace_card.collapsed:
-            self.update_trace()  # computes nothing: marks the trace hidden
+        pt = getattr(self, "_point", None)
+        lookup = pt is not None and self._trace_lookup(pt)
+        if lookup or not (self.trace_shown() or self.animation_shown()):
+            if self._trace_job is not None:
+                self._trace_job.cancel()
+            self.update_trace()  # a lookup, or nothing to compute (marks the views hidden)
             return
         if self._trace_job is None:
             self._trace_job = pool.Latest(pn.state.curdoc, lambda got: self._show_trace(*got), self._trace_failed,
@@ -653,15 +679,49 @@ class Dashboard:
         self.laws.close()
         self.overlay.close()
 
+    def trace_shown(self) -> bool:
+        """Is the Fig. 1 trace on screen (its card open, inside the browser's viewport)?"""
+        card = getattr(self, "trace_card", None)
+        return (card is None or not card.collapsed) and self.viewport.shown("trace")
+
+    def animation_shown(self) -> bool:
+        """Is the animation on screen (its card open, inside the browser's viewport)?"""
+        card = getattr(self, "anim_card", None)
+        return (card is None or not card.collapsed) and self.viewport.shown("animation")
+
+    def view_toggled(self, shown: bool) -> None:
+        """The trace or the animation was opened or came into sight (``shown``): it updates at once if
+        it missed a change meanwhile; or it was collapsed or left the screen. Either way the
+        browser's drag code follows exactly the views shown."""
+        if shown and any(self._drawn.get(v) != self._trace_key() for v, on in
+                         (("trace", self.trace_shown()), ("animation", self.animation_shown())) if on):
+            self._schedule_trace()
+            return
+        base = self.trace_base.data
+        if not base["trace_on"]:
+            return
+        pt = getattr(self, "_point", None)
+        lookup = pt is not None and self._trace_lookup(pt)
+        on = {"trace_on": [int(lookup and self.trace_shown())], "anim_on": [int(lookup and self.animation_shown())]}
+        if any(base[k] != v for k, v in on.items()):
+            with pn.io.hold():
+                self.trace_base.data = {**base, **on}
+
+    def _trace_key(self) -> tuple:
+        """What the trace and the animation depend on (the law, its parameters, the collision, v)."""
+        st = self.state
+        return repr(self._law_kw()), repr(sorted(st.physical().items())), st.v
+
     @bokeh_edit
     def update_trace(self):
         """Compute the trace here and show it: a table lookup, or an integration outside a server
         session (tests, notebooks)."""
         st = self.state
-        if self.trace_card.collapsed if hasattr(self, "trace_card") else False:
-            self._render_readout(None)  # only visible views compute; the readout keeps the table values
-            if self.trace_base.data["trace_on"] != [0]:
-                self.trace_base.data = {**self.trace_base.data, "trace_on": [0]}
+        if not (self.trace_shown() or self.animation_shown()):
+            self._render_readout(None)  # only shown views compute; the readout keeps the table values
+            base = self.trace_base.data
+            if base["trace_on"] and (base["trace_on"] != [0] or base["anim_on"] != [0]):
+                self.trace_base.data = {**base, "trace_on": [0], "anim_on": [0]}
             return
         try:
             if self._default_law():
@@ -680,32 +740,35 @@ class Dashboard:
         st = self.state
         if "trace" in self._notices:
             self._notice("trace", "")
-        self.trace_src.data = {"t": tr.t, "delta": tr.delta, "ddelta": tr.ddelta, "F_el": tr.F_el,
-                               "F_dis": tr.F_dis, "F_total": tr.F_total}
         pt = getattr(self, "_point", None)
         lookup = pt is not None and self._trace_lookup(pt)
         if lookup and self._tab_criterion != st.criterion:
             self.trace_tab.data = clientside.trace_columns(laws.DEFAULT, st.criterion)
             self._tab_criterion = st.criterion
-        self.trace_end.data = {"t": [tr.t_end], "y": [tr.delta_end_rel]}
-        self.end_span.location = tr.t_end
-        end_word = "F = 0" if st.criterion == "force" else "\u03b4 = 0"
-        self.end_label.text = (f"end of contact ({end_word}) at t/T = {tr.t_end:.3f}\n"
-                               f"residual \u03b4/\u03b4max = {tr.delta_end_rel:.3f}")
-        # a fixed range set here: an auto-range would be computed in the browser and sent back
-        self.trace_fig.x_range.update(start=0.0, end=float(tr.t[-1]))
-        anim_card = getattr(self, "anim_card", None)
-        anim_on = anim_card is None or not anim_card.collapsed
-        if anim_on:  # a collapsed animation computes and sends nothing
+        trace_on = self.trace_shown()
+        if trace_on:  # a collapsed or off-screen Fig. 1 is sent nothing (the animation may still be shown)
+            self.trace_src.data = {"t": tr.t, "delta": tr.delta, "ddelta": tr.ddelta, "F_el": tr.F_el,
+                                   "F_dis": tr.F_dis, "F_total": tr.F_total}
+            self.trace_end.data = {"t": [tr.t_end], "y": [tr.delta_end_rel]}
+            self.end_span.location = tr.t_end
+            end_word = "F = 0" if st.criterion == "force" else "\u03b4 = 0"
+            self.end_label.text = (f"end of contact ({end_word}) at t/T = {tr.t_end:.3f}\n"
+                                   f"residual \u03b4/\u03b4max = {tr.delta_end_rel:.3f}")
+            # a fixed range set here: an auto-range would be computed in the browser and sent back
+            self.trace_fig.x_range.update(start=0.0, end=float(tr.t[-1]))
+            self._drawn["trace"] = self._trace_key()
+        anim_on = self.animation_shown()
+        if anim_on:  # a collapsed or off-screen animation computes and sends nothing
             try:
                 if energy is None and pt is not None:
                     energy = store.energy(beta=pt.beta, criterion=st.criterion)
                 self.animation.update(tr, st.target, d=st.d, energy=energy)
+                self._drawn["animation"] = self._trace_key()
             except ValueError as exc:
                 self._error("The animation", exc)
         self.trace_base.data = {"beta": [pt.beta if pt is not None else math.nan], "T": [tr.time_unit],
-                                "v": [st.v], "criterion": [st.criterion], "trace_on": [int(lookup)],
-                                "anim_on": [int(anim_on)]}
+                                "v": [st.v], "criterion": [st.criterion], "trace_on": [int(lookup and trace_on)],
+                                "anim_on": [int(lookup and anim_on)]}
         self._render_readout(tr)
 
     def _render_readout(self, tr):

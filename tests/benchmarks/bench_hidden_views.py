@@ -1,9 +1,10 @@
-"""What a release costs with the Fig. 1 and animation cards open or collapsed.
+"""What a release costs with the Fig. 1 and animation cards open, collapsed or scrolled off screen.
 
 ``python3 tests/benchmarks/bench_hidden_views.py`` builds the dashboard (``explorer.app.create_app``)
 in a Bokeh document, changes E 40 times per case (each a new value, so no cache answers) and reports
 the server's time per release and the size of the document patch it would send (the Bokeh protocol's
-PATCH-DOC message of the changed models, header and buffers included). Writes
+PATCH-DOC message of the changed models, header and buffers included). Off screen is what the page's
+``IntersectionObserver`` reports (:mod:`explorer.onscreen`), given here as that report. Writes
 ``tests/benchmarks/results/hidden-views.md``.
 """
 
@@ -31,7 +32,13 @@ def _patch_bytes(doc, events) -> int:
         memoryview(b.data).nbytes for b in msg.buffers)
 
 
-def case(trace_open: bool, anim_open: bool) -> tuple[list[float], list[int]]:
+#: How a view is shown in each case.
+OPEN, COLLAPSED, OFF_SCREEN = "open", "collapsed", "off screen"
+CASES = [(OPEN, OPEN), (OPEN, COLLAPSED), (COLLAPSED, OPEN), (COLLAPSED, COLLAPSED),
+         (OPEN, OFF_SCREEN), (OFF_SCREEN, OPEN), (OFF_SCREEN, OFF_SCREEN)]
+
+
+def case(trace: str, anim: str) -> tuple[list[float], list[int]]:
     from bokeh.document import Document
 
     from explorer.app import create_app
@@ -40,8 +47,9 @@ def case(trace_open: bool, anim_open: bool) -> tuple[list[float], list[int]]:
     dash = root.dashboard
     doc = Document()
     doc.add_root(root.get_root(doc))
-    dash.trace_card.collapsed = not trace_open
-    dash.anim_card.collapsed = not anim_open
+    dash.trace_card.collapsed = trace == COLLAPSED
+    dash.anim_card.collapsed = anim == COLLAPSED
+    dash.viewport.report(trace=trace != OFF_SCREEN, animation=anim != OFF_SCREEN)
     events = []
     doc.on_change(lambda e: events.append(e))
     times, sizes = [], []
@@ -57,12 +65,12 @@ def case(trace_open: bool, anim_open: bool) -> tuple[list[float], list[int]]:
 
 def main() -> int:
     rows = []
-    for trace_open, anim_open in ((True, True), (True, False), (False, True), (False, False)):
-        t, s = case(trace_open, anim_open)
-        what = f"Fig. 1 {'open' if trace_open else 'collapsed'}, animation {'open' if anim_open else 'collapsed'}"
+    for trace, anim in CASES:
+        t, s = case(trace, anim)
+        what = f"Fig. 1 {trace}, animation {anim}"
         rows.append(f"| {what} | {statistics.median(t):.1f} | {statistics.median(s) / 1e3:.1f} |")
         print(rows[-1], flush=True)
-    text = ("# Collapsed views compute and send nothing\n\n"
+    text = ("# Collapsed and off-screen views compute and send nothing\n\n"
             f"Measured {datetime.datetime.now().isoformat(timespec='minutes')} by "
             "`python3 tests/benchmarks/bench_hidden_views.py`: the dashboard in a Bokeh document, 40 releases of "
             "the E slider per case (a new E each time); server time of one release (curves, readout, trace, "

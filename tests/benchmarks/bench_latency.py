@@ -245,9 +245,10 @@ def main() -> int:
         f"{repeat} run(s), each a fresh server and page, 50 changes of the E slider per path and run "
         "(pooled below); time from the "
         "change to the next animation frame after the new data arrived (headless Chromium's frame clock).",
-        "The curves (a master-table lookup) are sent first; the trace integrates after them and follows "
-        "in its own message (`Dashboard._schedule_trace`). The baseline is a small round trip: a "
-        "refused typed entry and the message under its widget.",
+        "The curves (a master-table lookup) are sent first; the trace with the readout and the animation "
+        "(a trace-table lookup, an integration in the worker pool beyond the table) follows in its own "
+        "message (`Dashboard._schedule_trace`). The baseline is a small round trip: a refused typed entry "
+        "and the message under its widget.",
         "",
         "| path | p50 [ms] | p95 [ms] | max [ms] | p95 of each run [ms] |",
         "|---|---|---|---|---|",

@@ -36,6 +36,7 @@ def _col(p):
 
 
 def test_D_drag_moves_trace_and_frames_to_the_table_values(app_page, server_url):
+    app_page.set_viewport_size({"width": 1280, "height": 2400})  # Fig. 1 and the animation on screen
     app_page.goto(server_url)
     wait_for_curves(app_page)
     app_page.wait_for_function("() => { const b = Bokeh.documents[0].get_model_by_name('trace_base');"

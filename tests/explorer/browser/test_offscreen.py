@@ -1,0 +1,101 @@
+"""A view scrolled out of the viewport is sent nothing on a release; scrolled back in, it updates at once."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from explorer import store
+from explorer.serving import wait_for_curves
+
+pytestmark = pytest.mark.ui
+
+#: Record every text frame the page receives from the server (before Bokeh connects).
+RECORD_WS = """(() => { window.__hkk_rx = []; const W = window.WebSocket;
+  window.WebSocket = function(...a) { const ws = new W(...a);
+    ws.addEventListener('message', (e) => { if (typeof e.data === 'string') window.__hkk_rx.push(e.data); });
+    return ws; };
+  window.WebSocket.prototype = W.prototype; Object.assign(window.WebSocket, W); })();"""
+
+STATE = """() => { const d = Bokeh.documents[0]; const v = d.get_model_by_name('viewport').data;
+  const b = d.get_model_by_name('trace_base').data;
+  const shown = {}; Array.from(v.view).forEach((n, i) => { shown[n] = v.shown[i]; });
+  return {shown, anim_on: b.anim_on[0], trace_on: b.trace_on[0],
+          frames: d.get_model_by_name('anim_frames').id, meta: d.get_model_by_name('anim_meta').id,
+          x1: Array.from(d.get_model_by_name('anim_frames').data.x1),
+          t_end: d.get_model_by_name('anim_meta').data.t_end[0],
+          criterion: b.criterion[0], v: b.v[0], base: Object.fromEntries(Object.entries(
+            d.get_model_by_name('curve_base').data).map(([k, c]) => [k, c[0]]))}; }"""
+
+#: Drag the E slider to x and let it go there (``value``, then ``value_throttled``).
+RELEASE = """(x) => { const doc = Bokeh.documents[0];
+  const m = [...doc.all_models].find((m) => m.type === 'Slider' && String(m.title).startsWith('E ['));
+  m.setv({value: x}); m.setv({value_throttled: x}); return Math.pow(10, x); }"""
+
+SLIDER = """() => [...Bokeh.documents[0].all_models].find((m) => m.type === 'Slider'
+  && String(m.title).startsWith('E [')).value"""
+
+SCROLL_TO_ANIMATION = """() => { const d = Bokeh.documents[0];
+  const fig = [...d.all_models].find((m) => String(m.type).endsWith('Figure')
+    && m.renderers.some((r) => r.name === 'anim_sphere_glyph'));
+  Bokeh.index.find_one(fig).el.scrollIntoView({block: 'center'}); }"""
+
+
+def test_offscreen_animation_gets_no_patch_then_updates_when_scrolled_in(app_page, server_url):
+    app_page.set_viewport_size({"width": 1280, "height": 720})  # the animation starts below the fold
+    app_page.add_init_script(RECORD_WS)
+    app_page.goto(server_url)
+    wait_for_curves(app_page)
+    app_page.wait_for_function(f"() => {{ const s = ({STATE})(); return s.shown.animation === 0 && s.anim_on === 0; }}")
+    before = app_page.evaluate(STATE)
+    assert before["shown"]["trace"] in (0, 1)
+    app_page.evaluate("() => { window.__hkk_rx = []; }")
+    x = app_page.evaluate(SLIDER) + 0.05
+    E = float(f"{app_page.evaluate(RELEASE, x):.3g}")
+    app_page.wait_for_function(f"() => Math.abs(({STATE})().base.E / {E!r} - 1) < 1e-9")
+    app_page.wait_for_timeout(1500)  # anything that would follow the curves has arrived by now
+    rx = app_page.evaluate("() => window.__hkk_rx")
+    assert any('"curve_base"' in m or "PATCH-DOC" in m for m in rx)  # the release was answered
+    for model in (before["frames"], before["meta"]):  # the off-screen animation was sent nothing
+        assert not any(f'"id":"{model}"' in m.replace(" ", "") for m in rx), model
+    after = app_page.evaluate(STATE)
+    assert after["x1"] == before["x1"] and after["t_end"] == before["t_end"]  # nor redrawn by the drag code
+    # back in sight: it updates at once, to the collision the page now traces
+    app_page.evaluate(SCROLL_TO_ANIMATION)
+    app_page.wait_for_function(f"() => {{ const s = ({STATE})(); return s.shown.animation === 1 && s.anim_on === 1; }}")
+    shown = app_page.evaluate(STATE)
+    tr = store.trace(**shown["base"], criterion=shown["criterion"], v=shown["v"])
+    assert shown["base"]["E"] == E and shown["t_end"] != before["t_end"]
+    assert shown["t_end"] == pytest.approx(tr.t_end, rel=1e-12)  # the end of contact of the collision now traced
+    assert shown["x1"] != before["x1"]
+    assert app_page.errors == []
+
+
+ENERGY = """() => { const d = Bokeh.documents[0]; const v = d.get_model_by_name('viewport').data;
+  const shown = {}; Array.from(v.view).forEach((n, i) => { shown[n] = v.shown[i]; });
+  const e = [...d.all_models].find((m) => m.type === 'ColumnDataSource' && m.data.value && m.data.at);
+  const f = d.get_model_by_name('anim_frames').data, c = d.get_model_by_name('anim_clock').data;
+  return {shown, value: Array.from(e.data.value), t: c.t[0], ft: Array.from(f.t), kin: Array.from(f.kin)}; }"""
+
+
+def test_offscreen_energy_bars_are_not_redrawn_while_the_animation_follows_a_drag(app_page, server_url):
+    app_page.set_viewport_size({"width": 1500, "height": 1100})  # the animation peeks in, its energy bars do not
+    app_page.goto(server_url)
+    wait_for_curves(app_page)
+    app_page.wait_for_function(f"() => {{ const s = ({ENERGY})(); return s.shown.animation === 1"
+                               " && s.shown.energy === 0 && s.kin.length > 0; }")
+    before = app_page.evaluate(ENERGY)
+    x = app_page.evaluate(SLIDER) + 0.3
+    app_page.evaluate("""(x) => { const m = [...Bokeh.documents[0].all_models].find((m) => m.type === 'Slider'
+      && String(m.title).startsWith('E [')); m.setv({value: x}); }""", x)  # a drag: the frames follow
+    dragged = app_page.evaluate(ENERGY)
+    assert dragged["kin"] != before["kin"]  # the frames (with the energy) followed the drag
+    assert dragged["value"] == before["value"]  # the bars off screen were left alone
+    app_page.evaluate("""() => { const d = Bokeh.documents[0];
+      const fig = [...d.all_models].find((m) => String(m.type).endsWith('Figure')
+        && m.renderers.some((r) => r.name === 'anim_energy_bars'));
+      Bokeh.index.find_one(fig).el.scrollIntoView({block: 'center'}); }""")
+    app_page.wait_for_function(f"() => ({ENERGY})().shown.energy === 1")
+    shown = app_page.evaluate(ENERGY)  # drawn at once: the kinetic share at the clock's time
+    assert shown["value"][0] == pytest.approx(float(np.interp(shown["t"], shown["ft"], shown["kin"])), abs=1e-9)
+    assert app_page.errors == []
