@@ -250,7 +250,7 @@ function hkk_aspect() {
   if (Math.abs(yr.end - half) > 1e-9 * Math.abs(half)) { yr.setv({start: -half, end: half}, {sync: false}); }
 }
 function hkk_onscreen(name) {  // is the figure of view `name` on screen (always, without a viewport)?
-  if (typeof viewport === 'undefined' || !viewport) { return true; }
+  if (!viewport) { return true; }
   const i = viewport.data.view.indexOf(name);
   return i < 0 || viewport.data.shown[i] === 1;
 }
@@ -308,7 +308,8 @@ function hkk_draw(t) {
   clock.change.emit();
   const inside = t >= 0 && t <= tend;
   if (hkk_onscreen('trace')) {
-    cursor.data.t[0] = t; cursor.data.dn[0] = inside ? L(F.delta_n) : NaN; cursor.data.fn[0] = inside ? L(F.force_n) : NaN;
+    const c = cursor.data;
+    c.t[0] = t; c.dn[0] = inside ? L(F.delta_n) : NaN; c.fn[0] = inside ? L(F.force_n) : NaN;
     cursor.change.emit();
   }
 }
@@ -544,7 +545,8 @@ class Animation:
     def _install_js(self):
         args = dict(fig=self.fig, arrows=self.arrows, energy=self.energy, frames=self.frames, meta=self.meta, sph=self.sph, tsph=self.tsph, box=self.box, lens=self.lens,
                     resid=self.resid, ghost=self.ghost, clock=self.clock, cursor=self.cursor, play=self.play,
-                    slider=self.slider, speedw=self.speed, loopw=self.loop, back=self.back, fwd=self.fwd)
+                    slider=self.slider, speedw=self.speed, loopw=self.loop, back=self.back, fwd=self.fwd,
+                    viewport=None)  # a page's explorer.onscreen source, if attached (attach_viewport)
         code = f"const SPEEDS = {list(SPEEDS)};\n" + _CONTROL_JS
 
         self._callbacks = []

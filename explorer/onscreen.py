@@ -31,7 +31,9 @@ if (S.obs === null && typeof IntersectionObserver === 'function') {
     let changed = false;
     names.forEach((name, i) => {
       let seen = false, any = false;
-      for (const [el, n] of S.els) { if (n === name && S.vis.has(el)) { seen = true; any = any || S.vis.get(el); } }
+      for (const [el, ns] of S.els) {
+        if (ns.includes(name) && S.vis.has(el)) { seen = true; any = any || S.vis.get(el); }
+      }
       const now = any ? 1 : 0;
       if (seen && shown[i] !== now) { shown[i] = now; changed = true; }
     });
@@ -42,7 +44,9 @@ if (S.obs !== null) {
   for (const [name, models] of Object.entries(views)) {
     for (const model of models) {
       const v = Bokeh.index.find_one(model);
-      if (v && v.el && !S.els.has(v.el)) { S.els.set(v.el, name); S.obs.observe(v.el); }
+      if (!v || !v.el) { continue; }
+      if (!S.els.has(v.el)) { S.els.set(v.el, []); S.obs.observe(v.el); }
+      if (!S.els.get(v.el).includes(name)) { S.els.get(v.el).push(name); }
     }
   }
 }

@@ -64,7 +64,8 @@ def test_offscreen_animation_gets_no_patch_then_updates_when_scrolled_in(app_pag
     app_page.evaluate(SCROLL_TO_ANIMATION)
     app_page.wait_for_function(f"() => {{ const s = ({STATE})(); return s.shown.animation === 1 && s.anim_on === 1; }}")
     shown = app_page.evaluate(STATE)
-    tr = store.trace(**shown["base"], criterion=shown["criterion"], v=shown["v"])
+    par = {k: shown["base"][k] for k in ("E", "nu", "rho", "d", "D", "target")}
+    tr = store.trace(**par, criterion=shown["criterion"], v=shown["v"])
     assert shown["base"]["E"] == E and shown["t_end"] != before["t_end"]
     assert shown["t_end"] == pytest.approx(tr.t_end, rel=1e-12)  # the end of contact of the collision now traced
     assert shown["x1"] != before["x1"]
@@ -75,15 +76,17 @@ ENERGY = """() => { const d = Bokeh.documents[0]; const v = d.get_model_by_name(
   const shown = {}; Array.from(v.view).forEach((n, i) => { shown[n] = v.shown[i]; });
   const e = [...d.all_models].find((m) => m.type === 'ColumnDataSource' && m.data.value && m.data.at);
   const f = d.get_model_by_name('anim_frames').data, c = d.get_model_by_name('anim_clock').data;
-  return {shown, value: Array.from(e.data.value), t: c.t[0], ft: Array.from(f.t), kin: Array.from(f.kin)}; }"""
+  return {shown, anim_on: d.get_model_by_name('trace_base').data.anim_on[0], value: Array.from(e.data.value), t: c.t[0], ft: Array.from(f.t), kin: Array.from(f.kin)}; }"""
 
 
 def test_offscreen_energy_bars_are_not_redrawn_while_the_animation_follows_a_drag(app_page, server_url):
-    app_page.set_viewport_size({"width": 1500, "height": 1100})  # the animation peeks in, its energy bars do not
+    app_page.set_viewport_size({"width": 1500, "height": 700})
     app_page.goto(server_url)
     wait_for_curves(app_page)
+    # the animation at the top of the screen, its energy bars below the fold
+    app_page.evaluate(SCROLL_TO_ANIMATION.replace("'center'", "'start'"))
     app_page.wait_for_function(f"() => {{ const s = ({ENERGY})(); return s.shown.animation === 1"
-                               " && s.shown.energy === 0 && s.kin.length > 0; }")
+                               " && s.shown.energy === 0 && s.anim_on === 1 && s.kin.length > 0; }")
     before = app_page.evaluate(ENERGY)
     x = app_page.evaluate(SLIDER) + 0.3
     app_page.evaluate("""(x) => { const m = [...Bokeh.documents[0].all_models].find((m) => m.type === 'Slider'

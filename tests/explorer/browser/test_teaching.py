@@ -63,6 +63,7 @@ def test_animation_plays_then_pauses(app_page, server_url):
 
 def test_cursor_moves_the_trace_marker(app_page, server_url):
     """The time slider puts the Fig. 1 marker on the overlap curve the server traced."""
+    app_page.set_viewport_size({"width": 1280, "height": 2400})  # both on screen (an off-screen one is not drawn)
     _open(app_page, server_url)
     tr = app_page.evaluate("() => { const d = Bokeh.documents[0].get_model_by_name('trace').data;"
                            " return [Array.from(d.t), Array.from(d.delta)]; }")
