@@ -13,7 +13,7 @@ import time
 
 import pytest
 
-from explorer.serving import BokehClient, served
+from explorer.serving import BokehClient
 from explorer.state import format_si
 
 #: The costliest parameters a link can ask for: gravity and cohesion on (at the largest surface
@@ -24,12 +24,6 @@ COSTLY = {"gravity": "true", "d": "1e-4", "gamma": "10"}
 #: blocked event loop makes every round slow (B then waits as long as A's integration: seconds, and
 #: A's answer is as late).
 ROUNDS = 3
-
-
-@pytest.fixture(scope="module")
-def server():
-    with served(timeout=180) as url:
-        yield url
 
 
 def _round(a, b, D):
@@ -66,9 +60,9 @@ def _round(a, b, D):
     return sorted(lat), t_a, alerts
 
 
-def test_costly_request_does_not_block_another_session(server):
-    a = BokehClient(server, COSTLY)
-    b = BokehClient(server)
+def test_costly_request_does_not_block_another_session(server_url):
+    a = BokehClient(server_url, COSTLY)
+    b = BokehClient(server_url)
     try:
         a.run_until(lambda: all(len(a.doc.get_model_by_name(n).data["v"]) > 0
                                 for n in ("gravity_curve", "cohesion_curve")), 60.0)

@@ -1,23 +1,16 @@
-"""Browser-test fixtures: a real ``explorer serve`` subprocess and Debian's Chromium (never downloaded)."""
+"""Browser-test fixtures: Debian's Chromium (never downloaded) on the served dashboard (``server_url``)."""
 
 from __future__ import annotations
 
 import pytest
 
-from explorer.serving import CHROMIUM, CHROMIUM_ARGS, served
+from explorer.serving import CHROMIUM, CHROMIUM_ARGS
 
 
 @pytest.fixture(scope="session")
 def browser_type_launch_args(browser_type_launch_args):
     """pytest-playwright: launch the system Chromium with the offline-friendly flags."""
     return {**browser_type_launch_args, "executable_path": CHROMIUM, "args": CHROMIUM_ARGS, "headless": True}
-
-
-@pytest.fixture(scope="session")
-def server_url():
-    """Base URL of a dashboard served on a free localhost port for the whole test session."""
-    with served() as url:
-        yield url
 
 
 @pytest.fixture
