@@ -49,23 +49,23 @@ def served(port: int | None = None, timeout: float = 300.0, *, with_process: boo
     url = f"http://127.0.0.1:{port}/"
     try:
         t0 = time.monotonic()
+        probe = url + (ready_path or "liveness")
         while True:
             if proc.poll() is not None:
                 raise RuntimeError(f"server exited: {proc.stdout.read().decode(errors='replace')[-2000:]}")
+            left = timeout - (time.monotonic() - t0)
+            if left <= 0:
+                raise RuntimeError(f"server did not answer within {timeout:g} s")
             try:
-                urllib.request.urlopen(url + "liveness", timeout=1)  # noqa: S310 - localhost
+                # One request at a time, waited for as long as it takes: on a busy machine the first
+                # answer can take many seconds, and a request given up on is still served (a page
+                # builds a whole session), so short timeouts and retries would only load it further.
+                urllib.request.urlopen(probe, timeout=left)  # noqa: S310 - localhost
                 break
             except urllib.error.HTTPError:
-                break  # any HTTP answer: the server is up (a busy machine may need seconds for a page)
-            except Exception:  # noqa: BLE001
-                try:
-                    urllib.request.urlopen(url + ready_path, timeout=5)  # noqa: S310
-                    break
-                except Exception:  # noqa: BLE001
-                    pass
-            if time.monotonic() - t0 > timeout:
-                raise RuntimeError("server did not start")
-            time.sleep(0.3)
+                break  # any HTTP answer: the server is up
+            except (urllib.error.URLError, OSError):
+                time.sleep(0.3)  # not listening yet
         yield (url, proc) if with_process else url
     finally:
         proc.terminate()
