@@ -182,7 +182,7 @@ for (const arrows of [arrows_eps, arrows_tau]) {
 # ------------------------------------------------------------------------------------------ trace
 #: The Fig. 1 trace from the trace tables, in the browser: the arithmetic of
 #: :meth:`physics.trace_table.TraceTable.point` and :meth:`physics.trace_table.TracePoint.sample`
-#: step by step (``tests/test_explorer_state.py`` runs both on the same points). ``tab`` holds the
+#: step by step (``tests/explorer/test_trace_js.py`` runs both on the same points). ``tab`` holds the
 #: columns ``scalars`` and ``nodes`` of one law and criterion, flattened per knot; ``spec`` its grid
 #: (:func:`trace_spec`).
 TRACE_JS = """
@@ -269,7 +269,7 @@ def trace_columns(law: str = "hkk", criterion: str = "force", dtype=np.float64) 
 
 
 #: The energy of a table trace in the browser: :func:`physics.energy.table_energy_at` step by step
-#: (``tests/test_trace_js.py`` runs both on the same points). ``hkk_energy(P, ts, panels)`` with ``P``
+#: (``tests/explorer/test_trace_js.py`` runs both on the same points). ``hkk_energy(P, ts, panels)`` with ``P``
 #: of ``hkk_trace_point`` returns ``{kin, el, dis}`` at reduced times ``ts``: before first touch
 #: ``(1, 0, 0)``, after separation the values at separation (as :meth:`physics.energy.EnergyTrace.at`).
 ENERGY_JS = """

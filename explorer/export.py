@@ -56,7 +56,7 @@ __all__ = ["export_html", "render_html", "build_document", "resolve_parameters",
 #: Points of the drawn Fig. 1 trace (as on the dashboard).
 TRACE_POINTS = 400
 #: The embedded trace tables' node values are stored as float32 (half the size; the rounding moves a
-#: drawn value by < 2e-7 of its maximum, ``tests/test_export_cli.py``), their scalars as float64.
+#: drawn value by < 2e-7 of its maximum, ``tests/explorer/test_export_cli.py``), their scalars as float64.
 TRACE_DTYPE = "float32"
 #: Master-curve points per decade of beta (both criteria).
 SAMPLE_PER_DECADE = 40

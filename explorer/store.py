@@ -38,13 +38,13 @@ __all__ = [
 ]
 
 #: Canonical impact velocities [m/s] of the MCC preset (free sphere, d = 100 um): beta from 1e-3 to 100
-#: (``tests/test_explorer_state.py`` checks the range through the backend).
+#: (``tests/explorer/test_store.py`` checks the range through the backend).
 CANONICAL_V = (2.2771729071294e-21, 2.2771729071294e4)
 #: Points per curve (master-table lookups).
 N_TABLE = 400
 #: Solver tolerance of the drawn traces: the readout's end time, residual overlap and delta at separation
 #: (4 significant figures at most) change by < 1e-10 against the engine's 1e-13, at half the cost
-#: (``tests/test_api.py::test_trace_display_tolerance_changes_nothing_shown``).
+#: (``tests/physics/test_api.py::test_trace_display_tolerance_changes_nothing_shown``).
 TRACE_RTOL = 1e-10
 #: Slope-guide ranges in beta: small-v guide below, large-v guide above.
 SMALL_BETA, LARGE_BETA = 0.3, 3.0

@@ -238,7 +238,7 @@ def _verlet_warn(eps, exact, dt) -> None:
             RuntimeWarning, stacklevel=5)
 
 
-#: Above these groups direct integration is refused or flagged (measured in tests/test_stress.py):
+#: Above these groups direct integration is refused or flagged (measured in tests/physics/test_stress.py):
 #: the overlap criterion's attractive creep lasts ~beta ln beta (5.6 s per velocity at beta = 1e3,
 #: 41 s at 3e3); the force criterion's tau becomes a nearly tangent root (DOP853 at rtol 1e-13 and
 #: 1e-10 differ by 1.4e-4 at beta = 1e12; LSODA and Radau by 3e-7 already at 1e8).

@@ -841,7 +841,7 @@ def fig6_table(damping: str = "eq10", break_at: str = "delta-c") -> Fig6Table:
     """The universal Fig. 6 table of one variant, from the verified data file ``fig6_tables``.
 
     Measured error against direct maximisation: <= 6e-6 in ``eps_max``, <= 5e-3 relative in the
-    velocity of the maximum (``tests/test_cohesion.py``). Loading costs milliseconds; a missing or
+    velocity of the maximum (``tests/physics/test_cohesion.py``). Loading costs milliseconds; a missing or
     stale file is rebuilt into the user's cache directory (about 40 s on two cores, progress on
     stderr). A variant that is not tabulated (``damping="critical"``) is integrated (about 15 s).
     """

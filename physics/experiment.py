@@ -134,7 +134,7 @@ def target_beta_factor(from_target: str, to_target: str) -> float:
     """``beta_to / beta_from`` for the same sphere, material and velocity (Table I).
 
     ``(c_to / c_from) (k_to / k_from)^(-3/5)``; independent of ``E, nu, rho, d, D`` because every
-    Table I entry scales the same way with them (checked in ``tests/test_experiment.py``).
+    Table I entry scales the same way with them (checked in ``tests/physics/test_experiment.py``).
     """
     V.choice("from_target", from_target, TARGETS)
     V.choice("to_target", to_target, TARGETS)

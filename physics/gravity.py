@@ -53,7 +53,7 @@ sets the sharper sticking barrier of :func:`_integrate`. The first touch is anal
 this is defined for it (:func:`gravity_laws`).
 
 Direct integration is used, not a 2-D table in ``(beta, G)``: one contact costs ~3 ms at
-``rtol = 1e-10`` (2-core machine; bound checked in ``tests/test_gravity.py``). A whole drop
+``rtol = 1e-10`` (2-core machine; bound checked in ``tests/physics/test_gravity.py``). A whole drop
 (1-33 rebounds for MCC, d = 0.1-10 mm) takes 0.08-0.18 s, a 100-point Fig. 5a curve 0.27-0.5 s;
 a 30-point curve is ~0.1 s. A table would have to resolve the rebound/stick boundary
 ``G_c(beta)``, where ``eps`` falls steeply to the cutoff; not done (measurements in
@@ -518,7 +518,7 @@ def bounce_series(*, E: float, nu: float, rho: float, d: float, D: float | None 
     ``beta = 1e-3 .. 1``, ``G = 1e-8 .. 1e-2``: by ``(1.3 .. 2) beta G``, against a loss
     ``1 - eps ~ 1.15 beta`` per bounce), so the count is an upper estimate: the rebounds near the
     cutoff, where ``G`` is no longer small, end sooner than the map says. Against :func:`drop` for
-    a 0.1 mm MCC sphere from 1 cm (tests/test_edge_answers.py): 3, 11, 36, 134 estimated for 3, 10,
+    a 0.1 mm MCC sphere from 1 cm (tests/physics/test_edge_answers.py): 3, 11, 36, 134 estimated for 3, 10,
     29, 95 rebounds (D = 12000, 3000, 1000, 300 Pa s); the flight time, dominated by the early
     bounces, agrees to 0.2 %.
     ``v_to = 0`` gives ``inf``.

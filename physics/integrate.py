@@ -16,7 +16,7 @@ recorded in every result (:data:`CRITERIA`):
     the overlap returns to zero, ``x = 0``: the paper's "incorrect" criterion of Figs. 2 and 3, kept
     for comparison. The damping force acts as an attraction until then.
 
-Numerics (measured in ``tests/test_integrate.py`` and ``tests/benchmarks``):
+Numerics (measured in ``tests/physics/test_integrate.py`` and ``tests/benchmarks``):
 
 * The force is not smooth in ``t`` at first touch (``x ~ t - (4/15) b t^(5/2)`` for HKK); with
   ``t = s^m`` (:attr:`physics.laws.ReducedForm.m`: the least ``m`` making ``m alpha`` and ``3m/2``

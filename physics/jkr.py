@@ -28,7 +28,7 @@ The transcription of eq. 13 drops the exponent 1/3 (without it ``a_0`` would be 
 The transcription's eq. 14 carries a stray factor ``l`` after the root; the derivation shows there is
 none.
 
-Landmarks (``t = a/a0``; all derived here, recomputed in ``tests/test_jkr.py``):
+Landmarks (``t = a/a0``; all derived here, recomputed in ``tests/physics/test_jkr.py``):
 
 * first touch / snap-in, ``delta = 0``: ``t^(3/2) = 2/3``, ``t = (4/9)^(1/3) = 0.7631`` (paper: 0.76);
   the force there is ``(8/9) F_pull-off``.

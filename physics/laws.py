@@ -221,7 +221,7 @@ FORMS: dict[str, ReducedForm] = {
 
 #: Constant dashpot, criterion ``overlap``: above this group the overlap never returns to zero (the
 #: near-zero Hertz stiffness ~ x^(1/2) is overdamped by any constant dashpot, so a slow approach never
-#: crosses); measured by bisection in ``tests/test_laws.py``.
+#: crosses); measured by bisection in ``tests/physics/test_laws.py``.
 DASHPOT_CAPTURE = 1.12799
 
 

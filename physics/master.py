@@ -10,7 +10,7 @@ relative error of the quantity, so near-elastic collisions keep ``1 - eps`` to f
 precision and strongly damped ones keep ``eps``. Interpolation is by quintic splines.
 
 Beyond the table the asymptotic forms take over, each matched to the last knot (so the curves are
-continuous) and each with a measured error (``tests/test_master.py``):
+continuous) and each with a measured error (``tests/physics/test_master.py``):
 
 * ``beta < BETA_MIN = 1e-7``: ``1 - eps = C1 beta (1 + c beta)``, with ``C1`` the closed form of
   :data:`physics.closed_forms.C1_SMALL_DAMPING`; ``tau*`` and ``x_max*`` linear in ``beta`` from

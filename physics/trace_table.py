@@ -40,7 +40,7 @@ error ``d tau`` of the end would otherwise show as ``sqrt(d tau)``. Below the fi
 (the trace changes by ``O(b)`` there). The end of contact ``tau`` is a tabulated scalar: the last
 point of a trace is its end exactly, not a sample near it.
 
-The worst errors against direct integration are measured in ``tests/test_trace_table.py``. The table
+The worst errors against direct integration are measured in ``tests/physics/test_trace_table.py``. The table
 ships as ``physics/data/trace_tables.npz`` with a provenance sidecar (:mod:`physics.data`), is
 verified on load and, if missing or stale, rebuilt into the user's cache with progress on stderr.
 Regenerate the shipped copy with::
