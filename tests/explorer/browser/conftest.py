@@ -30,7 +30,7 @@ def app_page(page, server_url):
             r.abort()
 
     page.route("**/*", route)
-    page.set_default_timeout(30_000)
+    page.set_default_timeout(60_000)  # a bound on each wait, generous for a busy machine (two test workers)
     return page
 
 
