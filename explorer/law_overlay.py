@@ -140,13 +140,14 @@ class LawOverlay:
         head = (f"<div class='hkk-note'>Each law calibrated so that \u03b5 = {format_html(ov.eps, 4)} at v = "
                 f"{format_si(ov.v)} m/s and d = {format_si(ov.d)} m ({html.escape(sel.label)}'s value there); "
                 f"what each then predicts for d = {format_si(d_small)} m at the same v:</div>")
+        own = "" if math.isfinite(ov.eps_small) else f"for d = {format_si(d_small)} m its group is beyond its tables"
         rows = [(sel.label, ", ".join(_param_text(p.name, getattr(st, p.name), p.unit) for p in sel.params),
-                 ov.eps_small, "", True)]
+                 ov.eps_small, own, True)]
         for o in ov.others:
             if o.message:
                 rows.append((o.label, "\u2014", math.nan, o.message, False))
             else:
-                rows.append((o.label, _param_text(o.param, o.value, o.unit), o.eps_small, "", False))
+                rows.append((o.label, _param_text(o.param, o.value, o.unit), o.eps_small, o.note, False))
         dash = "\u2014"
         body = "".join(
             f"<tr{BOLD if bold else ''}><td>{html.escape(label)}</td>"

@@ -28,7 +28,7 @@ from physics.geometry import target_geometry
 from .store import CurveData, PointData, TraceData, quantise
 
 __all__ = ["GROUP_GRID", "N_LAW", "FLAT_V", "SMALL_GROUP", "SIZE_RATIO", "curves", "point", "is_lookup",
-           "trace", "trace_with_energy", "OverlayLaw", "Overlay", "overlay", "values_key", "calibrated", "pool_kw"]
+           "trace", "trace_with_energy", "OverlayLaw", "Overlay", "overlay", "values_key", "calibrated", "pool_kw", "check_tabulated"]
 
 #: Group range of a law's curve grid: from deep in the small-damping regime up to the top of its
 #: master table (capped), where eps has fallen to a few per cent or less.
@@ -52,6 +52,22 @@ def pool_kw(kw: dict) -> dict:
     """Keywords of a function here with ``values`` as ``(name, value)`` pairs: hashable, as a worker-pool
     request's key needs (every function here accepts either form)."""
     return {**kw, "values": tuple(sorted(dict(kw["values"]).items()))}
+
+
+def check_tabulated(law: laws.DampingLaw, group: float, criterion: str) -> None:
+    """``ValueError`` if ``group`` lies beyond the master table of ``law``'s form (HKK's answers every
+    group): there an integration can take seconds to minutes (a dashpot's creep near capture), so the
+    dashboard asks for another point instead of starting one."""
+    from physics import master
+
+    if law.form.table is None or law.form.table == master.SPEC.name:
+        return
+    hi = calibration.lookup_range(law, criterion)[1]
+    if not group <= hi:
+        names = ", ".join(p.name for p in law.params)
+        raise ValueError(f"b = {group:.4g} is out of range for damping = {law.name!r} with criterion = "
+                         f"{criterion!r} (its group at the traced v and d); valid range: b <= {hi:g} "
+                         f"(its tables): another v, d or {names}")
 
 
 def _grid_groups(law: laws.DampingLaw, criterion: str) -> np.ndarray:
@@ -125,6 +141,8 @@ def _point(damping, criterion, E, nu, rho, d, target, vkey, v, _law) -> PointDat
         pt = TT.lookup(b, other, criterion)
         return PointData(v=v, beta=b, eps=float(pt.eps), tau=float(pt.tau * reduced.time_scale(g, v)),
                          delta_max=float(pt.x_max * reduced.length_scale(g, v)))
+    g = target_geometry(target, E=E, nu=nu, rho=rho, d=d)
+    check_tabulated(law, float(law.group(g, law.check(dict(vkey)), v)), criterion)
     r = physics.collide(np.array([v]), target=target, E=E, nu=nu, rho=rho, d=d, D=D, criterion=criterion,
                         method="table", damping=damping, **kw)
     return PointData(v=v, beta=float(r.group[0]), eps=float(r.eps[0]), tau=float(r.tau[0]),
@@ -150,6 +168,9 @@ def _norm(a: np.ndarray) -> np.ndarray:
 def _trace(damping, criterion, E, nu, rho, d, target, vkey, v, points, _law) -> TraceData:
     kw = dict(vkey)
     D = kw.pop("D", 0.0)
+    law = laws.get(damping)
+    g = target_geometry(target, E=E, nu=nu, rho=rho, d=d)
+    check_tabulated(law, float(law.group(g, law.check(dict(vkey)), v)), criterion)
     tr = physics.trace(v, target=target, E=E, nu=nu, rho=rho, d=d, D=D, criterion=criterion, points=points,
                        rtol=TRACE_RTOL, damping=damping, **kw)
     T = tr.time_unit
@@ -203,6 +224,8 @@ class OverlayLaw:
         Its eps for a sphere :data:`SIZE_RATIO` times the diameter, at the same v [-] (nan if not calibrated).
     message : str
         Why the law has no calibration here ("" if it has one).
+    note : str
+        Why ``eps_small`` is not given although the law is calibrated ("" if it is).
     """
 
     name: str
@@ -214,6 +237,7 @@ class OverlayLaw:
     eps: np.ndarray
     eps_small: float
     message: str = ""
+    note: str = ""
 
 
 @dataclass(frozen=True)
@@ -239,6 +263,7 @@ def _overlay(damping, criterion, E, nu, rho, d, target, vkey, v, _registry) -> O
     vals = sel.check(dict(vkey))
     g = target_geometry(target, E=E, nu=nu, rho=rho, d=d)
     g_small = target_geometry(target, E=E, nu=nu, rho=rho, d=d * SIZE_RATIO)
+    check_tabulated(sel, float(sel.group(g, vals, v)), criterion)
     eps = _eps_at(sel, g, vals, v, criterion)
     out = []
     for name, law in laws.LAWS.items():
@@ -252,8 +277,13 @@ def _overlay(damping, criterion, E, nu, rho, d, target, vkey, v, _registry) -> O
                                   str(exc)))
             continue
         cv = curves(damping=name, criterion=criterion, E=E, nu=nu, rho=rho, d=d, target=target, values=cal.values)
-        out.append(OverlayLaw(name, law.label, p.name, p.unit, float(cal.values[p.name]), cv.v, cv.eps,
-                              _eps_at(law, g_small, cal.values, v, criterion)))
+        small = _eps_at(law, g_small, cal.values, v, criterion)
+        why = "" if math.isfinite(small) else (
+            f"for d = {d * SIZE_RATIO:.3g} m its group (b = {float(law.group(g_small, cal.values, v)):.4g}) is "
+            "beyond its tables")
+        out.append(OverlayLaw(name, law.label, p.name, p.unit, float(cal.values[p.name]), cv.v, cv.eps, small,
+                              note=why))
+    # the selected law's own prediction for the smaller sphere; nan (the table says why) beyond its tables
     return Overlay(damping=damping, eps=eps, eps_small=_eps_at(sel, g_small, vals, v, criterion), v=v, d=d,
                    others=tuple(out))
 

@@ -56,8 +56,10 @@ def lookup_range(law: _laws.DampingLaw, criterion: str) -> tuple[float, float] |
     from . import master, trace_table as TT
 
     if law.form.table is not None:
-        hi = master.BETA_MAX[criterion] if law.form.table == master.SPEC.name else law.form.group_max(criterion)
-        return 0.0, float(hi)
+        if law.form.table == master.SPEC.name:
+            return 0.0, float(master.BETA_MAX[criterion])
+        # a hair inside the last knot: its group, rounded through ln and exp, may land just outside
+        return 0.0, float(law.form.group_max(criterion)) * (1.0 - 1e-9)
     other = _trace_table_law(law, criterion)
     if other is None:
         return None
@@ -67,7 +69,10 @@ def lookup_range(law: _laws.DampingLaw, criterion: str) -> tuple[float, float] |
 def reduced_eps_tau(law: _laws.DampingLaw, group, criterion: str = "force"):
     """``(eps, tau*)`` [-] of ``law``'s reduced problem at the groups ``group`` (arrays).
 
-    A lookup within :func:`lookup_range`; beyond it each distinct group integrates once (cached).
+    A lookup within :func:`lookup_range`. Beyond it: HKK's master table answers every group (its
+    asymptotes); another form's master table answers nothing (NaN: integrating there can take seconds
+    to minutes, e.g. a dashpot's overlap creep near capture); a form without a master table (a group
+    free of ``v``) integrates each distinct group once (cached, ~10-20 ms).
     """
     from . import api, master, trace_table as TT
     from .integrate import NeverSeparates
@@ -76,10 +81,16 @@ def reduced_eps_tau(law: _laws.DampingLaw, group, criterion: str = "force"):
     rng = lookup_range(law, criterion)
     eps, tau = np.empty_like(b), np.empty_like(b)
     inside = np.zeros(b.shape, bool) if rng is None else (b >= rng[0]) & (b <= rng[1])
-    if law.form.table is not None and np.any(inside):
-        e, _, t, _ = master.lookup(b[inside], criterion, form=law.form.name)
-        eps[inside], tau[inside] = e, t
-    elif np.any(inside):
+    if law.form.table == master.SPEC.name:
+        e, _, t, _ = master.lookup(b, criterion, form=law.form.name)
+        return np.asarray(e, float), np.asarray(t, float)
+    if law.form.table is not None:
+        eps[:], tau[:] = np.nan, np.nan
+        if np.any(inside):
+            e, _, t, _ = master.lookup(b[inside], criterion, form=law.form.name)
+            eps[inside], tau[inside] = e, t
+        return eps, tau
+    if np.any(inside):
         other = _trace_table_law(law, criterion)
         for i in np.flatnonzero(inside):
             pt = TT.lookup(float(b[i]), other, criterion)

@@ -177,3 +177,30 @@ def test_a_preset_or_reset_returns_to_the_preset_s_law():
     st.damping = "tsuji"
     st.apply_preset("glass")
     assert st.damping == laws.DEFAULT
+
+
+def test_beyond_a_law_s_master_table_nothing_integrates(monkeypatch):
+    """Cost bound: an overlay or a readout never integrates where a master table ends (a dashpot's
+    overlap creep near capture takes seconds, HKK's beyond its table minutes); only the flat laws,
+    which have no master table, integrate (~10-20 ms each)."""
+    from physics import integrate
+
+    real = integrate.solve_reduced
+
+    def guarded(group, *, law="hkk", form=None, **kw):
+        f = laws.FORMS[form] if form else laws.get(law).form
+        assert f.table is None, f"integrated the {f.name} form at b = {group:g}"
+        return real(group, law=law, form=form, **kw)
+
+    monkeypatch.setattr(integrate, "solve_reduced", guarded)
+    for f in (law_store._overlay, law_store._point, law_store._trace):
+        f.cache_clear()
+    ov = law_store.overlay(damping="hkk", criterion="overlap", values={"D": 12000.0}, v=1.0, **KW)
+    assert math.isfinite(ov.eps_small)  # HKK's d/10 group (b > 1e3) from the table's asymptote
+    for o in ov.others:
+        assert o.message or math.isfinite(o.eps_small) or "beyond its tables" in o.note
+    with pytest.raises(ValueError, match=r"b = 497\.2 is out of range for damping = 'velocity' with criterion "
+                                         r"= 'overlap'.*valid range: b <= 0\.5"):
+        law_store.point(damping="velocity", criterion="overlap", values={"eta0": 1.0}, v=1.0, **KW)
+    with pytest.raises(ValueError, match="out of range for damping = 'velocity'"):
+        law_store.trace(damping="velocity", criterion="overlap", values={"eta0": 1.0}, v=1.0, **KW)
