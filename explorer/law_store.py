@@ -25,7 +25,7 @@ import physics
 from physics import calibration, closed_forms, laws
 from physics.geometry import target_geometry
 
-from .store import CurveData, PointData, TraceData, quantise
+from .store import TRACE_RTOL, CurveData, PointData, TraceData, quantise, trace_data
 
 __all__ = ["GROUP_GRID", "N_LAW", "FLAT_V", "SMALL_GROUP", "SIZE_RATIO", "curves", "point", "is_lookup",
            "trace", "trace_with_energy", "OverlayLaw", "Overlay", "overlay", "values_key", "calibrated", "pool_kw", "check_tabulated"]
@@ -155,13 +155,6 @@ def point(*, damping: str, criterion: str = "force", E, nu, rho, d, target, valu
     return _point(damping, criterion, q(E), q(nu), q(rho), q(d), target, values_key(values), q(v), laws.get(damping))
 
 
-#: Solver tolerance of a law's drawn trace (as :data:`explorer.store.TRACE_RTOL`).
-TRACE_RTOL = 1e-10
-
-
-def _norm(a: np.ndarray) -> np.ndarray:
-    m = float(np.max(np.abs(a))) if a.size else 0.0
-    return a / m if m > 0 and math.isfinite(m) else np.zeros_like(a)
 
 
 @functools.lru_cache(maxsize=32)
@@ -171,16 +164,8 @@ def _trace(damping, criterion, E, nu, rho, d, target, vkey, v, points, _law) -> 
     law = laws.get(damping)
     g = target_geometry(target, E=E, nu=nu, rho=rho, d=d)
     check_tabulated(law, float(law.group(g, law.check(dict(vkey)), v)), criterion)
-    tr = physics.trace(v, target=target, E=E, nu=nu, rho=rho, d=d, D=D, criterion=criterion, points=points,
-                       rtol=TRACE_RTOL, damping=damping, **kw)
-    T = tr.time_unit
-    dmax = float(np.max(tr.delta))
-    return TraceData(
-        t=tr.t / T, delta=_norm(tr.delta), ddelta=_norm(tr.ddelta), F_el=_norm(tr.F_el),
-        F_dis=_norm(tr.F_dis), F_total=_norm(tr.F_total), t_end=tr.t_end / T,
-        delta_end_rel=tr.delta_end / dmax if dmax > 0 else 0.0, delta_end=tr.delta_end, delta_max=dmax,
-        time_unit=T, F_max=float(np.max(np.abs(tr.F_total))), eps=tr.eps,
-    )
+    return trace_data(physics.trace(v, target=target, E=E, nu=nu, rho=rho, d=d, D=D, criterion=criterion,
+                                    points=points, rtol=TRACE_RTOL, damping=damping, **kw))
 
 
 def trace(*, damping: str, criterion: str = "force", E, nu, rho, d, target, values: dict, v,

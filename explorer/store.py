@@ -32,7 +32,7 @@ from physics.energy import EnergyTrace, energy_fractions, table_energy, in_table
 from .presets import DEFAULT_PRESET, PRESETS
 
 __all__ = [
-    "CurveData", "PointData", "TraceData", "CANONICAL_V", "curves", "point", "trace", "trace_from_table",
+    "CurveData", "PointData", "TraceData", "CANONICAL_V", "curves", "point", "trace", "trace_from_table", "trace_data",
     "curve_shift", "quantise", "energy", "ENERGY_RTOL", "gravity_view", "cohesion_curve", "fig6_curve",
     "fig6_point", "cohesion_view",
 ]
@@ -206,8 +206,12 @@ def _trace(E, nu, rho, D, d, target, criterion, v, points) -> TraceData:
     tab = _table_trace(_collision(E, nu, rho, D, d, target), criterion, v, points)
     if tab is not None:
         return tab
-    tr = physics.trace(v, target=target, E=E, nu=nu, rho=rho, d=d, D=D, criterion=criterion, points=points,
-                       rtol=TRACE_RTOL)
+    return trace_data(physics.trace(v, target=target, E=E, nu=nu, rho=rho, d=d, D=D, criterion=criterion,
+                                    points=points, rtol=TRACE_RTOL))
+
+
+def trace_data(tr: physics.Trace) -> TraceData:
+    """An integrated :class:`physics.Trace` (any damping law) normalised as in Fig. 1."""
     T = tr.time_unit
     dmax = float(np.max(tr.delta))
     return TraceData(
