@@ -32,16 +32,10 @@ def _configure_serve(p: argparse.ArgumentParser) -> None:
 
 
 def _run_serve(args: argparse.Namespace) -> int:
-    import panel as pn
-
     import os
 
     from . import pool
-    from .app import create_app
-    from .csp import ContentSecurityPolicy
-    from .transport import configure
-
-    configure()  # process-wide websocket tuning: only a serving process applies it
+    from .memory import serve_with_system_malloc
 
     if not 0 <= args.port <= 65535:
         return cliparse.fail("explorer serve", f"port = {args.port} is out of range; valid range: [0, 65535]")
@@ -55,6 +49,17 @@ def _run_serve(args: argparse.Namespace) -> int:
             pool.configure(args.workers)
         except ValueError as exc:
             return cliparse.fail("explorer serve", str(exc))
+    # before the heavy imports: a closed session's memory goes back to the system (see explorer.memory)
+    serve_with_system_malloc("serve")
+
+    import panel as pn
+
+    from .app import create_app
+    from .csp import ContentSecurityPolicy
+    from .transport import configure
+
+    configure()  # process-wide websocket tuning: only a serving process applies it
+
     origins = [f"{h}:{args.port}" for h in {args.address, "localhost", "127.0.0.1"}]
     origins += args.allow_websocket_origin
     # with N processes the server forks inside pn.serve: from here on this is one of them

@@ -5,16 +5,25 @@ collector frees them. Even then CPython's allocator and glibc's ``malloc`` keep 
 the server's resident memory would stay at its peak; ``malloc_trim(0)`` returns them. Several
 sessions closing together cost one release, a little after the last of them (the session is removed
 from the server only after its destroy hooks have run).
+
+Trimming returns what glibc holds, not what CPython's own small-object allocator holds: that one
+takes memory in 1 MiB arenas and gives an arena back only when every object in it is gone, and the
+few objects a session leaves for good (cache entries, interned names) keep most arenas of a closed
+session's garbage. Measured on a served dashboard: 10 sessions closed, 48 of those arenas stayed
+(+50 MB). So ``explorer serve`` runs its server process with ``PYTHONMALLOC=malloc``
+(:func:`serve_with_system_malloc`): every object comes from glibc, whose free pages the trim hands
+back wherever they lie (the same 10 sessions: +6 % of the idle memory).
 """
 
 from __future__ import annotations
 
 import ctypes
 import gc
+import os
 import platform
 import sys
 
-__all__ = ["RELEASE_DELAY_S", "release", "release_soon"]
+__all__ = ["RELEASE_DELAY_S", "release", "release_soon", "serve_with_system_malloc"]
 
 #: Delay [s] from a session's destroy hook to the release: sessions closing together share one.
 RELEASE_DELAY_S = 1.0
@@ -41,3 +50,22 @@ def release_soon() -> None:
 
     if _PENDING["handle"] is None:
         _PENDING["handle"] = IOLoop.current().call_later(RELEASE_DELAY_S, release)
+
+
+def serve_with_system_malloc(command: str) -> None:
+    """Restart this process with ``PYTHONMALLOC=malloc`` unless it already runs so (glibc only).
+
+    Called by a server command before it serves: ``command`` is its subcommand name, and the restart
+    happens only when this process was started as that command (``sys.argv[1] == command``), with
+    the same interpreter arguments (``sys.orig_argv``); never in a process that merely calls it.
+    Processes started later (the worker pool) inherit CPython's allocator again: they hold no
+    sessions, and their integrations make many small floats, where it is the faster one.
+    """
+    if not _trims() or sys.argv[1:2] != [command]:
+        return
+    if os.environ.get("PYTHONMALLOC") == "malloc":
+        del os.environ["PYTHONMALLOC"]
+        return
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os.execve(sys.executable, [sys.executable, *sys.orig_argv[1:]], {**os.environ, "PYTHONMALLOC": "malloc"})

@@ -368,8 +368,10 @@ class Dashboard:
                 "trace_src": self.trace_src, "trace_end": self.trace_end, "end_span": self.end_span,
                 "trace_x": self.trace_fig.x_range, "frames": an.frames, "meta": an.meta, "sph": an.sph,
                 "tsph": an.tsph, "aslider": an.slider}
-        for w in (c["E"].slider, c["d"].slider, c["rho"].slider, self.nu, *(c[n].slider for n in clientside.LAW_SLIDERS)):
-            w.jscallback(value=code, args=args)
+        # Panel's callback registry is keyed weakly by the widget, but each callback's args hold the
+        # widgets themselves: only unwatching them (close) lets a closed session's page be freed
+        self._js_callbacks = [w.jscallback(value=code, args=args) for w in (
+            c["E"].slider, c["d"].slider, c["rho"].slider, self.nu, *(c[n].slider for n in clientside.LAW_SLIDERS))]
 
     def _target_svg(self):
         return "".join(
@@ -671,13 +673,16 @@ class Dashboard:
         self._render_readout(None)
 
     def close(self):
-        """The session is gone: drop pool requests still on the way (their results have no page)."""
+        """The session is gone: drop pool requests still on the way (their results have no page) and
+        the browser-side callbacks' registrations (they would keep the session's widgets alive)."""
         if self._trace_job is not None:
             self._trace_job.close()
         for job in self._jobs.values():
             job.close()
         self.laws.close()
         self.overlay.close()
+        for cb in self._js_callbacks:
+            cb.unwatch()
 
     def trace_shown(self) -> bool:
         """Is the Fig. 1 trace on screen (its card open, inside the browser's viewport)?"""
