@@ -3,8 +3,12 @@
 ``python3 tests/benchmarks/bench_load.py [--clients bokeh|browser] [--sessions 20] [--seconds 60]``
 writes ``tests/benchmarks/results/load.md`` (Bokeh client sessions, the default) or
 ``load-browsers.md`` (headless Chromium pages): the latency of each server recompute (slider release
--> exact curves back in that session) under load, and the server's resident memory sampled every
-second (it must stay bounded: the store's caches are LRU-limited).
+-> exact curves back in that session) under load, the time each session took to open, and the
+server's resident memory sampled every second (bounded under load; after every session has closed,
+back near its idle value).
+
+``--tree DIR`` serves another checkout's explorer instead (e.g. ``git archive 5757e5b | tar -x -C
+/tmp/old``: before the trace became a table lookup), ``--out`` names the results file.
 
 *Bokeh clients* (``bokeh.client.pull_session``, one thread each) speak the browser's protocol
 without rendering: they measure the server. *Browsers* measure the whole path, but 20 Chromium
@@ -74,16 +78,37 @@ async def session(browser, url, seconds, seed, out, failures):
     await page.close()
 
 
-def bokeh_session(url, seconds, seed, out, failures):
+#: Bokeh's client opens its websocket with Tornado's default 20 s request timeout. A saturated server
+#: (every process busy answering the sessions already open) takes longer than that to accept a new
+#: session, and the client then fails with HTTP 599 "Timeout during request" (or, when the socket
+#: closes during the document pull, "Connection to server was lost") where a browser would keep
+#: waiting. The benchmark waits as a browser does, and reports how long each session took to open.
+OPEN_TIMEOUT_S = 300.0
+
+
+def bokeh_session(url, seconds, seed, out, failures, opened=None, errors=None):
     """One Bokeh client session: what a browser sends, without rendering (runs in its own thread)."""
+    try:
+        _bokeh_session(url, seconds, seed, out, failures, opened if opened is not None else [])
+    except Exception as exc:  # noqa: BLE001 - counted and reported: one failed session must not hide the rest
+        if errors is None:
+            raise
+        errors.append(f"{type(exc).__name__}: {exc}")
+
+
+def _bokeh_session(url, seconds, seed, out, failures, opened):
     import panel  # noqa: F401 - registers Panel's Bokeh models, which the pulled document holds
     from bokeh.client import pull_session
     from bokeh.document.events import MessageSentEvent
     from bokeh.events import DocumentReady
+    from tornado.httpclient import HTTPRequest
 
+    HTTPRequest._DEFAULTS.update(connect_timeout=OPEN_TIMEOUT_S, request_timeout=OPEN_TIMEOUT_S)
     rnd = random.Random(seed)
     time.sleep(0.5 * seed)  # people arrive one after another
+    t_open = time.perf_counter()
     session = pull_session(url=url)
+    opened.append(time.perf_counter() - t_open)
     doc = session.document
     # A browser sends DocumentReady once it has rendered; Panel holds back model updates until then.
     doc.callbacks.trigger_on_change(MessageSentEvent(doc, "bokeh_event", DocumentReady()))
@@ -136,7 +161,7 @@ def bokeh_session(url, seconds, seed, out, failures):
 def run_bokeh(url, proc, sessions, seconds):
     import threading
 
-    lat, failures, mem = [], [], []
+    lat, failures, mem, opened, errors = [], [], [], [], []
     done = threading.Event()
 
     def sample():
@@ -147,15 +172,16 @@ def run_bokeh(url, proc, sessions, seconds):
     sampler = threading.Thread(target=sample, daemon=True)
     sampler.start()
     t0 = time.monotonic()
-    threads = [threading.Thread(target=bokeh_session, args=(url, seconds, i, lat, failures), daemon=True)
-               for i in range(sessions)]
+    threads = [threading.Thread(target=bokeh_session, args=(url, seconds, i, lat, failures, opened, errors),
+                                daemon=True) for i in range(sessions)]
     for t in threads:
         t.start()
+    t_end = time.monotonic() + 0.5 * sessions + OPEN_TIMEOUT_S + seconds + 120
     for t in threads:
-        t.join(seconds + 120)
+        t.join(max(0.0, t_end - time.monotonic()))
     wall = time.monotonic() - t0
     done.set()
-    return lat, failures, mem, wall
+    return lat, failures, mem, wall, opened, errors
 
 
 async def run(url, proc, sessions, seconds):
@@ -209,19 +235,26 @@ def server_rss(proc) -> tuple[float, float]:
 SESSION_CLEANUP_S = 40.0
 
 
-def run_procs(procs: int, sessions: int, seconds: float) -> dict:
+#: Serves the ``explorer`` of the checkout given as the first argument (this one or another).
+SERVE_TREE = "import sys; sys.path.insert(0, sys.argv.pop(1)); from explorer.cli import main; sys.exit(main())"
+
+
+def run_procs(procs: int, sessions: int, seconds: float, tree: Path = ROOT) -> dict:
     """One server with ``--num-procs procs``: warm-up, idle memory, the load, memory after all close."""
     port = free_port()
-    argv = [sys.executable, "-m", "explorer.cli", "serve", "--port", str(port), "--num-procs", str(procs)]
-    with served(port, timeout=180, with_process=True, command=lambda _p: argv) as (url, proc):
+    argv = [sys.executable, "-c", SERVE_TREE, str(tree), "serve", "--port", str(port)]
+    if procs != 1:  # older checkouts have no --num-procs (one process)
+        argv += ["--num-procs", str(procs)]
+    with served(port, timeout=300, with_process=True, command=lambda _p: argv) as (url, proc):
         for _ in range(2 * procs):  # warm-up: every server process builds a page once (imports, caches)
             BokehClient(url).close()
         time.sleep(SESSION_CLEANUP_S)
         idle = server_rss(proc)
-        lat, failures, mem, wall = run_bokeh(url, proc, sessions, seconds)
+        lat, failures, mem, wall, opened, errors = run_bokeh(url, proc, sessions, seconds)
         time.sleep(SESSION_CLEANUP_S)
         after = server_rss(proc)
-    return dict(procs=procs, lat=lat, failures=failures, mem=mem, wall=wall, idle=idle, after=after)
+    return dict(procs=procs, tree=tree, lat=lat, failures=failures, mem=mem, wall=wall, idle=idle, after=after,
+                opened=opened, errors=errors)
 
 
 def main() -> int:
@@ -230,6 +263,9 @@ def main() -> int:
     ap.add_argument("--seconds", type=float, default=60.0)
     ap.add_argument("--clients", choices=("bokeh", "browser"), default="bokeh")
     ap.add_argument("--num-procs", default="1,2", help="server processes to compare, e.g. 1,2 (Bokeh clients)")
+    ap.add_argument("--tree", action="append", type=Path, default=[],
+                    help="serve this checkout's explorer (repeatable: one column each; default this one)")
+    ap.add_argument("--out", default="load.md", help="results file in tests/benchmarks/results (Bokeh clients)")
     a = ap.parse_args()
     if a.clients == "bokeh":
         return main_bokeh(a)
@@ -266,14 +302,23 @@ def main() -> int:
 
 
 
+def _tree_name(tree: Path) -> str:
+    if tree.resolve() == ROOT:
+        return "this tree"
+    return f"`{tree}`"
+
+
 def main_bokeh(a) -> int:
-    runs = [run_procs(int(n), a.sessions, a.seconds) for n in a.num_procs.split(",")]
+    trees = a.tree or [ROOT]
+    runs = [run_procs(int(n), a.sessions, a.seconds, tree) for tree in trees for n in a.num_procs.split(",")]
+    trees_arg = "".join(f" --tree {t}" for t in a.tree)
+    out_arg = f" --out {a.out}" if a.out != "load.md" else ""
     lines = [
         "# Dashboard under load: Bokeh client sessions, one server process against several",
         "",
         f"Measured {datetime.datetime.now().isoformat(timespec='minutes')} on {platform.machine()}, "
         f"{os.cpu_count()} cores, by `python3 tests/benchmarks/bench_load.py --sessions {a.sessions} "
-        f"--seconds {a.seconds:g} --num-procs {a.num_procs}`: {a.sessions} Bokeh client sessions (`bokeh.client`, "
+        f"--seconds {a.seconds:g} --num-procs {a.num_procs}{trees_arg}{out_arg}`: {a.sessions} Bokeh client sessions (`bokeh.client`, "
         "one thread each, no rendering, in one process on the same 2 cores) against `explorer serve "
         "--num-procs N`, each releasing the E slider at a random value every 0.3-1 s for the given time; "
         "latency from the release to the exact curves arriving in that session. Memory: the server "
@@ -282,7 +327,8 @@ def main_bokeh(a) -> int:
         f"with other jobs during the run** (load average {os.getloadavg()[0]:.1f} at the end on 2 cores): "
         "absolute numbers are noisy, compare the columns, measured one after the other in one run.",
         "",
-        "| measure | " + " | ".join(f"--num-procs {r['procs']}" for r in runs) + " |",
+        "| measure | " + " | ".join((f"{_tree_name(r['tree'])}, " if len(trees) > 1 else "")
+                                    + f"--num-procs {r['procs']}" for r in runs) + " |",
         "|---|" + "---|" * len(runs),
     ]
 
@@ -291,6 +337,9 @@ def main_bokeh(a) -> int:
 
     row("slider releases served", lambda r: f"{len(r['lat'])} in {r['wall']:.0f} s ({len(r['failures'])} timed out)")
     row("releases per second", lambda r: f"{len(r['lat']) / r['wall']:.1f}")
+    row("sessions opened (failed)", lambda r: f"{len(r['opened'])} ({len(r['errors'])})")
+    row("time to open a session p50 / max [s]", lambda r: f"{statistics.median(r['opened']):.1f} / "
+        f"{max(r['opened']):.1f}" if r["opened"] else "-")
     row("latency p50 / p95 / max [ms]", lambda r: f"{statistics.median(r['lat']):.0f} / {pct(r['lat'], 0.95):.0f} / "
         f"{max(r['lat']):.0f}" if r["lat"] else "-")
     row("server RSS idle (after warm-up) [MB]", lambda r: f"{r['idle'][0]:.0f}")
@@ -301,12 +350,16 @@ def main_bokeh(a) -> int:
     lines += ["", "Server RSS over time [MB] (every 10 s from the first session):", ""]
     for r in runs:
         pts = r["mem"][::10]
-        lines.append(f"- `--num-procs {r['procs']}`: " + ", ".join(f"{m:.0f}" for _, m in pts))
+        lines.append(f"- {_tree_name(r['tree'])}, `--num-procs {r['procs']}`: " + ", ".join(f"{m:.0f}" for _, m in pts))
+    for r in runs:
+        for e in sorted(set(r["errors"])):
+            lines.append(f"- failed to open ({_tree_name(r['tree'])}, `--num-procs {r['procs']}`, "
+                         f"{r['errors'].count(e)}x): {e}")
     text = "\n".join(lines) + "\n"
-    out = ROOT / "tests" / "benchmarks" / "results" / "load.md"
+    out = ROOT / "tests" / "benchmarks" / "results" / a.out
     out.write_text(text)
     print(text)
-    return 1 if any(r["failures"] for r in runs) else 0
+    return 1 if any(r["failures"] or r["errors"] for r in runs) else 0
 
 
 if __name__ == "__main__":
