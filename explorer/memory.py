@@ -3,8 +3,7 @@
 A destroyed session's models form reference cycles (Bokeh models, Panel watchers): only the cyclic
 collector frees them. Even then CPython's allocator and glibc's ``malloc`` keep the freed pages, so
 the server's resident memory would stay at its peak; ``malloc_trim(0)`` returns them. Several
-sessions closing together cost one release, a little after the last of them (the session is removed
-from the server only after its destroy hooks have run).
+sessions closing together cost one release, a second after the last of them.
 
 Trimming returns what glibc holds, not what CPython's own small-object allocator holds: that one
 takes memory in 1 MiB arenas and gives an arena back only when every object in it is gone, and the
@@ -25,10 +24,14 @@ import sys
 
 __all__ = ["RELEASE_DELAY_S", "release", "release_soon", "serve_with_system_malloc"]
 
-#: Delay [s] from a session's destroy hook to the release: sessions closing together share one.
+#: Quiet time [s] after the last session's destroy hook before the release: sessions closing
+#: together share one release, after the last of them (a release in the middle of them returns
+#: little: the pages of the freed sessions are interleaved with those of the sessions still alive).
 RELEASE_DELAY_S = 1.0
+#: Sessions that keep closing postpone the release by at most this long [s].
+RELEASE_MAX_WAIT_S = 10.0
 
-_PENDING = {"handle": None}
+_PENDING = {"handle": None, "since": 0.0}
 
 
 def _trims() -> bool:
@@ -45,11 +48,19 @@ def release() -> None:
 
 
 def release_soon() -> None:
-    """Schedule :func:`release` on the running event loop (one pending release at a time)."""
+    """Schedule :func:`release` on the running event loop, :data:`RELEASE_DELAY_S` after the last
+    call of a burst (one pending release at a time, postponed by at most :data:`RELEASE_MAX_WAIT_S`)."""
     from tornado.ioloop import IOLoop
 
+    loop = IOLoop.current()
+    now = loop.time()
     if _PENDING["handle"] is None:
-        _PENDING["handle"] = IOLoop.current().call_later(RELEASE_DELAY_S, release)
+        _PENDING["since"] = now
+    elif now - _PENDING["since"] < RELEASE_MAX_WAIT_S:
+        loop.remove_timeout(_PENDING["handle"])
+    else:
+        return
+    _PENDING["handle"] = loop.call_later(RELEASE_DELAY_S, release)
 
 
 def serve_with_system_malloc(command: str) -> None:

@@ -20,7 +20,7 @@ import panel as pn  # noqa: E402
 from bokeh.document import Document  # noqa: E402
 from tornado.web import RequestHandler  # noqa: E402
 
-from explorer import cli  # noqa: E402
+from explorer import app, cli, memory  # noqa: E402
 from explorer.views import Dashboard  # noqa: E402
 
 #: Bokeh's closed-session check period and the time a session outlives its connection [ms].
@@ -32,7 +32,7 @@ class Alive(RequestHandler):
 
     def get(self):
         contexts = [c for c in self.application._applications.values()]
-        out = {"sessions": sum(len(list(c.sessions)) for c in contexts)}
+        out = {"sessions": sum(len(list(c.sessions)) for c in contexts), **CALLS}
         if self.get_argument("count", ""):
             gc.collect()
             objs = gc.get_objects()
@@ -49,6 +49,20 @@ def _serve(*args, **kwargs):
 
 
 _real_serve, pn.serve = pn.serve, _serve
+
+#: How often the server asked for a release after a session closed, and released.
+CALLS = {"release_soon": 0, "release": 0}
+
+
+def _counted(name, fn):
+    def counted(*args, **kwargs):
+        CALLS[name] += 1
+        return fn(*args, **kwargs)
+    return counted
+
+
+app.release_soon = _counted("release_soon", app.release_soon)
+memory.release = _counted("release", memory.release)
 
 if __name__ == "__main__":
     sys.exit(cli.main(sys.argv[1:]))

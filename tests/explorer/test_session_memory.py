@@ -107,8 +107,9 @@ def test_closed_sessions_free_their_dashboards_and_memory(server):
     _all_closed(url)
     after = rss_mb(proc.pid)
     left = _alive(url, count=True)
+    assert left["release"] > warm["release"], f"no release after the sessions closed: {left}"
     assert left["dashboards"] == 0, f"{left['dashboards']} of {SESSIONS} closed sessions' dashboards are alive"
     assert left["documents"] <= warm["documents"], f"Bokeh documents alive: {warm['documents']} -> {left['documents']}"
     assert after <= idle * (1 + RSS_TOLERANCE), (
         f"server RSS {after:.0f} MB after {SESSIONS} sessions closed, warmed idle {idle:.0f} MB "
-        f"(peak {peak:.0f} MB): more than {100 * RSS_TOLERANCE:g} % above idle")
+        f"(peak {peak:.0f} MB): more than {100 * RSS_TOLERANCE:g} % above idle; server: {left}")
