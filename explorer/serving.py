@@ -15,7 +15,7 @@ import urllib.request
 from pathlib import Path
 
 __all__ = ["free_port", "served", "CHROMIUM", "CHROMIUM_ARGS", "launch_chromium", "wait_for_curves",
-           "BokehClient", "rss_mb"]
+           "BokehClient", "rss_mb", "OPEN_TIMEOUT_S", "wait_to_open_as_a_browser"]
 
 CHROMIUM = "/usr/bin/chromium"
 CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
@@ -116,6 +116,21 @@ def _own_loop():
         asyncio._set_running_loop(outer)
 
 
+#: How long a Bokeh client waits for the server to accept its session [s]. Bokeh's client opens its
+#: websocket with Tornado's default 20 s request timeout; a saturated server (a loaded machine, or
+#: every process busy with the sessions already open) takes longer to accept a new session, and the
+#: client then fails with HTTP 599 "Timeout during request" (or "Connection to server was lost" when
+#: the socket closes during the document pull) where a browser keeps waiting.
+OPEN_TIMEOUT_S = 300.0
+
+
+def wait_to_open_as_a_browser() -> None:
+    """Let this process's Bokeh clients wait :data:`OPEN_TIMEOUT_S` for a session (process-wide)."""
+    from tornado.httpclient import HTTPRequest
+
+    HTTPRequest._DEFAULTS.update(connect_timeout=OPEN_TIMEOUT_S, request_timeout=OPEN_TIMEOUT_S)
+
+
 class BokehClient:
     """One Bokeh client session of the served dashboard: what a browser sends, without rendering.
 
@@ -128,6 +143,7 @@ class BokehClient:
         from bokeh.document.events import MessageSentEvent
         from bokeh.events import DocumentReady
 
+        wait_to_open_as_a_browser()
         with _own_loop():
             self.session = pull_session(url=url, arguments=arguments)  # arguments: the page's query
         self.doc = self.session.document

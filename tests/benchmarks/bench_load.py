@@ -34,7 +34,8 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
 from bench_latency import FIND, pct  # noqa: E402 - the sibling benchmark's slider lookup and percentile
-from explorer.serving import CHROMIUM, CHROMIUM_ARGS, BokehClient, free_port, served  # noqa: E402
+from explorer.serving import (CHROMIUM, CHROMIUM_ARGS, OPEN_TIMEOUT_S, BokehClient, free_port, served,  # noqa: E402
+                              wait_to_open_as_a_browser)
 
 MOVE = """async ([id, x, E]) => { const doc = Bokeh.documents[0]; const m = doc.get_model_by_id(id);
   const base = doc.get_model_by_name('curve_base');
@@ -78,14 +79,6 @@ async def session(browser, url, seconds, seed, out, failures):
     await page.close()
 
 
-#: Bokeh's client opens its websocket with Tornado's default 20 s request timeout. A saturated server
-#: (every process busy answering the sessions already open) takes longer than that to accept a new
-#: session, and the client then fails with HTTP 599 "Timeout during request" (or, when the socket
-#: closes during the document pull, "Connection to server was lost") where a browser would keep
-#: waiting. The benchmark waits as a browser does, and reports how long each session took to open.
-OPEN_TIMEOUT_S = 300.0
-
-
 def bokeh_session(url, seconds, seed, out, failures, opened=None, errors=None):
     """One Bokeh client session: what a browser sends, without rendering (runs in its own thread)."""
     try:
@@ -101,9 +94,7 @@ def _bokeh_session(url, seconds, seed, out, failures, opened):
     from bokeh.client import pull_session
     from bokeh.document.events import MessageSentEvent
     from bokeh.events import DocumentReady
-    from tornado.httpclient import HTTPRequest
-
-    HTTPRequest._DEFAULTS.update(connect_timeout=OPEN_TIMEOUT_S, request_timeout=OPEN_TIMEOUT_S)
+    wait_to_open_as_a_browser()  # not Tornado's 20 s (explorer.serving.OPEN_TIMEOUT_S); the time to open is reported
     rnd = random.Random(seed)
     time.sleep(0.5 * seed)  # people arrive one after another
     t_open = time.perf_counter()
