@@ -30,8 +30,13 @@ __all__ = ["RELEASE_DELAY_S", "release", "release_soon", "serve_with_system_mall
 RELEASE_DELAY_S = 1.0
 #: Sessions that keep closing postpone the release by at most this long [s].
 RELEASE_MAX_WAIT_S = 10.0
+#: A second release this long after the first [s]: part of a closed session (its connection's
+#: buffers, Panel's deferred clean-ups) is freed only after its destroy hooks, and a release that
+#: comes too early returns nothing of it (measured: 30 sessions closed, RSS unchanged a second
+#: after the last hook, back near idle after a release some seconds later).
+RELEASE_AGAIN_S = 8.0
 
-_PENDING = {"handle": None, "since": 0.0}
+_PENDING = {"handle": None, "since": 0.0, "again": None}
 
 
 def _trims() -> bool:
@@ -42,6 +47,7 @@ def _trims() -> bool:
 def release() -> None:
     """Collect unreachable cycles now and return the freed heap to the system (glibc)."""
     _PENDING["handle"] = None
+    _PENDING["again"] = None
     gc.collect()
     if _trims():
         ctypes.CDLL(None).malloc_trim(0)
@@ -49,7 +55,8 @@ def release() -> None:
 
 def release_soon() -> None:
     """Schedule :func:`release` on the running event loop, :data:`RELEASE_DELAY_S` after the last
-    call of a burst (one pending release at a time, postponed by at most :data:`RELEASE_MAX_WAIT_S`)."""
+    call of a burst (one pending release at a time, postponed by at most :data:`RELEASE_MAX_WAIT_S`),
+    and once more :data:`RELEASE_AGAIN_S` after it."""
     from tornado.ioloop import IOLoop
 
     loop = IOLoop.current()
@@ -60,7 +67,14 @@ def release_soon() -> None:
         loop.remove_timeout(_PENDING["handle"])
     else:
         return
-    _PENDING["handle"] = loop.call_later(RELEASE_DELAY_S, release)
+    if _PENDING["again"] is not None:
+        loop.remove_timeout(_PENDING["again"])
+
+    def first():
+        release()
+        _PENDING["again"] = loop.call_later(RELEASE_AGAIN_S, release)
+
+    _PENDING["handle"] = loop.call_later(RELEASE_DELAY_S, first)
 
 
 def serve_with_system_malloc(command: str) -> None:

@@ -26,8 +26,9 @@ SERVER = Path(__file__).with_name("session_memory_server.py")
 SESSIONS, THREADS = 30, 5
 #: Sessions opened and closed before the idle memory is measured (imports, caches, allocator arenas).
 WARM_UP = 3
-#: Resident memory after the sessions close, relative to the warmed idle value.
-RSS_TOLERANCE = 0.10
+#: Resident memory after the sessions close, relative to the warmed idle value, within this time [s]
+#: after the server has destroyed the last of them.
+RSS_TOLERANCE, RSS_WITHIN_S = 0.10, 30.0
 
 
 def _alive(url: str, count: bool = False) -> dict:
@@ -105,11 +106,14 @@ def test_closed_sessions_free_their_dashboards_and_memory(server):
     _sessions(url, SESSIONS, THREADS)
     peak = rss_mb(proc.pid)
     _all_closed(url)
-    after = rss_mb(proc.pid)
+    t_end = time.monotonic() + RSS_WITHIN_S
+    while (after := rss_mb(proc.pid)) > idle * (1 + RSS_TOLERANCE) and time.monotonic() < t_end:
+        time.sleep(0.5)
     left = _alive(url, count=True)
     assert left["release"] > warm["release"], f"no release after the sessions closed: {left}"
     assert left["dashboards"] == 0, f"{left['dashboards']} of {SESSIONS} closed sessions' dashboards are alive"
     assert left["documents"] <= warm["documents"], f"Bokeh documents alive: {warm['documents']} -> {left['documents']}"
     assert after <= idle * (1 + RSS_TOLERANCE), (
         f"server RSS {after:.0f} MB after {SESSIONS} sessions closed, warmed idle {idle:.0f} MB "
-        f"(peak {peak:.0f} MB): more than {100 * RSS_TOLERANCE:g} % above idle; server: {left}")
+        f"(peak {peak:.0f} MB): more than {100 * RSS_TOLERANCE:g} % above idle {RSS_WITHIN_S:g} s after the last "
+        f"closed; server: {left}")
