@@ -19,7 +19,8 @@ def test_gravity_checkbox_shows_gravity_plot_and_gamma_link_shows_cohesion_plot(
     wait_for_curves(app_page)
     caption = app_page.get_by_text("Fig. 5a \u2014 ball drop with gravity")
     assert not caption.is_visible()  # hidden until gravity is on
-    app_page.locator("input[type=checkbox]").first.check()  # the gravity checkbox (the page's first)
+    # the gravity checkbox by its own class: the law overlay's switch is a checkbox too
+    app_page.locator(".gravity-toggle input[type=checkbox]").check()
     app_page.wait_for_function(f"() => {{ const d = ({DATA_JS})(['gravity_curve', 'eps']); return d && d.length > 10; }}")
     caption.wait_for(state="visible")
     eps = app_page.evaluate(DATA_JS, ["gravity_curve", "eps"])
