@@ -277,7 +277,8 @@ class Dashboard:
             options={"F = 0 (correct)": "force", "\u03b4 = 0 (paper)": "overlap"}, value=st.criterion,
             color="primary", variant="outline", width=300, margin=(4, 6))
         self.criterion.link(st, value="criterion", bidirectional=True)
-        self.gravity = pn.widgets.Checkbox(label="gravity", value=st.gravity, margin=(6, 8), css_classes=["gravity-toggle"])
+        self.gravity = pn.widgets.Checkbox(label="gravity", value=st.gravity, margin=(6, 8),
+                                          css_classes=["gravity-toggle"])
         self.gravity.link(st, value="gravity", bidirectional=True)
         self.preset = pn.widgets.Select(options={p.label: k for k, p in PRESETS.items()}, value=st.preset,
                                         width=200, margin=(4, 6), label="")
