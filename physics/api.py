@@ -244,6 +244,10 @@ def _verlet_warn(eps, exact, dt) -> None:
 #: 1e-10 differ by 1.4e-4 at beta = 1e12; LSODA and Radau by 3e-7 already at 1e8).
 OVERLAP_DIRECT_MAX = 3e3
 TAU_DIRECT_MAX = {"DOP853": 1e10, "direct": 1e10, "RK45": 1e10, "LSODA": 1e7, "Radau": 1e7, "verlet": 1e7}
+#: Above this group the adaptive solver no longer resolves the turning point of the force criterion
+#: (first missed at beta = 5.6e32 on a scan of 1e10-1e34): the first-touch phase is shorter than the
+#: integrator's smallest step relative to the contact.
+FORCE_DIRECT_MAX = 1e30
 
 
 def _check_direct_regime(flat: np.ndarray, law: str, criterion: str, method: str, *,
@@ -256,6 +260,11 @@ def _check_direct_regime(flat: np.ndarray, law: str, criterion: str, method: str
             f"beta = {top:.3g} with criterion = 'overlap' and method = {method!r}: direct integration is "
             f"impractically slow above beta = {OVERLAP_DIRECT_MAX:g} (the attractive creep lasts ~beta ln beta); "
             f"valid: {alternative}"
+        )
+    if criterion == "force" and top > FORCE_DIRECT_MAX:
+        raise ValueError(
+            f"beta = {top:.3g} with method = {method!r}: direct integration does not resolve the turning point "
+            f"above beta = {FORCE_DIRECT_MAX:g}; valid: {alternative}"
         )
     if criterion == "force" and top > TAU_DIRECT_MAX.get(method, 1e10):
         import warnings

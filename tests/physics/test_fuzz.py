@@ -257,3 +257,12 @@ def test_cli_advise_step(m, criterion, capsys, monkeypatch):
     a = json.loads(out)
     event("exit 0")
     assert a["dt"] > 0 and math.isfinite(a["dt"]) and a["max_error"] <= a["tol"], a
+
+
+def test_direct_integration_beyond_the_resolvable_group_is_refused_by_name():
+    # beta ~ 5e32: the adaptive solver missed the turning point here (found by the fuzz test above)
+    with pytest.raises(ValueError, match=r"^beta = .* does not resolve the turning point"):
+        physics.collide([6.434941841826954e171], E=1e3, nu=0.1, rho=1.0, d=1.0, D=1.0, target="plane",
+                        criterion="force", method="direct")
+    r = physics.collide([6.434941841826954e171], E=1e3, nu=0.1, rho=1.0, d=1.0, D=1.0, target="plane")
+    assert 0.0 < r.eps[0] < 1e-50  # the table's strong-damping asymptote answers
