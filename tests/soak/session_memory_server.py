@@ -1,6 +1,6 @@
 """``explorer serve`` for the session-memory test: the same server, plus a count of what is alive.
 
-Run as ``python3 tests/explorer/session_memory_server.py serve --port PORT``. Two changes to the real
+Run as ``python3 tests/soak/session_memory_server.py serve --port PORT``. Two changes to the real
 command, both for the test only: Bokeh checks for closed sessions every 0.5 s instead of every 17 s
 (and destroys them 0.5 s after their connection went, instead of 15 s), and ``/alive`` answers with
 JSON: the number of sessions the server holds and, with ``?count=1``, the dashboards and Bokeh
