@@ -8,7 +8,7 @@ server's resident memory sampled every second (bounded under load; after every s
 back near its idle value).
 
 ``--tree DIR`` serves another checkout's explorer instead (e.g. ``git archive 5757e5b | tar -x -C
-/tmp/old``: before the trace became a table lookup), ``--out`` names the results file.
+DIR``: before the trace became a table lookup), ``--out`` names the results file.
 
 *Bokeh clients* (``bokeh.client.pull_session``, one thread each) speak the browser's protocol
 without rendering: they measure the server. *Browsers* measure the whole path, but 20 Chromium
