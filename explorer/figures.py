@@ -20,7 +20,7 @@ from bokeh.plotting import figure
 from .layout import PLOT_BASIS, dodge_legend, flex_item
 from .theme import COLORS, GRID, GRID_PROJECTOR, INK, PLOT_BG, PLOT_OUTLINE, TEXT_SIZES
 
-__all__ = ["V_WINDOW", "REF_WIDTH", "PLOT_HEIGHT", "TRACE_HEIGHT", "CurveFigure", "TraceFigure", "plot_frame",
+__all__ = ["renderer", "V_WINDOW", "REF_WIDTH", "PLOT_HEIGHT", "TRACE_HEIGHT", "CurveFigure", "TraceFigure", "plot_frame",
            "dress", "legend", "eps_figure", "tau_figure", "trace_figure", "target_icon", "TRACE_LINES"]
 
 #: Visible velocity window [m/s] of the eps(v), tau(v) plots (the curves extend beyond; pan or zoom).
@@ -61,6 +61,18 @@ def plot_frame(**kw):
     f.title.text_color = INK
     dress(f)
     return f
+
+
+def renderer(f, name: str):
+    """The renderer of figure ``f`` named ``name``.
+
+    A scan of ``f.renderers``: ``Model.select_one`` walks the whole model graph, which made building a
+    session's page a third slower.
+    """
+    for r in f.renderers:
+        if r.name == name:
+            return r
+    raise KeyError(f"figure {f.name or f.id} has no renderer named {name!r}")
 
 
 def dress(f, big: bool = False) -> None:

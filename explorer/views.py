@@ -337,7 +337,7 @@ class Dashboard:
                                 large_label="large v: \u03b5 \u221d v^\u22121/3",
                                 marker_label="traced v (click a curve to move)")
         f, self._eps_legend = cf.fig, cf.legend
-        f.add_tools(TapTool(renderers=[f.select_one({"name": "eps_curve"})]))
+        f.add_tools(TapTool(renderers=[figures.renderer(f, "eps_curve")]))
         f.on_event(Tap, self._on_tap)
         return f
 
@@ -830,8 +830,8 @@ class Dashboard:
             w.width = big_w if big else small_w
         for name in ("anim_sphere", "anim_target_sphere", "anim_target_box", "anim_ghost", "anim_residual"):
             name += "_glyph"
-            an.fig.select_one({"name": name}).glyph.line_width = 3 if big else 1.5
-        self.trace_fig.select_one({"name": "anim_cursor_line"}).glyph.line_width = 4 if big else 2
+            figures.renderer(an.fig, name).glyph.line_width = 3 if big else 1.5
+        figures.renderer(self.trace_fig, "anim_cursor_line").glyph.line_width = 4 if big else 2
         for f in (self.eps_fig, self.tau_fig, self.trace_fig):
             f.toolbar_location = None if big else ("below" if f is self.trace_fig else "above")
             figures.dress(f, big)
@@ -848,9 +848,9 @@ class Dashboard:
         self.end_label.text_font_size = TEXT_SIZES["legend"][k]
         for name, w in (("current", 5 if big else 3),):
             for f, rn in ((self.eps_fig, "eps_curve"), (self.tau_fig, "tau_curve")):
-                f.select_one({"name": rn}).glyph.line_width = w
+                figures.renderer(f, rn).glyph.line_width = w
         for key in ("delta", "ddelta", "F_total", "F_el", "F_dis"):
-            self.trace_fig.select_one({"name": f"trace_{key}"}).glyph.line_width = 4.5 if big else 2.5
+            figures.renderer(self.trace_fig, f"trace_{key}").glyph.line_width = 4.5 if big else 2.5
         for rn, f in (("eps_reference", self.eps_fig), ("tau_reference", self.tau_fig)):
-            f.select_one({"name": rn}).glyph.update(line_alpha=0.6 if big else 0.45, line_width=REF_WIDTH[k])
+            figures.renderer(f, rn).glyph.update(line_alpha=0.6 if big else 0.45, line_width=REF_WIDTH[k])
 
