@@ -191,6 +191,8 @@ def _reduced_arrays_unchecked(group: np.ndarray, law: str, criterion: str, metho
 
         form = _laws.get(law).form
         if form.table is not None:
+            if form.table != "master_tables":  # beyond a generic form's table its groups are integrated
+                _check_direct_regime(group.ravel(), law, criterion, method)
             return master.lookup(group, criterion, form=form.name)
         method = "direct"  # a group free of v: one cached solve answers all
     flat = group.ravel()
@@ -244,27 +246,35 @@ def _verlet_warn(eps, exact, dt) -> None:
 #: 1e-10 differ by 1.4e-4 at beta = 1e12; LSODA and Radau by 3e-7 already at 1e8).
 OVERLAP_DIRECT_MAX = 3e3
 TAU_DIRECT_MAX = {"DOP853": 1e10, "direct": 1e10, "RK45": 1e10, "LSODA": 1e7, "Radau": 1e7, "verlet": 1e7}
-#: Above this group the adaptive solver no longer resolves the turning point of the force criterion
-#: (first missed at beta = 5.6e32 on a scan of 1e10-1e34): the first-touch phase is shorter than the
-#: integrator's smallest step relative to the contact.
-FORCE_DIRECT_MAX = 1e30
+#: Above this group the adaptive solver no longer resolves the turning point of HKK's force criterion
+#: (first missed at beta = 6.3e32): :attr:`physics.laws.ReducedForm.direct_max` of its form, where every
+#: form has its own.
+FORCE_DIRECT_MAX = _laws.FORMS["sqrt"].direct_max
 
 
 def _check_direct_regime(flat: np.ndarray, law: str, criterion: str, method: str, *,
-                         alternative: str = "method = 'table' (exact asymptote eps = 5.158 beta^-5)") -> None:
-    if _laws.get(law).form.name != "sqrt" or flat.size == 0:
+                         alternative: str | None = None) -> None:
+    if flat.size == 0:
         return
+    form = _laws.get(law).form
     top = float(np.max(flat))
+    if alternative is None:
+        alternative = ("method = 'table' (exact asymptote eps = 5.158 beta^-5)" if form.table == "master_tables"
+                       else f"parameters giving a group of at most {form.direct_max:g} (a weaker damping "
+                            "parameter, a larger sphere or another impact velocity)")
+    if criterion == "force" and top > form.direct_max:
+        raise ValueError(
+            f"{'beta' if law == _laws.DEFAULT else 'group'} = {top:.3g} (damping = {law!r}) with method = "
+            f"{method!r}: direct integration does not resolve the turning point above {form.direct_max:g}; "
+            f"valid: {alternative}"
+        )
+    if form.name != "sqrt":
+        return
     if criterion == "overlap" and top > OVERLAP_DIRECT_MAX:
         raise ValueError(
             f"beta = {top:.3g} with criterion = 'overlap' and method = {method!r}: direct integration is "
             f"impractically slow above beta = {OVERLAP_DIRECT_MAX:g} (the attractive creep lasts ~beta ln beta); "
             f"valid: {alternative}"
-        )
-    if criterion == "force" and top > FORCE_DIRECT_MAX:
-        raise ValueError(
-            f"beta = {top:.3g} with method = {method!r}: direct integration does not resolve the turning point "
-            f"above beta = {FORCE_DIRECT_MAX:g}; valid: {alternative}"
         )
     if criterion == "force" and top > TAU_DIRECT_MAX.get(method, 1e10):
         import warnings

@@ -315,7 +315,12 @@ def solve_contact_gravity(beta: float, G: float, *, rtol: float = 1e-10, law: st
     if len(sol.t_events[0]):
         s = sol.t_events[0][0]
         x, p, w = sol.y_events[0][0]
-        x_end, eps = max(x, 0.0) / q, -p
+        x_end = max(x, 0.0) / q
+        # At the zero of the force x^(3/2 - alpha) + b x' = 0: with strong damping eps = x_end^(3/2 - alpha) / b
+        # is tiny (~b^-5/3 for HKK) and the integrated velocity's absolute error (~1e-55 of the impact
+        # speed) swamps it above b ~ 1e25, even in sign; the overlap stays accurate to rtol. As in
+        # physics.integrate for b > 1.
+        eps = x_end ** (1.5 - form.alpha) / b if b > 1.0 else -p
         disc = eps * eps - 2.0 * G * x_end
         clears = disc > 0.0
         return GravityContact(

@@ -134,12 +134,18 @@ class ReducedForm:
     table_max : tuple of (criterion, group)
         Upper end of the tabulated group per criterion (the lower end is ``physics.master.BETA_MIN``,
         below which the small-damping limit :attr:`small_damping` takes over).
+    direct_max : float
+        Largest group integrated directly with the force criterion. Beyond it the first-touch phase is
+        shorter than the adaptive solver's smallest step relative to the contact and the turning point
+        is missed; the bound is a hundredth of the first group where that happened on a scan (see
+        :data:`FORMS`).
     """
 
     name: str
     alpha: float
     table: str | None = None
     table_max: tuple[tuple[str, float], ...] = ()
+    direct_max: float = math.inf
 
     def group_max(self, criterion: str) -> float:
         """The largest group of this form's master table for ``criterion`` (beyond it: direct)."""
@@ -209,13 +215,16 @@ class ReducedForm:
         return b * np.maximum(x, 0.0) ** self.alpha * p
 
 
-#: The reduced forms of the registered laws.
+#: The reduced forms of the registered laws. ``direct_max``: DOP853 at rtol 1e-13 (physics.integrate)
+#: first missed the turning point at b = 6.3e32 (sqrt), 1.0e27 (quarter) and 7.9e21 (dashpot) on a scan
+#: of 31 groups per decade-range below those (tests/physics/test_direct_bounds.py checks each bound).
 FORMS: dict[str, ReducedForm] = {
-    "sqrt": ReducedForm("sqrt", 0.5, table="master_tables"),
-    "quarter": ReducedForm("quarter", 0.25),
+    "sqrt": ReducedForm("sqrt", 0.5, table="master_tables", direct_max=1e30),
+    "quarter": ReducedForm("quarter", 0.25, direct_max=1e25),
     # overlap: the dashpot holds the bodies above b = DASHPOT_CAPTURE, where eps -> 0 steeply; tabulated up
     # to b = 0.5 (eps = 0.357), where the quintic spline still keeps 1e-9; integrated beyond
-    "dashpot": ReducedForm("dashpot", 0.0, table="dashpot_tables", table_max=(("force", 1e4), ("overlap", 0.5))),
+    "dashpot": ReducedForm("dashpot", 0.0, table="dashpot_tables", table_max=(("force", 1e4), ("overlap", 0.5)),
+                           direct_max=1e20),
 }
 
 
