@@ -288,6 +288,15 @@ def _check_direct_regime(flat: np.ndarray, law: str, criterion: str, method: str
         )
 
 
+def _smaller_group(col: Collision) -> str:
+    """How to lower the group of ``col``, from the law's Table II exponents (for a refusal's "valid:")."""
+    ex = col.law.exponents()
+    v = ex.get("v", 0.0)
+    hints = ([f"a {'smaller' if v > 0 else 'larger'} v"] if v else []) + [
+        f"a {'smaller' if ex[p] > 0 else 'larger'} {p}" for p in col.law.param_names if ex.get(p, 0.0)]
+    return " or ".join(hints) if hints else "other material parameters"
+
+
 def _refuse_never_separating(col: Collision, criterion: str) -> None:
     if col.law.never_separates(col.values, criterion):
         vals = ", ".join(f"{k} = {v!r}" for k, v in col.values.items())
@@ -499,7 +508,7 @@ def trace(
     group = float(np.asarray(col.group(vv)))
     if not (isinstance(rtol, (float, int)) and 1e-14 <= rtol <= 1e-3):
         raise ValueError(f"rtol = {rtol!r} is out of range; valid range: [1e-14, 1e-3]")
-    _check_direct_regime(np.array([group]), damping, criterion, "DOP853", alternative="a smaller v")
+    _check_direct_regime(np.array([group]), damping, criterion, "DOP853", alternative=_smaller_group(col))
     from .integrate import solve_reduced
 
     from .integrate import NeverSeparates

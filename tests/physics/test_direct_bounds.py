@@ -66,3 +66,11 @@ def test_strong_damping_under_gravity_keeps_eps_positive_and_equal_to_the_no_gra
     assert gravity.solve_contact_gravity(below, 0.0, law=law).eps == pytest.approx(ref, rel=1e-9)
     for b in (1e30, 1e33):
         assert gravity.solve_contact_gravity(b, 0.0, law=law).eps > 0.0
+
+
+def test_the_trace_beyond_the_bound_says_which_way_to_move():
+    # the dashpot's group falls with v (exponent -1/5) and rises with eta0
+    with pytest.raises(ValueError, match=r"above 1e\+20; valid: a larger v or a smaller eta0$"):
+        physics.trace(1e-30, **DASHPOT)
+    with pytest.raises(ValueError, match=r"above 1e\+30; valid: a smaller v or a smaller D$"):
+        physics.trace(1e180, E=1e3, nu=0.1, rho=1.0, d=1.0, D=1.0, target="plane")
