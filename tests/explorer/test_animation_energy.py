@@ -45,18 +45,29 @@ def test_energy_fractions_at_every_frame(target, criterion, v):
 def test_dashboard_energy_matches_the_engine():
     """The dashboard's energy: a trace-table lookup within the table's range, an integration
     (tolerance 1e-10) beyond it; both against the engine's 1e-13 integration."""
-    from physics import trace_table
-
     inside = store.energy(beta=0.7, criterion="force")
     b = energy_fractions(0.7, criterion="force")
     np.testing.assert_allclose(inside.kinetic + inside.elastic + inside.dissipated, 1.0, atol=5e-7)
     np.testing.assert_allclose(inside.kinetic[-1], b.kinetic[-1], atol=3e-8)
     np.testing.assert_allclose(inside.t[-1], inside.t_end)
-    beyond = 2.0 * trace_table.RANGES[("hkk", "overlap")][1]
-    a = store.energy(beta=beyond, criterion="overlap")
-    b = energy_fractions(beyond, criterion="overlap")
+    _beyond_the_table("force")
+
+
+@pytest.mark.exhaustive
+def test_dashboard_energy_beyond_the_overlap_table_matches_the_engine():
+    """As above with the overlap criterion (its creep makes the integration ~40 s)."""
+    _beyond_the_table("overlap")
+
+
+def _beyond_the_table(criterion):
+    from physics import trace_table
+
+    beyond = 2.0 * trace_table.RANGES[("hkk", criterion)][1]
+    a = store.energy(beta=beyond, criterion=criterion)
+    b = energy_fractions(beyond, criterion=criterion)
     np.testing.assert_allclose(a.kinetic + a.elastic + a.dissipated, 1.0, atol=1e-9)
-    np.testing.assert_allclose(a.kinetic[-1], b.kinetic[-1], atol=1e-9)
+    np.testing.assert_allclose(a.kinetic[-1], b.kinetic[-1], rtol=1e-6, atol=1e-300)
+    np.testing.assert_allclose(a.dissipated[-1], b.dissipated[-1], atol=1e-9)
 
 
 def test_served_trace_job_brings_its_energy():

@@ -32,9 +32,10 @@ def _midpoints(criterion, every, upto=None):
 # Every midpoint of every knot interval: tests/exhaustive/test_every_knot.py (its own CI step).
 
 
-def test_force_table_matches_direct_integration_at_500_random_groups_and_midpoints():
+@pytest.mark.parametrize("n", [100, pytest.param(500, marks=pytest.mark.exhaustive)])
+def test_force_table_matches_direct_integration_at_random_groups_and_midpoints(n):
     rng = np.random.default_rng(20110808)
-    betas = np.concatenate([10 ** rng.uniform(-7, 7, 500), _midpoints("force", 7)])
+    betas = np.concatenate([10 ** rng.uniform(-7, 7, n), _midpoints("force", 7)])
     worst = _worst(betas, "force")
     # eps, 1 - eps, tau*, x_max*: measured worst 2.6e-12 (1 - eps, at the table's low end).
     assert np.all(worst < 1e-9), worst
