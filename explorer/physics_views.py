@@ -18,6 +18,8 @@ import numpy as np
 import panel as pn
 from bokeh.models import ColumnDataSource, DataRange1d, Range1d, Span
 
+from physics import laws
+
 from . import pool, store
 from .state import DashboardState, format_html, format_si
 from .figures import legend, plot_frame
@@ -172,7 +174,7 @@ class _PhysicsView:
 class GravityView(_PhysicsView):
     """Fig. 5a: eps(v) of a sphere on a plane with and without gravity, a drop's rebounds, the cutoff."""
 
-    depends = ("E", "nu", "rho", "D", "d", "gravity")
+    depends = ("E", "nu", "rho", "D", "d", "gravity", "damping", "eta0", "eps0")
     title = "The gravity view"
 
     def __init__(self, state: DashboardState):
@@ -215,7 +217,15 @@ class GravityView(_PhysicsView):
     @bokeh_edit
     def request(self):
         st = self.state
-        return store.gravity_view, dict(E=st.E, nu=st.nu, rho=st.rho, D=st.D, d=st.d)
+        return store.gravity_view, {**dict(E=st.E, nu=st.nu, rho=st.rho, D=st.D, d=st.d), **st.law_kw()}
+
+    def _law_text(self) -> str:
+        """The damping as the drop used it: the law's parameter with its unit."""
+        st = self.state
+        law = st.law
+        vals = ", ".join(f"{p.name} = {format_si(getattr(st, p.name))}{' ' + p.unit if p.unit else ''}"
+                         for p in law.params)
+        return vals if st.damping == laws.DEFAULT else f"{law.label}, {vals}"
 
     def show(self, g):
         self.src.data = {"v": _finite(g.v), "eps": _finite(g.eps)}
@@ -234,9 +244,9 @@ class GravityView(_PhysicsView):
                     else "more follow")
             self._notice(
                 f"<b>The drop from H = 100 d is followed for its first {len(g.drop_v)} rebounds</b> (a nearly "
-                f"elastic sphere: D = {html.escape(format_si(st.D))} Pa s, d = {html.escape(format_si(st.d))} m); "
+                f"elastic sphere: {html.escape(self._law_text())}, d = {html.escape(format_si(st.d))} m); "
                 f"{more} (an estimate on the master curve), more than the dashboard integrates per request. "
-                "Raise D or d to follow it to rest, or run <code>python -m physics drop</code>.")
+                "Raise the damping or d to follow it to rest, or run <code>python -m physics drop</code>.")
         e1 = g.drop_eps[0] if len(g.drop_v) else float("nan")
         r1 = g.drop_eps_rebound[0] if len(g.drop_v) else float("nan")
         self.readout.object = _table([

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 import physics
-from physics import closed_forms, reduced, scaling, trace_table
+from physics import closed_forms, laws, reduced, scaling, trace_table
 from physics.api import Collision, Material
 from physics.energy import EnergyTrace, energy_fractions, table_energy, in_table as energy_in_table
 
@@ -342,11 +342,12 @@ class GravityViewData:
 
 
 @functools.lru_cache(maxsize=32)
-def _gravity_view(E, nu, rho, D, d) -> GravityViewData:
+def _gravity_view(E, nu, rho, D, d, law: tuple = ()) -> GravityViewData:
     from physics import gravity
 
+    lk = dict(law)  # damping and the law's own parameter; HKK with D when empty
     H = DROP_HEIGHT_D * d
-    dr = gravity.drop(E=E, nu=nu, rho=rho, d=d, D=D, H=H, max_rebounds=DROP_MAX_REBOUNDS)
+    dr = gravity.drop(E=E, nu=nu, rho=rho, d=d, D=D, H=H, max_rebounds=DROP_MAX_REBOUNDS, **lk)
     vc = dr.v_cutoff
     v_first = math.sqrt(2.0 * dr.g * H)
     if math.isfinite(vc):
@@ -356,11 +357,11 @@ def _gravity_view(E, nu, rho, D, d) -> GravityViewData:
         hi = 2.0 * v_first
         lo = hi / GRAVITY_SPAN
     v = np.geomspace(lo, hi, N_GRAVITY)
-    gc = gravity.restitution_with_gravity(v, E=E, nu=nu, rho=rho, d=d, D=D)
+    gc = gravity.restitution_with_gravity(v, E=E, nu=nu, rho=rho, d=d, D=D, **lk)
     ok = np.asarray(gc.rebounds, bool) & np.isfinite(gc.eps)
     v0 = np.geomspace(lo, hi, 200)
     r0 = physics.collide(v0, target="plane", E=E, nu=nu, rho=rho, d=d, D=D, criterion="force",
-                         method="table")
+                         method="table", **lk)
     return GravityViewData(
         v=v[ok], eps=np.asarray(gc.eps, float)[ok], v0=v0, eps0=np.asarray(r0.eps, float),
         drop_v=np.array([r.v for r in dr.rebounds], float), drop_eps=np.array([r.eps for r in dr.rebounds], float),
@@ -369,11 +370,14 @@ def _gravity_view(E, nu, rho, D, d) -> GravityViewData:
         drop_remaining=float(dr.remaining), drop_remaining_time=float(dr.remaining_time))
 
 
-def gravity_view(*, E, nu, rho, D, d) -> GravityViewData:
+def gravity_view(*, E, nu, rho, D, d, damping: str = laws.DEFAULT, **law_values) -> GravityViewData:
     """Fig. 5a data of the current sphere on a plane with gravity (0.3-1 s, bounded by
-    :data:`DROP_MAX_REBOUNDS`; cached)."""
+    :data:`DROP_MAX_REBOUNDS`; cached). ``damping`` and its parameters (``eps0``, ``eta0``) as
+    :func:`physics.gravity.drop`; HKK reads ``D``."""
     q = quantise
-    return _gravity_view(q(E), q(nu), q(rho), q(D), q(d))
+    law = () if damping == laws.DEFAULT else (("damping", damping),
+                                              *sorted((k, q(x)) for k, x in law_values.items() if k != "D"))
+    return _gravity_view(q(E), q(nu), q(rho), q(D), q(d), law)
 
 
 @dataclass(frozen=True)

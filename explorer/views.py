@@ -807,7 +807,7 @@ class Dashboard:
             notes.append("Gravity is <b>on</b>: see the ball-drop view (Fig. 5a, sphere on a plane) below; "
                          "the curves above are without gravity.")
         if not self._default_law():
-            notes.append(f"The ball-drop and cohesion views, the size map and the downloads use "
+            notes.append(f"The cohesion view, the size map and the downloads use "
                          f"{html.escape(laws.get(laws.DEFAULT).label)} with D; the curves and the trace use "
                          f"{html.escape(st.law.label)}.")
         self.physics_notes.object = "<br>".join(notes)
