@@ -46,6 +46,7 @@ from bokeh.models import (
 )
 from bokeh.plotting import figure
 
+from .sources import replace_data
 from .theme import BLUE, COLORS, GREEN, GRID, INK, PLOT_BG, PLOT_OUTLINE, PURPLE, VERMILION
 
 __all__ = ["AnimationFrames", "animation_frames", "Animation", "build_animation", "SPEEDS", "FLAT_TARGETS",
@@ -254,6 +255,22 @@ function hkk_onscreen(name) {  // is the figure of view `name` on screen (always
   const i = viewport.data.view.indexOf(name);
   return i < 0 || viewport.data.shown[i] === 1;
 }
+function hkk_put(src, cols) {
+  // set the columns `cols` of `src` and repaint it, only if a value differs from what it holds: a
+  // change repaints the plot and rebuilds the glyph's index and styles (a hatch draws a canvas)
+  const d = src.data;
+  let same = true;
+  for (const k in cols) {
+    const a = d[k], b = cols[k];
+    if (a === undefined || a.length !== b.length) { same = false; break; }
+    for (let i = 0; i < b.length && same; i++) { same = Object.is(a[i], b[i]); }
+    if (!same) { break; }
+  }
+  if (same) { return false; }
+  for (const k in cols) { d[k] = cols[k]; }
+  src.change.emit();  // drawn for this screen only: an emit is not sent to the server
+  return true;
+}
 function hkk_draw(t) {
   hkk_aspect();
   const F = frames.data, m = meta.data, n = F.t.length;
@@ -263,10 +280,8 @@ function hkk_draw(t) {
   const u = (t - t0) / (t1 - t0) * (n - 1), i = Math.min(Math.floor(u), n - 2), w = u - i;
   const L = (a) => a[i] * (1 - w) + a[i + 1] * w;
   const x1 = L(F.x1), x2 = L(F.x2), r = m.r[0], flat = m.flat[0], tend = m.t_end[0];
-  sph.data.x[0] = x1; sph.change.emit();
-  if (flat) {
-    box.data.left[0] = x2; box.data.right[0] = x2 + m.box_len[0]; box.change.emit();
-  } else { tsph.data.x[0] = x2; tsph.change.emit(); }
+  hkk_put(sph, {x: [x1]});
+  if (flat) { hkk_put(box, {left: [x2], right: [x2 + m.box_len[0]]}); } else { hkk_put(tsph, {x: [x2]}); }
   // overlap of the outlines: a lens (two spheres) or a circular segment (sphere and a flat face)
   const xs = [], ys = [], K = 24;
   const o = flat ? (x1 + r - x2) : (2 * r - (x2 - x1));
@@ -289,28 +304,21 @@ function hkk_draw(t) {
   const va = (F.x1[j + 1] - F.x1[j]) / dt / v0, vb = (F.x2[j + 1] - F.x2[j]) / dt / v0;
   const tip = (x, u) => Math.abs(u) > 0.02 ? x + r * u : NaN;
   // every drawn frame (60 a second while playing): kept in the browser, never sent to the server
-  arrows.setv({data: {x0: [x1, xc2], x1: [tip(x1, va), tip(xc2, vb)], y: [ay, ay]}}, {sync: false});
-  if (F.kin && F.kin.length === n && hkk_onscreen('energy')) {
+  hkk_put(arrows, {x0: [x1, xc2], x1: [tip(x1, va), tip(xc2, vb)], y: [ay, ay]});
+  if (m.energy && m.energy[0] && hkk_onscreen('energy')) {
     const e = [L(F.kin), L(F.el), L(F.dis)];
-    energy.data.value = e;
-    energy.data.text = e.map((x) => (100 * x).toFixed(1) + ' %');
-    energy.data.at = e.map((x) => Math.min(x, 0.86) + 0.01);
-    energy.change.emit();
+    hkk_put(energy, {value: e, text: e.map((x) => (100 * x).toFixed(1) + ' %'),
+                     at: e.map((x) => Math.min(x, 0.86) + 0.01)});
   }
-  lens.data.x = after ? [] : xs; lens.data.y = after ? [] : ys; lens.change.emit();
-  resid.data.x = after ? xs : []; resid.data.y = after ? ys : []; resid.change.emit();
-  ghost.data.x = after ? [m.ghost_x[0]] : []; ghost.data.y = after ? [0] : []; ghost.data.r = after ? [r] : [];
-  ghost.change.emit();
+  hkk_put(lens, {x: after ? [] : xs, y: after ? [] : ys});
+  hkk_put(resid, {x: after ? xs : [], y: after ? ys : []});
+  hkk_put(ghost, {x: after ? [m.ghost_x[0]] : [], y: after ? [0] : [], r: after ? [r] : []});
   const phase = t < 0 ? 'approach' : (t == 0 ? 'first touch' : (t < tend ? 'in contact' : 'separated'));
-  clock.data.t[0] = t;
-  clock.data.text[0] = 't/T = ' + t.toFixed(3) + '   ' + phase;
-  clock.data.text[1] = after ? m.sep_text[0] : '';
-  clock.change.emit();
+  hkk_put(clock, {t: [t, clock.data.t[1]],
+                  text: ['t/T = ' + t.toFixed(3) + '   ' + phase, after ? m.sep_text[0] : '']});
   const inside = t >= 0 && t <= tend;
   if (hkk_onscreen('trace')) {
-    const c = cursor.data;
-    c.t[0] = t; c.dn[0] = inside ? L(F.delta_n) : NaN; c.fn[0] = inside ? L(F.force_n) : NaN;
-    cursor.change.emit();
+    hkk_put(cursor, {t: [t], dn: [inside ? L(F.delta_n) : NaN], fn: [inside ? L(F.force_n) : NaN]});
   }
 }
 """
@@ -580,14 +588,15 @@ class Animation:
     def _meta_data(fr: AnimationFrames | None) -> dict:
         if fr is None:
             return {"mag": [1.0], "unit": [1.0], "r": [1.0], "flat": [0], "t_end": [0.0], "tmin": [-PRE], "tmax": [PRE], "step": [0.05],
-                    "box_len": [1.0], "ghost_x": [0.0], "sep_text": [""]}
+                    "box_len": [1.0], "ghost_x": [0.0], "sep_text": [""], "energy": [0]}
         return {"mag": [fr.magnification], "unit": [fr.unit],
                 "r": [fr.radius], "flat": [int(fr.target in FLAT_TARGETS)], "t_end": [fr.t_end],
                 "tmin": [float(fr.t[0])], "tmax": [float(fr.t[-1])], "step": [float((fr.t[-1] - fr.t[0]) / 100)],
                 "box_len": [fr.radius * (4.0 / 3.0 if fr.target == "free-cylinder" else 0.9)],
                 "ghost_x": [float(np.interp(fr.t_end, fr.t, fr.x1))],
                 "sep_text": [f"separation at t/T = {fr.t_end:.3f}: residual \u03b4 = {fr.delta_end_rel:.2f} \u03b4max "
-                             f"(hatched), no force"]}
+                             f"(hatched), no force"],
+                "energy": [int(fr.kinetic is not None)]}  # the frames' kin, el, dis hold an energy trace
 
     # -------------------------------------------------------------------- update
     def update(self, trace, target: str, *, d: float, **kw) -> AnimationFrames:
@@ -606,27 +615,30 @@ class Animation:
         self.fig.y_range.start, self.fig.y_range.end = -half_y, half_y
         self.values_label.update(x=x_hi - 0.015 * span, y=0.97 * half_y)
         flat = fr.target in FLAT_TARGETS
-        self.sph.data = {"x": [float(fr.x1[0])], "y": [0.0], "r": [r]}
+        # what the browser shows already is not sent again (each change rebuilds a glyph there)
+        replace_data(self.sph, {"x": [float(fr.x1[0])], "y": [0.0], "r": [r]})
         if flat:
             L = r * (4.0 / 3.0 if fr.target == "free-cylinder" else 0.9)
             h = r if fr.target == "free-cylinder" else 2 * half_y
-            self.box.data = {"left": [float(fr.x2[0])], "right": [float(fr.x2[0]) + L], "bottom": [-h], "top": [h]}
-            self.tsph.data = {"x": [], "y": [], "r": []}
+            replace_data(self.box, {"left": [float(fr.x2[0])], "right": [float(fr.x2[0]) + L], "bottom": [-h], "top": [h]})
+            replace_data(self.tsph, {"x": [], "y": [], "r": []})
         else:
-            self.box.data = {"left": [], "right": [], "bottom": [], "top": []}
-            self.tsph.data = {"x": [float(fr.x2[0])], "y": [0.0], "r": [r]}
+            replace_data(self.box, {"left": [], "right": [], "bottom": [], "top": []})
+            replace_data(self.tsph, {"x": [float(fr.x2[0])], "y": [0.0], "r": [r]})
         if fr.target == "plane":
-            self.support.data = {"left": [0.9 * r], "right": [x_hi], "bottom": [-2 * half_y], "top": [2 * half_y]}
+            support = {"left": [0.9 * r], "right": [x_hi], "bottom": [-2 * half_y], "top": [2 * half_y]}
         elif fr.target == "fixed-sphere":
-            self.support.data = {"left": [1.85 * r], "right": [x_hi], "bottom": [-0.45 * r], "top": [0.45 * r]}
+            support = {"left": [1.85 * r], "right": [x_hi], "bottom": [-0.45 * r], "top": [0.45 * r]}
         else:
-            self.support.data = {"left": [], "right": [], "bottom": [], "top": []}
+            support = {"left": [], "right": [], "bottom": [], "top": []}
+        replace_data(self.support, support)
         if fr.target in FREE_TARGETS:
             xc = float(0.5 * (fr.x1[0] + fr.x2[0] + (2 * r / 3 if fr.target == "free-cylinder" else 0.0)))
-            self.com.data = {"x": [xc], "y": [-0.86 * half_y], "text": ["centre of mass (frame at rest)"]}
+            replace_data(self.com, {"x": [xc], "y": [-0.86 * half_y], "text": ["centre of mass (frame at rest)"]})
         else:
-            self.com.data = {"x": [], "y": [], "text": []}
-        none = np.zeros(0)
+            replace_data(self.com, {"x": [], "y": [], "text": []})
+        # every column as long as the others (NaN without an energy trace: meta's energy flag is 0)
+        none = np.full(fr.t.size, np.nan)
         self.frames.data = {"t": fr.t, "x1": fr.x1, "x2": fr.x2, "delta_n": fr.delta_n, "force_n": fr.force_n,
                             **{k: (a if a is not None else none) for k, a in
                                (("kin", fr.kinetic), ("el", fr.elastic), ("dis", fr.dissipated))}}

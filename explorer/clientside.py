@@ -398,13 +398,14 @@ if ((follow_trace || follow_anim) && trace_tab.data.scalars.length) {
                                unit: md.unit[0], pre: ANIM.pre, post: ANIM.post, n: frames.data.t.length});
       const fd = frames.data;
       for (const k of ["t", "x1", "x2", "delta_n", "force_n"]) { for (let i = 0; i < F[k].length; i++) { fd[k][i] = F[k][i]; } }
-      if (fd.kin && fd.kin.length === F.t.length) {  // the energy bars follow too (same table trace)
+      if (md.energy && md.energy[0]) {  // the energy bars follow too (same table trace)
         const E = hkk_energy(P, F.t, ANIM.energy_panels);
         for (let i = 0; i < F.t.length; i++) { fd.kin[i] = E.kin[i]; fd.el[i] = E.el[i]; fd.dis[i] = E.dis[i]; }
       }
       frames.change.emit();
-      if (sph.data.r.length) { sph.data.r[0] = F.r; sph.change.emit(); }
-      if (tsph.data.r.length) { tsph.data.r[0] = F.r; tsph.change.emit(); }
+      // the radius moves with d only (a repaint each otherwise)
+      if (sph.data.r.length && sph.data.r[0] !== F.r) { sph.data.r[0] = F.r; sph.change.emit(); }
+      if (tsph.data.r.length && tsph.data.r[0] !== F.r) { tsph.data.r[0] = F.r; tsph.change.emit(); }
       const n = F.t.length;
       aslider.setv({start: F.t[0], end: F.t[n - 1]}, {sync: false});
       meta.setv({data: Object.assign({}, md, {r: [F.r], t_end: [P.tau], tmin: [F.t[0]], tmax: [F.t[n - 1]],

@@ -273,7 +273,7 @@ function hkk_anim_update(an, tr, g) {
                   tmax: [F.t[n - 1]], step: [(F.t[n - 1] - F.t[0]) / 100],
                   box_len: [r * (g.target === "free-cylinder" ? 4.0 / 3.0 : 0.9)], ghost_x: [F.ghost_x],
                   sep_text: ["separation at t/T = " + g.te.toFixed(3) + ": residual δ = "
-                             + F.delta_end_rel.toFixed(2) + " δmax (hatched), no force"]};
+                             + F.delta_end_rel.toFixed(2) + " δmax (hatched), no force"], energy: [1]};
   an.fig.title.text = ANIM.titles[g.target] + ": sizes to scale (d = " + fmt_g(2 * r, 3) + " " + uname
     + "), overlap × " + fmt_g(M, 12);
   an.xaxis.axis_label = "position [" + uname + "]  (sizes to scale; overlap and gap × " + fmt_g(M, 12) + ")";

@@ -12,15 +12,17 @@ in normal and projector mode, :func:`legend` the legend style. Colours and sizes
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
-from bokeh.models import Arrow, HoverTool, Label, Legend, NormalHead, Range1d, Span
+from bokeh.models import Arrow, ColumnDataSource, HoverTool, Label, Legend, NormalHead, Range1d, Span
 from bokeh.plotting import figure
 
+from . import steady_styles
 from .layout import PLOT_BASIS, dodge_legend, flex_item
 from .theme import COLORS, GRID, GRID_PROJECTOR, INK, PLOT_BG, PLOT_OUTLINE, TEXT_SIZES
 
-__all__ = ["renderer", "V_WINDOW", "REF_WIDTH", "PLOT_HEIGHT", "TRACE_HEIGHT", "CurveFigure", "TraceFigure", "plot_frame",
+__all__ = ["renderer", "legend_key", "keyed_legend", "V_WINDOW", "REF_WIDTH", "PLOT_HEIGHT", "TRACE_HEIGHT", "CurveFigure", "TraceFigure", "plot_frame",
            "dress", "legend", "eps_figure", "tau_figure", "trace_figure", "target_icon", "TRACE_LINES"]
 
 #: Visible velocity window [m/s] of the eps(v), tau(v) plots (the curves extend beyond; pan or zoom).
@@ -60,6 +62,7 @@ def plot_frame(**kw):
     f.toolbar.logo = None
     f.title.text_color = INK
     dress(f)
+    steady_styles.install(f)  # its paints rewrite no unchanged stylesheet (the page's style stays clean)
     return f
 
 
@@ -94,6 +97,23 @@ def legend(items, location: str = "bottom_left", **kw):
     kw = {"background_fill_alpha": 0.85, "label_text_font_size": TEXT_SIZES["legend"][0], "spacing": 0,
           "padding": 6, **kw}
     return Legend(items=items, location=location, **kw)
+
+
+def legend_key(f, r):
+    """A stand-in for renderer ``r`` of figure ``f`` in a legend: ``r``'s glyph over one row of NaN.
+
+    A Bokeh legend rebuilds its entries (their DOM and a canvas each) whenever a model it references
+    changes, the data sources of its renderers included: an entry naming a drawn curve would be
+    rebuilt on every frame of a drag. The stand-in shares ``r``'s glyph (the same key, projector
+    mode included), draws nothing in the plot (NaN) and never changes. Named ``<r.name>_key``.
+    """
+    src = ColumnDataSource(data={k: [math.nan] for k in r.data_source.data})
+    return f.add_glyph(src, r.glyph, name=f"{r.name}_key")
+
+
+def keyed_legend(f, items, location: str = "bottom_left", **kw):
+    """:func:`legend` of ``items`` (label, [renderer]) drawn from :func:`legend_key` stand-ins."""
+    return legend([(label, [legend_key(f, r) for r in rs]) for label, rs in items], location, **kw)
 
 
 def _curve_frame(**kw):
@@ -149,7 +169,7 @@ def eps_figure(curves, reference, marker, arrows, *, ref_x: str = "v", large_lab
     f.add_tools(HoverTool(renderers=[cur], mode="vline", tooltips=[
         ("v", "@v{0.000e} m/s"), ("\u03b5", "@eps{0.0000}"), ("\u03c4", "@tau{0.000e} s"),
         ("\u03b2", "@beta{0.000e}")]))
-    lg = legend([("current", [cur]), ("reference (preset)", [ref]),
+    lg = keyed_legend(f, [("current", [cur]), ("reference (preset)", [ref]),
                  ("small v: 1\u2212\u03b5 \u2248 C\u2081\u03b2 \u221d v^1/5", [small]), (large_label, [large]),
                  (marker_label, [mk])])
     f.add_layout(lg)
@@ -175,7 +195,7 @@ def tau_figure(curves, reference, marker, arrows, *, x_range, ref_x: str = "v", 
     f.add_layout(_arrow(arrows, "tau_arrow"))
     f.add_tools(HoverTool(renderers=[cur], mode="vline", tooltips=[
         ("v", "@v{0.000e} m/s"), ("\u03c4", "@tau{0.000e} s"), ("\u03b5", "@eps{0.0000}")]))
-    lg = legend([("current", [cur]), ("reference (preset)", [ref]),
+    lg = keyed_legend(f, [("current", [cur]), ("reference (preset)", [ref]),
                  ("elastic (eq. 4, this target): \u03c4 \u221d v^\u22121/5", [el]), ("traced v", [mk])])
     f.add_layout(lg)
     dodge_legend(f, lg, marker, "v", "tau")
@@ -206,7 +226,7 @@ def trace_figure(trace, trace_end, *, title: str) -> TraceFigure:
                       text_color=INK, background_fill_color="white", background_fill_alpha=0.8, text_align="left",
                       name="trace_end_label")
     f.add_layout(end_label)
-    lg = legend(items, "top_left", background_fill_alpha=0.0, spacing=2, padding=4, border_line_alpha=0)
+    lg = keyed_legend(f, items, "top_left", background_fill_alpha=0.0, spacing=2, padding=4, border_line_alpha=0)
     f.add_layout(lg, "right")
     return TraceFigure(f, lg, end_span, end_label)
 

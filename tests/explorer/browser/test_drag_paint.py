@@ -1,0 +1,96 @@
+"""What one frame of a slider drag costs the browser, counted (not timed) on the served dashboard.
+
+While E is dragged the eps(v), tau(v) curves, the Fig. 1 trace and the animation follow in the
+browser. A frame must repaint those plots and nothing more: no legend rebuilt (a legend rebuilds its
+entries whenever a source of its renderers changes), no stylesheet rewritten with the text it holds
+(each write makes the next computed-style read recompute the page's style), none of the animation's
+sources that did not change re-emitted (each emit rebuilds that glyph and repaints).
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from explorer.serving import wait_for_curves
+
+pytestmark = pytest.mark.ui
+
+FIND_E = """() => { for (const m of Bokeh.documents[0].all_models) { if (m.type === 'Slider'
+  && String(m.title).startsWith('E [')) return m.id; } return null; }"""
+
+#: Count legend rebuilds and emits of the animation's sources from now on (window.__hkk_count).
+COUNT = """() => { const C = window.__hkk_count = {legend: 0};
+  const proto = Bokeh.require('models/annotations/legend').LegendView.prototype;
+  if (!proto.__hkk_counted) {
+    const f = proto._render_items;
+    proto._render_items = function () { window.__hkk_count.legend += 1; return f.call(this); };
+    proto.__hkk_counted = true;
+  }
+  const doc = Bokeh.documents[0];
+  for (const name of ['anim_overlap', 'anim_residual', 'anim_ghost', 'anim_com', 'anim_support', 'anim_target_box',
+                      'anim_clock', 'curves']) {
+    C[name] = 0;
+    doc.get_model_by_name(name).change.connect(() => { window.__hkk_count[name] += 1; });
+  }
+  return true; }"""
+
+#: One drag frame: the handle's value set, then the next painted frame.
+FRAME = """async ([id, x]) => { const m = Bokeh.documents[0].get_model_by_id(id);
+  await new Promise(r => requestAnimationFrame(r)); m.setv({value: x});
+  await new Promise(r => requestAnimationFrame(r)); await new Promise(r => requestAnimationFrame(r)); }"""
+
+N = 8
+
+
+@pytest.fixture
+def dragged(app_page, server_url):
+    """The page at a size that shows the curves, Fig. 1 and the animation; a function dragging E by N frames,
+    returning the counts and the Chromium trace events of those frames."""
+    app_page.set_viewport_size({"width": 1500, "height": 2400})
+    app_page.goto(server_url)
+    wait_for_curves(app_page)
+    app_page.wait_for_function("() => { const b = Bokeh.documents[0].get_model_by_name('trace_base');"
+                               " return b && b.data.anim_on.length && b.data.anim_on[0] === 1; }")
+    app_page.wait_for_timeout(500)
+    sid = app_page.evaluate(FIND_E)
+    x0 = app_page.evaluate("(id) => Bokeh.documents[0].get_model_by_id(id).value", sid)
+    app_page.evaluate(FRAME, [sid, x0 + 0.01])  # the first frame builds what later ones reuse
+
+    def drag():
+        cdp = app_page.context.new_cdp_session(app_page)
+        events, done = [], []
+        cdp.on("Tracing.dataCollected", lambda e: events.extend(e["value"]))
+        cdp.on("Tracing.tracingComplete", lambda e: done.append(1))
+        app_page.evaluate(COUNT)
+        writes = "() => window.__hkk_style_writes === undefined ? NaN : window.__hkk_style_writes"
+        writes0 = app_page.evaluate(writes)
+        cdp.send("Tracing.start", {"categories": "devtools.timeline", "transferMode": "ReportEvents"})
+        for i in range(N):
+            app_page.evaluate(FRAME, [sid, x0 + 0.02 * (i + 1)])
+        cdp.send("Tracing.end")
+        while not done:
+            app_page.wait_for_timeout(50)
+        counts = app_page.evaluate("() => window.__hkk_count")
+        counts["style_writes"] = app_page.evaluate(writes) - writes0  # NaN: the writes are not counted
+        return counts, events
+
+    return drag
+
+
+def test_a_drag_frame_rebuilds_no_legend_and_emits_only_what_moved(dragged):
+    counts, _ = dragged()
+    assert counts["legend"] == 0, counts
+    # at the clock's time (first touch) there is no overlap, no residual, no ghost: nothing to re-emit
+    for name in ("anim_overlap", "anim_residual", "anim_ghost", "anim_com", "anim_support", "anim_target_box",
+                 "anim_clock"):
+        assert counts[name] == 0, (name, counts)
+    assert counts["curves"] >= N, counts  # the curves do follow (the count sees emits)
+
+
+def test_a_drag_frame_recomputes_the_page_style_a_few_times_only(dragged):
+    counts, events = dragged()
+    recalcs = sum(1 for e in events if e.get("name") == "UpdateLayoutTree" and e.get("ph") == "X")
+    # Four plots follow; each annotation that moves (the shift arrows, the animation's bodies, the
+    # curves' own boxes) rewrites its position. Rewriting the unchanged ones too gave ~34 per frame.
+    assert recalcs <= 12 * N, recalcs / N
+    assert 0 <= counts["style_writes"] <= 20 * N, counts["style_writes"] / N
