@@ -57,7 +57,9 @@ def served_template():
 #: cover the traced point (``src``'s first row, columns ``x`` and ``y``). The legend's size, the frame
 #: and the scales are read from the plot's view, so it holds at any width and font size.
 LEGEND_DODGE_JS = """
-const view = Bokeh.index.find_one(fig);
+// the plot's view, found once (a search walks every view of the page: ~1 ms on each move)
+let view = fig.__hkk_view;
+if (!view || view.model !== fig || !view.el.isConnected) { view = fig.__hkk_view = Bokeh.index.find_one(fig); }
 if (!view || !src.data[x] || src.data[x].length === 0) { return; }
 const lv = view.renderer_views.get(legend);
 if (!lv || !lv.bbox || !(lv.bbox.width > 0)) { return; }
