@@ -438,6 +438,7 @@ class Animation:
         self.fig = self._drawing()
         self.energy_fig = self._energy_bars()
         self.energy_fig.visible = False  # shown once frames come with an energy trace (update)
+        self._energy_shown, self._energy_text = True, None  # see energy_shown
         self.play = Toggle(label="\u25b6 Play", active=False, button_type="primary", width=96, name="anim_play")
         self.back = Button(label="\u25c0 step", width=70, name="anim_back")
         self.fwd = Button(label="step \u25b6", width=70, name="anim_fwd")
@@ -584,6 +585,18 @@ class Animation:
         redraw = next(c for c in self._callbacks if c.args["act"] == "redraw")
         source.js_on_change("data", redraw)
 
+    def energy_shown(self, shown: bool) -> None:
+        """The energy bars entered (``True``) or left (``False``) the screen (as a page's
+        :class:`explorer.onscreen.Viewport` reports it). Off screen, their title and eps^2 line are left
+        as they are (a change repaints the plot there); back on screen, they show the current collision."""
+        self._energy_shown = shown
+        if shown:
+            self._show_energy_text()
+
+    def _show_energy_text(self) -> None:
+        if self._energy_text is not None:
+            self.eps2_span.location, self.energy_fig.title.text = self._energy_text
+
     @staticmethod
     def _meta_data(fr: AnimationFrames | None) -> dict:
         if fr is None:
@@ -644,9 +657,10 @@ class Animation:
                                (("kin", fr.kinetic), ("el", fr.elastic), ("dis", fr.dissipated))}}
         self.energy_fig.visible = fr.kinetic is not None
         if fr.kinetic is not None and fr.eps is not None:
-            self.eps2_span.location = fr.eps**2
-            self.energy_fig.title.text = (f"Energy / initial kinetic energy: at separation \u03b5\u00b2 = "
-                                          f"{fr.eps ** 2:.3f} is left as kinetic (dashed)")
+            self._energy_text = (fr.eps**2, f"Energy / initial kinetic energy: at separation \u03b5\u00b2 = "
+                                            f"{fr.eps ** 2:.3f} is left as kinetic (dashed)")
+            if self._energy_shown:
+                self._show_energy_text()
         self.meta.data = self._meta_data(fr)
         t_now = float(np.clip(self.clock.data["t"][0], fr.t[0], fr.t[-1]))
         self.clock.data = {"t": [t_now, t_now], "playing": [0, 0],

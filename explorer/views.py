@@ -310,6 +310,7 @@ class Dashboard:
         an.attach_viewport(self.viewport.source)  # the browser draws only the figures on screen
         self.viewport.watch("trace", self.view_toggled)
         self.viewport.watch("animation", self.view_toggled)
+        self.viewport.watch("energy", self._energy_toggled)
         self._install_clientside()
         self.trace_pane = pn.pane.Bokeh(self.trace_fig, margin=0, sizing_mode="stretch_width")
         self.trace_card = card(self.trace_pane, title="Fig. 1 \u2014 one collision at v", collapsed=False)
@@ -712,6 +713,10 @@ class Dashboard:
         if any(base[k] != v for k, v in on.items()):
             with pn.io.hold():
                 self.trace_base.data = {**base, **on}
+
+    @bokeh_edit
+    def _energy_toggled(self, shown: bool) -> None:
+        self.animation.energy_shown(shown)
 
     def _trace_key(self) -> tuple:
         """What the trace and the animation depend on (the law, its parameters, the collision, v)."""

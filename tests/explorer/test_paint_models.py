@@ -105,3 +105,22 @@ def test_the_dashboard_legends_draw_from_stand_ins_that_never_change():
     touched = {id(m) for m, _ in seen}
     assert id(dash.src) in touched and id(dash.trace_src) in touched
     assert not touched & {id(k) for k in keys}
+
+
+def test_the_energy_bars_off_screen_keep_their_title_until_they_are_back():
+    from explorer.views import Dashboard
+
+    dash = Dashboard()
+    an = dash.animation
+    dash.update_trace()
+    title0 = an.energy_fig.title.text
+    dash.viewport.report(energy=False)
+    seen = _events(an.layout)
+    dash.state.E = dash.state.E * 4
+    dash.update_trace()
+    assert an.energy_fig.title.text == title0  # off screen: no repaint of the bars' plot
+    assert not any(m is an.eps2_span or m is an.energy_fig.title for m, _ in seen)
+    dash.viewport.report(energy=True)
+    eps = float(an.data.eps)
+    assert an.energy_fig.title.text != title0 and f"{eps ** 2:.3f}" in an.energy_fig.title.text
+    assert an.eps2_span.location == pytest.approx(eps**2)
