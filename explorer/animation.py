@@ -633,7 +633,8 @@ class Animation:
         if flat:
             L = r * (4.0 / 3.0 if fr.target == "free-cylinder" else 0.9)
             h = r if fr.target == "free-cylinder" else 2 * half_y
-            replace_data(self.box, {"left": [float(fr.x2[0])], "right": [float(fr.x2[0]) + L], "bottom": [-h], "top": [h]})
+            x2 = float(fr.x2[0])
+            replace_data(self.box, {"left": [x2], "right": [x2 + L], "bottom": [-h], "top": [h]})
             replace_data(self.tsph, {"x": [], "y": [], "r": []})
         else:
             replace_data(self.box, {"left": [], "right": [], "bottom": [], "top": []})

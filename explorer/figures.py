@@ -22,7 +22,8 @@ from . import steady_styles
 from .layout import PLOT_BASIS, dodge_legend, flex_item
 from .theme import COLORS, GRID, GRID_PROJECTOR, INK, PLOT_BG, PLOT_OUTLINE, TEXT_SIZES
 
-__all__ = ["renderer", "legend_key", "keyed_legend", "V_WINDOW", "REF_WIDTH", "PLOT_HEIGHT", "TRACE_HEIGHT", "CurveFigure", "TraceFigure", "plot_frame",
+__all__ = ["renderer", "legend_key", "keyed_legend",
+           "V_WINDOW", "REF_WIDTH", "PLOT_HEIGHT", "TRACE_HEIGHT", "CurveFigure", "TraceFigure", "plot_frame",
            "dress", "legend", "eps_figure", "tau_figure", "trace_figure", "target_icon", "TRACE_LINES"]
 
 #: Visible velocity window [m/s] of the eps(v), tau(v) plots (the curves extend beyond; pan or zoom).
