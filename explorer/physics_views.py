@@ -73,33 +73,45 @@ def _finite(a) -> np.ndarray:
 
 
 class _PhysicsView:
-    """Shared visibility, staleness and error handling."""
+    """Shared visibility, staleness and error handling; the view itself is built when first shown."""
 
     #: State parameters whose change makes the view stale.
     depends: tuple = ()
     title = ""
+    #: The name of the view's column (its slot is ``NAME_slot``).
+    name = ""
 
     def __init__(self, state: DashboardState):
         self.state = state
         self.stale = True
         self.computed = 0  # number of backend calls made (for tests)
         self._job: pool.Latest | None = None  # this session's requests to the worker pool
-        self.alert = html_pane("", visible=False, margin=(0, 6), sizing_mode="stretch_width")
-        self.readout = html_pane("", width=360, margin=(4, 8))
-        self.caption = html_pane("", css_classes=["hkk-note"], sizing_mode="stretch_width", margin=(0, 10))
-
-    def _wire(self):
-        #: What the page holds: empty until the view is first switched on. A view never shown adds no
-        #: models to the session's document (each message the server sends serialises references to
-        #: all of them) and no layout work to the page.
-        self.slot = pn.Column(margin=0, name=f"{self.panel.name}_slot")
+        self._panel: pn.Column | None = None
+        #: What the page holds: empty until the view is first switched on. A view never shown is
+        #: never built (its figures cost each session ~0.1 s to make) and adds no models to the
+        #: session's document (each message the server sends serialises references to all of them).
+        self.slot = pn.Column(margin=0, name=f"{self.name}_slot")
         self.state.param.watch(self._on_change, list(self.depends))
-        self.panel.visible = self.is_on()
         self._attach()
         self.refresh()
 
+    @property
+    def panel(self) -> pn.Column:
+        """The view (figures, readout, caption), built on first use."""
+        if self._panel is None:
+            self.alert = html_pane("", visible=False, margin=(0, 6), sizing_mode="stretch_width")
+            self.readout = html_pane("", width=360, margin=(4, 8))
+            self.caption = html_pane("", css_classes=["hkk-note"], sizing_mode="stretch_width", margin=(0, 10))
+            self._panel = self._build()
+            self._panel.visible = self.is_on()
+        return self._panel
+
+    def _build(self) -> pn.Column:
+        """Make the view's sources, figures and layout (named :attr:`name`)."""
+        raise NotImplementedError
+
     def _attach(self):
-        if self.panel.visible and not self.slot.objects:
+        if self.is_on() and not self.slot.objects:
             self.slot.objects = [self.panel]
 
     def is_on(self) -> bool:
@@ -107,13 +119,15 @@ class _PhysicsView:
 
     def _on_change(self, *_events):
         self.stale = True
-        self.panel.visible = self.is_on()
+        on = self.is_on()
+        if on or self._panel is not None:
+            self.panel.visible = on
         self._attach()
         self.refresh()
 
     def refresh(self):
         """Recompute if visible and stale; a hidden view does no work."""
-        if self.panel.visible and self.stale:
+        if self._panel is not None and self._panel.visible and self.stale:
             self.update()
 
     def request(self) -> tuple:
@@ -176,9 +190,9 @@ class GravityView(_PhysicsView):
 
     depends = ("E", "nu", "rho", "D", "d", "gravity", "damping", "eta0", "eps0")
     title = "The gravity view"
+    name = "gravity_view"
 
-    def __init__(self, state: DashboardState):
-        super().__init__(state)
+    def _build(self) -> pn.Column:
         self.src = ColumnDataSource(data={"v": [], "eps": []}, name="gravity_curve")
         self.src0 = ColumnDataSource(data={"v": [], "eps": []}, name="gravity_nograv")
         self.drop_src = ColumnDataSource(data={"v": [], "eps": [], "eps_rebound": [], "n": []},
@@ -204,12 +218,11 @@ class GravityView(_PhysicsView):
                              ("\u03b5 rebound, \u221a(h/H)", [r3]), ("cutoff velocity", [rc])], "top_right"))
         self.fig = f
         self.caption.object = GRAVITY_CAPTION
-        self.panel = pn.Column(
+        return pn.Column(
             self.alert, pn.Row(pn.pane.Bokeh(f, margin=0), pn.Column(
                 html_pane(f"<div style='font-weight:650;color:{INK}'>Ball drop (sphere on a plane)</div>",
                       margin=(4, 8)), self.readout, margin=0), margin=0),
-            self.caption, styles=CARD, margin=(6, 6), width=1120, name="gravity_view", stylesheets=[CSS])
-        self._wire()
+            self.caption, styles=CARD, margin=(6, 6), width=1120, name=self.name, stylesheets=[CSS])
 
     def is_on(self) -> bool:
         return bool(self.state.gravity)
@@ -267,9 +280,9 @@ class CohesionView(_PhysicsView):
 
     depends = ("E", "nu", "rho", "D", "d", "target", "gamma")
     title = "The cohesion view"
+    name = "cohesion_view"
 
-    def __init__(self, state: DashboardState):
-        super().__init__(state)
+    def _build(self) -> pn.Column:
         self.src = ColumnDataSource(data={"v": [], "eps": []}, name="cohesion_curve")
         self.cap_src = ColumnDataSource(data={"v": [], "eps": []}, name="cohesion_captured")
         self.fig6_src = ColumnDataSource(data={"gamma": [], "eps_max": []}, name="cohesion_fig6")
@@ -297,12 +310,11 @@ class CohesionView(_PhysicsView):
                              ("\u03b3c(d): capture at every v", [qc])], "top_right"))
         self.fig, self.fig6_fig = f, g
         self.caption.object = COHESION_CAPTION
-        self.panel = pn.Column(
+        return pn.Column(
             self.alert, pn.Row(pn.pane.Bokeh(f, margin=0), pn.pane.Bokeh(g, margin=0), margin=0),
             pn.Row(pn.Column(html_pane(f"<div style='font-weight:650;color:{INK}'>Capture</div>", margin=(4, 8)),
                              self.readout, margin=0), self.caption, margin=0),
-            styles=CARD, margin=(6, 6), width=1120, name="cohesion_view", stylesheets=[CSS])
-        self._wire()
+            styles=CARD, margin=(6, 6), width=1120, name=self.name, stylesheets=[CSS])
 
     def is_on(self) -> bool:
         return self.state.gamma > 0

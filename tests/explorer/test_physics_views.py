@@ -150,3 +150,21 @@ def test_gravity_view_of_a_sphere_that_never_rebounds():
     assert g is not None and g.v_cutoff == float("inf") and len(g.drop_v) == 0
     assert not view.alert.visible and not view.cutoff.visible
     assert "no rebound up to" in view.readout.object and "inf" not in view.readout.object.lower()
+
+
+def test_a_view_never_switched_on_is_never_built():
+    """A session that never turns gravity or cohesion on makes neither view's figures; switched on, the
+    view is built, placed in its slot and computed, as if it had been there all along."""
+    st = DashboardState()
+    gv, cv = GravityView(st), CohesionView(st)
+    st.E, st.d, st.target = 7e9, 2e-4, "plane"
+    assert not gv.slot.objects and not cv.slot.objects
+    assert not hasattr(gv, "fig") and not hasattr(cv, "fig")  # no figure was made
+    st.gamma = 0.01
+    assert cv.slot.objects == [cv.panel] and cv.panel.visible and cv.panel.name == "cohesion_view"
+    assert len(cv.src.data["v"]) > 0 and not hasattr(gv, "fig")
+    st.gravity = True
+    assert gv.slot.objects == [gv.panel] and gv.panel.name == "gravity_view"
+    np.testing.assert_allclose(gv.src0.data["eps"][-1:], physics.restitution(
+        np.array(gv.src0.data["v"][-1:]), target="plane", **{**MCC, "E": 7e9, "d": 2e-4}, method="direct"),
+        rtol=1e-8)
