@@ -21,7 +21,7 @@ from explorer.downloads import DataDownloads  # noqa: E402
 from explorer.physics_views import CohesionView, GravityView  # noqa: E402
 from explorer.size_map import SizeMap  # noqa: E402
 from explorer.links import bind_location  # noqa: E402
-from explorer.memory import release_soon  # noqa: E402
+from explorer.memory import release_soon, settle  # noqa: E402
 from explorer.state import DashboardState  # noqa: E402
 from explorer.tour import TourPanel, apply_step  # noqa: E402
 from explorer.transport import configure as configure_transport  # noqa: E402
@@ -29,7 +29,7 @@ from explorer.layout import MAIN_BASIS, PLOT_BASIS, SECTION_WIDTH, SIDEBAR_BASIS
 from explorer.theme import CARD, CSS, INK, PAGE_STYLE, PROJECTOR_PAGE_STYLE, RULE  # noqa: E402
 from explorer.views import Dashboard, card, html_pane  # noqa: E402
 
-__all__ = ["create_app", "HELP"]
+__all__ = ["create_app", "close_page", "warm_up", "HELP"]
 
 HELP = """
 <div style="line-height:1.45">
@@ -147,20 +147,53 @@ def create_app(state: DashboardState | None = None) -> pn.viewable.Viewable:
 
     state.param.watch(projector, "projector")
     projector()
-    if pn.state.curdoc is not None and pn.state.curdoc.session_context is not None:
-        views = (dash, gravity_view, cohesion_view)
-
-        def destroyed(_ctx):
-            for v in views:
-                v.close()
-            release_soon()  # the session's models are freed, and their memory returned, once it is gone
-
-        pn.state.on_session_destroyed(destroyed)
     root.dashboard = dash  # for tests and the screenshot command
     root.tour = tour
     root.gravity_view, root.cohesion_view = gravity_view, cohesion_view
     root.downloads, root.dem_card, root.size_map = downloads, dem_card, size_map
+    if pn.state.curdoc is not None and pn.state.curdoc.session_context is not None:
+        def destroyed(_ctx):
+            close_page(root)
+            release_soon()  # the session's models are freed, and their memory returned, once it is gone
+
+        pn.state.on_session_destroyed(destroyed)
     return root
+
+
+def close_page(root: pn.viewable.Viewable) -> None:
+    """A page from :func:`create_app` is done with: its pool requests still on the way are dropped
+    and its browser-side callbacks unregistered (they would keep its widgets alive)."""
+    for view in (root.dashboard, root.gravity_view, root.cohesion_view):
+        view.close()
+
+
+def warm_up() -> None:
+    """Build, serialise and drop one page, then :func:`explorer.memory.settle`: called by a serving
+    process before it accepts its first session.
+
+    What the first page loads (the modules a page imports, the tables and caches pages share) is
+    loaded here, so the process's idle memory is that of a server ready to serve, and settling it
+    moves all of it out of the cyclic collector's way for the life of the process.
+    """
+    from bokeh.document import Document
+    from panel.io.state import set_curdoc, state
+
+    doc = Document()
+    with set_curdoc(doc):
+        root = create_app()
+        model = root.get_root(doc)
+        doc.add_root(model)
+    doc.to_json()  # what a session's first message serialises
+    close_page(root)
+    # what Panel and Bokeh do for a destroyed session: the page's models and its entry among the live
+    # views and locations go, and the models leave the document (Panel's per-document caches hold
+    # models, which would otherwise keep the document, and through it the page)
+    root._cleanup(model)
+    state._views.pop(model.ref["id"], None)
+    state._locations.pop(doc, None)
+    doc.clear()
+    del root, doc, model
+    settle()
 
 
 def _url_error(dash, reading):

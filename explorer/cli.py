@@ -54,7 +54,7 @@ def _run_serve(args: argparse.Namespace) -> int:
 
     import panel as pn
 
-    from .app import create_app
+    from .app import create_app, warm_up
     from .csp import ContentSecurityPolicy
     from .transport import configure
 
@@ -68,6 +68,7 @@ def _run_serve(args: argparse.Namespace) -> int:
                       transforms=[ContentSecurityPolicy], num_procs=args.num_procs or os.cpu_count() or 1,
                       use_xheaders=args.use_xheaders, start=False)
     pool.start(wait=False)  # this process's workers start now, with the server, not on the first request
+    warm_up()  # the first visitor's page costs what every other one does; connections wait in the backlog
     server.start()
     server.io_loop.start()
     return 0

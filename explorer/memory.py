@@ -22,7 +22,7 @@ import os
 import platform
 import sys
 
-__all__ = ["RELEASE_DELAY_S", "release", "release_soon", "serve_with_system_malloc"]
+__all__ = ["RELEASE_DELAY_S", "release", "release_soon", "settle", "serve_with_system_malloc"]
 
 #: Quiet time [s] after the last session's destroy hook before the release: sessions closing
 #: together share one release, after the last of them (a release in the middle of them returns
@@ -49,6 +49,21 @@ def release() -> None:
     _PENDING["handle"] = None
     _PENDING["again"] = None
     gc.collect()
+    if _trims():
+        ctypes.CDLL(None).malloc_trim(0)
+
+
+def settle() -> None:
+    """Once a serving process holds everything it keeps (modules, tables, caches, and no page):
+    collect, move what is alive to the collector's permanent generation, and trim.
+
+    ``gc.freeze()``: the cyclic collector no longer scans these objects (about 300 000 for a warmed
+    dashboard process, against ~40 000 per open session), so each full collection while sessions
+    open and close costs only the sessions' own objects. Frozen objects are still freed by
+    reference counting; only a cycle among them would stay.
+    """
+    gc.collect()
+    gc.freeze()
     if _trims():
         ctypes.CDLL(None).malloc_trim(0)
 

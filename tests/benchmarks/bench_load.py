@@ -34,6 +34,7 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
 from bench_latency import FIND, pct  # noqa: E402 - the sibling benchmark's slider lookup and percentile
+from explorer.memory import RELEASE_AGAIN_S, RELEASE_DELAY_S  # noqa: E402
 from explorer.serving import (CHROMIUM, CHROMIUM_ARGS, OPEN_TIMEOUT_S, BokehClient, free_port, served,  # noqa: E402
                               wait_to_open_as_a_browser)
 
@@ -149,7 +150,9 @@ def _bokeh_session(url, seconds, seed, out, failures, opened):
     session.close()
 
 
-def run_bokeh(url, proc, sessions, seconds):
+def run_bokeh(url, proc, sessions, seconds, after_s=0.0):
+    """The load; the server's RSS is sampled every second from the first session until ``after_s``
+    seconds after the last has closed."""
     import threading
 
     lat, failures, mem, opened, errors = [], [], [], [], []
@@ -171,8 +174,11 @@ def run_bokeh(url, proc, sessions, seconds):
     for t in threads:
         t.join(max(0.0, t_end - time.monotonic()))
     wall = time.monotonic() - t0
+    closed = time.monotonic()
+    time.sleep(after_s)
     done.set()
-    return lat, failures, mem, wall, opened, errors
+    sampler.join()
+    return lat, failures, mem, wall, opened, errors, closed
 
 
 async def run(url, proc, sessions, seconds):
@@ -222,8 +228,10 @@ def server_rss(proc) -> tuple[float, float]:
     return server, workers
 
 
-#: Bokeh destroys a session whose page has gone after 15 s, checking every 17 s: wait for two checks.
-SESSION_CLEANUP_S = 40.0
+#: Bokeh destroys a session whose page has gone 15 s after it went, checking every 17 s; the server's
+#: release of the freed memory follows the last destroyed session (explorer.memory: one release
+#: RELEASE_DELAY_S later, a second RELEASE_AGAIN_S after it): wait for all of it, with a margin.
+SESSION_CLEANUP_S = 15.0 + 17.0 + RELEASE_DELAY_S + RELEASE_AGAIN_S + 10.0
 
 
 #: Serves the ``explorer`` of the checkout given as the first argument (this one or another).
@@ -241,11 +249,11 @@ def run_procs(procs: int, sessions: int, seconds: float, tree: Path = ROOT) -> d
             BokehClient(url).close()
         time.sleep(SESSION_CLEANUP_S)
         idle = server_rss(proc)
-        lat, failures, mem, wall, opened, errors = run_bokeh(url, proc, sessions, seconds)
-        time.sleep(SESSION_CLEANUP_S)
+        lat, failures, mem, wall, opened, errors, closed = run_bokeh(url, proc, sessions, seconds,
+                                                                      after_s=SESSION_CLEANUP_S)
         after = server_rss(proc)
     return dict(procs=procs, tree=tree, lat=lat, failures=failures, mem=mem, wall=wall, idle=idle, after=after,
-                opened=opened, errors=errors)
+                opened=opened, errors=errors, closed=closed)
 
 
 def main() -> int:
@@ -338,10 +346,14 @@ def main_bokeh(a) -> int:
     row("server RSS after all sessions closed [MB]", lambda r: f"{r['after'][0]:.0f} "
         f"({100 * (r['after'][0] / r['idle'][0] - 1):+.0f} % of idle)")
     row("pool workers RSS idle / after [MB]", lambda r: f"{r['idle'][1]:.0f} / {r['after'][1]:.0f}")
-    lines += ["", "Server RSS over time [MB] (every 10 s from the first session):", ""]
+    lines += ["", "Server RSS over time [MB] (every 10 s from the first session; after the bar, the last session "
+              f"has closed and the server is left alone for {SESSION_CLEANUP_S:g} s):", ""]
     for r in runs:
         pts = r["mem"][::10]
-        lines.append(f"- {_tree_name(r['tree'])}, `--num-procs {r['procs']}`: " + ", ".join(f"{m:.0f}" for _, m in pts))
+        load = [f"{m:.0f}" for t, m in pts if t < r["closed"]]
+        rest = [f"{m:.0f}" for t, m in pts if t >= r["closed"]]
+        lines.append(f"- {_tree_name(r['tree'])}, `--num-procs {r['procs']}`: " + ", ".join(load) + " | "
+                     + ", ".join(rest))
     for r in runs:
         for e in sorted(set(r["errors"])):
             lines.append(f"- failed to open ({_tree_name(r['tree'])}, `--num-procs {r['procs']}`, "

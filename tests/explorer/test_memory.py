@@ -62,3 +62,32 @@ def test_release_soon_schedules_one_release_for_many_sessions():
     if errors:
         raise errors[0]
     assert calls == [1]
+
+
+WARM_UP_PROBE = """
+import gc, weakref
+from explorer import app, views
+made = []
+init = views.Dashboard.__init__
+def counted(self, *args, **kw):
+    made.append(weakref.ref(self))
+    init(self, *args, **kw)
+views.Dashboard.__init__ = counted
+app.warm_up()
+gc.collect()
+print(len(made), sum(r() is not None for r in made), gc.get_freeze_count())
+"""
+
+
+def test_warm_up_builds_a_page_and_leaves_none_behind():
+    """A serving process builds one page before its first session and keeps nothing of it: what is
+    left (modules, tables, caches) is frozen out of the collector's way. In a process of its own:
+    freezing is for the life of a process."""
+    import subprocess
+    import sys
+
+    out = subprocess.run([sys.executable, "-c", WARM_UP_PROBE], capture_output=True, text=True, timeout=300,
+                         check=True).stdout.split()
+    made, alive, frozen = map(int, out[-3:])
+    assert made == 1 and alive == 0
+    assert frozen > 10_000  # the imports and tables, now permanent
