@@ -13,13 +13,21 @@ the page, p50; ``tests/benchmarks/results/latency-floor.md``):
   Python only on release (``value_throttled``), so there is no burst to coalesce; changes arriving in
   one message are still processed together. A Panel app: 58 ms -> 18 ms with both fixes.
 
-:func:`configure` applies both, process-wide, so only the commands that serve the dashboard call
+A third cost is CPU, not delay: Bokeh's ``PATCH-DOC`` message (every change the server sends)
+starts its serializer from a table of every model the browser already has (model -> reference),
+built anew for each message: work in proportion to the page's ~600 models whatever the message
+carries, and ~600 short-lived objects for the collector each time. :func:`configure` has the
+serializer look a model up in the document when the message meets it instead (the same references,
+the same message). Measured: 20 Bokeh client sessions, 800 E-slider releases against one server
+process: server CPU 56 -> 47 s, release p50 1.19 -> 0.66 s (side by side, load average 4).
+
+:func:`configure` applies these, process-wide, so only the commands that serve the dashboard call
 it: ``explorer serve`` and ``panel serve explorer/app.py`` (the app module, when a Bokeh server runs
 it). Importing the package or calling ``create_app()`` (in a notebook, say) changes nothing. It is
 idempotent and relies on private Panel/Bokeh/Tornado attributes: :func:`check` verifies that each is
 still where it was and raises, naming the one that moved, instead of silently doing nothing.
 
-A third delay is Panel's: a callback that runs while the server is still writing its reply to the
+A last delay is Panel's: a callback that runs while the server is still writing its reply to the
 browser's last message finds the socket's write lock taken and retries 10 ms later. Callbacks that
 edit many models at once (the dashboard's recompute) first ``await`` :func:`wait_writable`.
 """
@@ -37,15 +45,28 @@ def check() -> None:
     """Raise ``RuntimeError`` if a private attribute this module relies on has moved.
 
     Checked: ``panel.reactive.Syncable._debounce`` (an int), ``bokeh.server.views.ws.WSHandler.open``
-    and its ``write_lock``, Tornado's ``set_nodelay``, and the session/connection attributes read by
-    :func:`wait_writable` (``ServerSession._subscribed_connections``, ``ServerConnection._socket``).
+    and its ``write_lock``, Tornado's ``set_nodelay``, the session/connection attributes read by
+    :func:`wait_writable` (``ServerSession._subscribed_connections``, ``ServerConnection._socket``),
+    and what the ``PATCH-DOC`` serializer replaces (``patch_doc.create`` building its serializer from
+    ``synced_references``; ``DocumentModelManager._models`` and ``_new_models``; the serializer's
+    ``has_ref`` and ``get_ref``).
     """
+    from bokeh.core.serialization import Serializer
+    from bokeh.document.models import DocumentModelManager
+    from bokeh.protocol.messages import patch_doc
     from bokeh.server.connection import ServerConnection
     from bokeh.server.session import ServerSession
     from bokeh.server.views.ws import WSHandler
     from panel.reactive import Syncable
 
     moved = []
+    create = getattr(patch_doc.create, "__wrapped__", patch_doc.create)
+    if "Serializer(references=doc.models.synced_references)" not in inspect.getsource(create):
+        moved.append("bokeh.protocol.messages.patch_doc.create: Serializer(references=synced_references)")
+    if not all(a in inspect.getsource(DocumentModelManager.__init__) for a in ("self._models", "self._new_models")):
+        moved.append("bokeh.document.models.DocumentModelManager: _models / _new_models")
+    if not all(callable(getattr(Serializer, a, None)) for a in ("has_ref", "get_ref", "add_ref")):
+        moved.append("bokeh.core.serialization.Serializer: has_ref / get_ref / add_ref")
     if not isinstance(getattr(Syncable, "_debounce", None), int):
         moved.append("panel.reactive.Syncable._debounce")
     if not callable(getattr(WSHandler, "open", None)) or not callable(getattr(WSHandler, "set_nodelay", None)):
@@ -81,7 +102,59 @@ def configure() -> None:
     open._hkk_nodelay = True
     WSHandler.open = open
     Syncable._debounce = 0
+    _install_patch_serializer()
     _STATE["done"] = True
+
+
+def _install_patch_serializer() -> None:
+    """``PATCH-DOC`` messages built by Bokeh's own code, with :class:`_SyncedRefs` as serializer."""
+    import sys
+
+    from bokeh.core.serialization import Serializer
+    from bokeh.model import Model
+    from bokeh.protocol.messages import patch_doc
+
+    PatchJson = sys.modules[patch_doc.__module__].PatchJson
+
+    class _SyncedRefs(Serializer):
+        """A serializer whose known references are the document's synced models, looked up (by id,
+        then identity, then not new) when the message meets one, not tabulated for every message."""
+
+        def __init__(self, models):
+            super().__init__()
+            self._doc_models = models
+
+        def _synced(self, obj) -> bool:
+            return (isinstance(obj, Model) and self._doc_models._models.get(obj.id) is obj
+                    and obj not in self._doc_models._new_models)
+
+        def has_ref(self, obj) -> bool:
+            return super().has_ref(obj) or self._synced(obj)
+
+        def get_ref(self, obj):
+            ref = super().get_ref(obj)
+            return obj.ref if ref is None and self._synced(obj) else ref
+
+    original = patch_doc.create
+
+    def create(cls, events, **metadata):
+        # Bokeh's patch_doc.create, but for the serializer
+        header = cls.create_header()
+        if not events:
+            raise ValueError("PATCH-DOC message requires at least one event")
+        docs = {event.document for event in events}
+        if len(docs) != 1:
+            raise ValueError("PATCH-DOC message configured with events for more than one document")
+        [doc] = docs
+        serializer = _SyncedRefs(doc.models)
+        patch_json = PatchJson(events=serializer.encode(events))
+        doc.models.flush_synced(lambda model: not serializer.has_ref(model))
+        msg = cls(header, metadata, patch_json)
+        msg.add_buffers(*serializer.buffers)
+        return msg
+
+    create.__wrapped__ = original
+    patch_doc.create = classmethod(create)
 
 
 def configured() -> bool:

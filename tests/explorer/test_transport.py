@@ -103,3 +103,45 @@ def test_a_moved_private_attribute_fails_loudly(gone):
                        cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert p.returncode == 1 and "RuntimeError: the websocket tuning relies on private attributes" in p.stderr
     assert ("Syncable._debounce" if gone == "debounce" else "write_lock") in p.stderr
+
+
+def test_patch_messages_are_bokehs_own_with_references_looked_up():
+    """The tuned ``PATCH-DOC`` message is the one Bokeh builds: a model the browser has is sent as a
+    reference, a new one whole, arrays as the same buffers; and the same models stop being new."""
+    out = _python("""
+import numpy as np
+from bokeh.document import Document
+from bokeh.models import ColumnDataSource, Line, Plot, Range1d
+from bokeh.protocol.messages import patch_doc
+from explorer import transport
+transport.configure()
+original = patch_doc.create.__wrapped__
+doc = Document()
+src = ColumnDataSource(data={"x": [1.0, 2.0]})
+plot = Plot(x_range=Range1d(0, 1), y_range=Range1d(0, 1))
+plot.add_glyph(src, Line(x="x", y="x"))
+doc.add_root(plot)
+doc.models.flush_synced()
+events = []
+doc.on_change(lambda e: events.append(e))
+plot.x_range = Range1d(2, 3)  # new: sent whole
+src.data = {"x": np.arange(5.0)}  # a buffer
+plot.y_range.start = 0.5  # known: by reference
+plot.add_glyph(src, Line(x="x", y="x"))  # a new renderer of a known source, beside a known renderer
+def normal(msg):
+    text = msg.content_json
+    for i, b in enumerate(msg.buffers):
+        text = text.replace(b.id, f"buffer{i}")
+    return text, [b.to_bytes().hex() for b in msg.buffers]
+new = set(doc.models._new_models)
+a = original(events)
+left_a = set(doc.models._new_models)
+doc.models._new_models = set(new)
+b = patch_doc.create(events)
+same_left = set(doc.models._new_models) == left_a
+ta, tb = normal(a), normal(b)
+print(json.dumps({"same": ta == tb, "same_left": same_left, "n_new": len(new), "size": len(ta[0]),
+                  "whole": ta[0].count('"type":"object"')}))
+""")
+    assert out["same"] and out["same_left"]
+    assert out["n_new"] >= 1 and out["whole"] >= 1  # the new range went whole, in both
