@@ -17,6 +17,7 @@ if not __package__:  # `panel serve explorer/app.py` runs this file as a script,
 from physics import laws  # noqa: E402
 
 from explorer.dem_card import DemCard  # noqa: E402
+from explorer.figure_pane import FigurePane  # noqa: E402
 from explorer.downloads import DataDownloads  # noqa: E402
 from explorer.physics_views import CohesionView, GravityView  # noqa: E402
 from explorer.size_map import SizeMap  # noqa: E402
@@ -110,15 +111,15 @@ def create_app(state: DashboardState | None = None) -> pn.viewable.Viewable:
     # collapsible: on a projector the plots get the screen; the controls are one click away
     controls = card(sections, title="Controls", collapsed=bool(state.projector), styles={
         "padding": "4px 4px 10px 4px", **flex_item(SIDEBAR_BASIS, 1, 0)}, margin=(8, 6), css_classes=["hkk-controls"])
-    plots = pn.FlexBox(pn.pane.Bokeh(dash.eps_fig, margin=0, sizing_mode="stretch_width"),
-                       pn.pane.Bokeh(dash.tau_fig, margin=0, sizing_mode="stretch_width"),
+    plots = pn.FlexBox(FigurePane(dash.eps_fig, margin=0, sizing_mode="stretch_width"),
+                       FigurePane(dash.tau_fig, margin=0, sizing_mode="stretch_width"),
                        flex_wrap="wrap", styles=CARD, margin=(6, 6), sizing_mode="stretch_width")
     readout = pn.Column(html_pane(f"<div style='font-weight:650;color:{INK}'>Readout</div>", margin=(4, 8)),
                         dash.readout, styles={**CARD, "flex": "1 1 360px"}, margin=(6, 6),  # never narrower than its table
                         sizing_mode="stretch_width")
     help_card = card(html_pane(HELP, sizing_mode="stretch_width"), title="What am I seeing?", collapsed=True)
     tour = TourPanel(state)
-    anim_card = card(pn.pane.Bokeh(dash.animation.layout, margin=0, sizing_mode="stretch_width"),
+    anim_card = card(FigurePane(dash.animation.layout, margin=0, sizing_mode="stretch_width"),
                      title="Animation — the traced collision (space: play/pause, ← →: step)")
     dash.anim_card = anim_card  # collapsed, the animation is not updated; opened, it catches up
     anim_card.param.watch(lambda e: dash.view_toggled(not e.new), "collapsed")

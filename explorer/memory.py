@@ -57,7 +57,7 @@ def settle() -> None:
     """Once a serving process holds everything it keeps (modules, tables, caches, and no page):
     collect, move what is alive to the collector's permanent generation, and trim.
 
-    ``gc.freeze()``: the cyclic collector no longer scans these objects (about 300 000 for a warmed
+    ``gc.freeze()``: the cyclic collector no longer scans these objects (about 200 000 for a warmed
     dashboard process, against ~40 000 per open session), so each full collection while sessions
     open and close costs only the sessions' own objects. Frozen objects are still freed by
     reference counting; only a cycle among them would stay.

@@ -21,6 +21,7 @@ from bokeh.models import ColumnDataSource, DataRange1d, Range1d, Span
 from physics import laws
 
 from . import pool, store
+from .figure_pane import FigurePane
 from .state import DashboardState, format_html, format_si
 from .figures import legend, plot_frame
 from .theme import CARD, COLORS, CSS, INK
@@ -219,7 +220,7 @@ class GravityView(_PhysicsView):
         self.fig = f
         self.caption.object = GRAVITY_CAPTION
         return pn.Column(
-            self.alert, pn.Row(pn.pane.Bokeh(f, margin=0), pn.Column(
+            self.alert, pn.Row(FigurePane(f, margin=0), pn.Column(
                 html_pane(f"<div style='font-weight:650;color:{INK}'>Ball drop (sphere on a plane)</div>",
                       margin=(4, 8)), self.readout, margin=0), margin=0),
             self.caption, styles=CARD, margin=(6, 6), width=1120, name=self.name, stylesheets=[CSS])
@@ -311,7 +312,7 @@ class CohesionView(_PhysicsView):
         self.fig, self.fig6_fig = f, g
         self.caption.object = COHESION_CAPTION
         return pn.Column(
-            self.alert, pn.Row(pn.pane.Bokeh(f, margin=0), pn.pane.Bokeh(g, margin=0), margin=0),
+            self.alert, pn.Row(FigurePane(f, margin=0), FigurePane(g, margin=0), margin=0),
             pn.Row(pn.Column(html_pane(f"<div style='font-weight:650;color:{INK}'>Capture</div>", margin=(4, 8)),
                              self.readout, margin=0), self.caption, margin=0),
             styles=CARD, margin=(6, 6), width=1120, name=self.name, stylesheets=[CSS])

@@ -24,6 +24,7 @@ from physics.energy import PANELS as ENERGY_PANELS
 from . import clientside, figures, law_caption, law_store, pool, store, transport
 from .onscreen import Viewport
 from .animation import Animation
+from .figure_pane import FigurePane
 from .figures import REF_WIDTH, V_WINDOW, target_icon
 from .presets import PRESETS
 from .state import UNITS, DashboardState, LinkReading, format_html, format_si, parse_entry
@@ -312,7 +313,7 @@ class Dashboard:
         self.viewport.watch("animation", self.view_toggled)
         self.viewport.watch("energy", self._energy_toggled)
         self._install_clientside()
-        self.trace_pane = pn.pane.Bokeh(self.trace_fig, margin=0, sizing_mode="stretch_width")
+        self.trace_pane = FigurePane(self.trace_fig, margin=0, sizing_mode="stretch_width")
         self.trace_card = card(self.trace_pane, title="Fig. 1 \u2014 one collision at v", collapsed=False)
         self.trace_card.param.watch(lambda e: self.view_toggled(not e.new), "collapsed")
         # --- wiring --------------------------------------------------------------------------
