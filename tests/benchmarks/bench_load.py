@@ -202,6 +202,36 @@ async def run(url, proc, sessions, seconds):
     return lat, failures, mem, wall
 
 
+def server_cpu(proc) -> float:
+    """CPU time [s] the server processes of ``explorer serve`` have used (user + system; not the pool
+    workers): what the load costs the server, whatever the clients on the same cores manage to send."""
+    tick = os.sysconf("SC_CLK_TCK")
+    total = 0.0
+    for pid in _tree(proc.pid):
+        try:
+            if b"multiprocessing" in Path(f"/proc/{pid}/cmdline").read_bytes():
+                continue
+            fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+        except (FileNotFoundError, ProcessLookupError):
+            continue
+        total += (int(fields[11]) + int(fields[12])) / tick  # utime, stime
+    return total
+
+
+def _tree(pid: int) -> list[int]:
+    """``pid`` and its descendants."""
+    out, todo = [], [pid]
+    while todo:
+        p = todo.pop()
+        out.append(p)
+        try:
+            for t in Path(f"/proc/{p}/task").iterdir():
+                todo += [int(c) for c in (t / "children").read_text().split()]
+        except (FileNotFoundError, ProcessLookupError):
+            continue
+    return out
+
+
 def server_rss(proc) -> tuple[float, float]:
     """(server processes, pool workers) resident memory [MB]: the process tree of ``explorer serve``;
     the forkserver and the workers it forks are told apart by their command line."""
@@ -249,11 +279,13 @@ def run_procs(procs: int, sessions: int, seconds: float, tree: Path = ROOT) -> d
             BokehClient(url).close()
         time.sleep(SESSION_CLEANUP_S)
         idle = server_rss(proc)
+        cpu0 = server_cpu(proc)
         lat, failures, mem, wall, opened, errors, closed = run_bokeh(url, proc, sessions, seconds,
                                                                       after_s=SESSION_CLEANUP_S)
+        cpu = server_cpu(proc) - cpu0
         after = server_rss(proc)
     return dict(procs=procs, tree=tree, lat=lat, failures=failures, mem=mem, wall=wall, idle=idle, after=after,
-                opened=opened, errors=errors, closed=closed)
+                opened=opened, errors=errors, closed=closed, cpu=cpu)
 
 
 def main() -> int:
@@ -341,6 +373,9 @@ def main_bokeh(a) -> int:
         f"{max(r['opened']):.1f}" if r["opened"] else "-")
     row("latency p50 / p95 / max [ms]", lambda r: f"{statistics.median(r['lat']):.0f} / {pct(r['lat'], 0.95):.0f} / "
         f"{max(r['lat']):.0f}" if r["lat"] else "-")
+    row("server CPU: the sessions' opening, releases and closing [s]", lambda r: f"{r['cpu']:.0f}")
+    row("server CPU per release, all of it counted [ms]",
+        lambda r: f"{1e3 * r['cpu'] / len(r['lat']):.0f}" if r["lat"] else "-")
     row("server RSS idle (after warm-up) [MB]", lambda r: f"{r['idle'][0]:.0f}")
     row("server RSS peak under load [MB]", lambda r: f"{max(m for _, m in r['mem']):.0f}")
     row("server RSS after all sessions closed [MB]", lambda r: f"{r['after'][0]:.0f} "
