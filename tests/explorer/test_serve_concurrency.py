@@ -73,7 +73,7 @@ def test_costly_request_does_not_block_another_session(server_url):
             lat, t_a, alerts = _round(a, b, D)
             p95 = lat[min(len(lat) - 1, round(0.95 * (len(lat) - 1)))]
             seen.append(([round(x * 1e3) for x in lat], round(t_a, 2)))
-            assert "Raise D" in alerts or "is taking longer than" in alerts, alerts
+            assert "Raise the damping or d" in alerts or "is taking longer than" in alerts, alerts
             # A: an answer or a clear message within 2 s; B: p95 under 300 ms meanwhile
             if p95 < 0.3 and t_a < 2.0:
                 break
