@@ -235,20 +235,11 @@ def _tree(pid: int) -> list[int]:
 def server_rss(proc) -> tuple[float, float]:
     """(server processes, pool workers) resident memory [MB]: the process tree of ``explorer serve``;
     the forkserver and the workers it forks are told apart by their command line."""
-    def children(pid):
-        out = []
-        for t in Path(f"/proc/{pid}/task").iterdir():
-            out += [int(c) for c in (t / "children").read_text().split()]
-        return out
-
     server = workers = 0.0
-    todo = [proc.pid]
-    while todo:
-        pid = todo.pop()
+    for pid in _tree(proc.pid):
         try:
             cmd = Path(f"/proc/{pid}/cmdline").read_bytes()
             mb = rss_mb(pid)
-            todo += children(pid)
         except (FileNotFoundError, ProcessLookupError):
             continue
         if b"multiprocessing" in cmd:
