@@ -340,6 +340,12 @@ class CohesionView(_PhysicsView):
         if ok:
             self.gamma_c_span.location = f6.gamma_c
         self.data = (c, f6, (e_now, v_star, d_c))
+        if not len(f6.gamma):
+            self._notice(
+                f"<b>No Fig. 6 curve for this sphere:</b> with D = {html.escape(format_si(st.D))} Pa s its group "
+                "&chi; = &beta;<sup>3</sup>&kappa; stays below the universal table (&chi; &ge; 10<sup>&minus;9</sup>, "
+                "where &epsilon;<sub>max</sub> &gt; 0.997) for every &gamma; up to 10 J/m&sup2;: weak damping. The "
+                "readout's max &epsilon; at the current &gamma; is maximised directly.")
         self.readout.object = _table([
             ("\u03b3", st.gamma, "J/m\u00b2", "w = 2\u03b3"),
             ("\u03b3c(d)", f6.gamma_c, "J/m\u00b2", "captured above, any v"),

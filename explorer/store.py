@@ -445,6 +445,8 @@ def _fig6(E, nu, rho, D, d, target) -> Fig6Data:
         tab = cohesion.fig6_table()
         g_tab = gc * (math.exp(tab.log_chi[0]) / tab.chi_c) ** 2 * 1.001
         lo = max(min(lo, 1e-4 * gc), g_tab)
+        if lo >= hi:  # weak damping: chi stays below the table over the whole range; no curve
+            return Fig6Data(gamma=np.empty(0), eps_max=np.empty(0), v_star=np.empty(0), gamma_c=gc)
     g = np.geomspace(lo, hi, N_FIG6)
     e, vs = cohesion.fig6(g, d=d, method="table", **kw)
     return Fig6Data(gamma=g, eps_max=np.asarray(e, float), v_star=np.asarray(vs, float), gamma_c=gc)

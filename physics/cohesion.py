@@ -756,14 +756,22 @@ class Fig6Table:
     def __call__(self, chi_):
         """Interpolated ``(eps_max, beta_star)``: cubic in ``ln chi`` over the table, linear in ``chi``
         to ``eps_max = 0`` between the last tabulated point and ``chi_c``; 0 and nan at ``chi >= chi_c``.
+        Below the table (weak damping: ``1 - eps_max`` < 2.6e-3 there, with no clean power law to
+        extrapolate: its local exponent still drifts, 0.314 at 1e-9 and 0.310 at 1e-11) each point is
+        maximised directly by :func:`max_restitution` (about 0.6 s each).
         """
         from scipy.interpolate import CubicSpline
 
         c = np.asarray(chi_, dtype=float)
         lc = np.log(np.maximum(c, 1e-300))
-        if np.any(lc < self.log_chi[0]):
-            raise ValueError(f"chi below the table range (min {math.exp(self.log_chi[0]):.3g}); "
-                             "use max_restitution directly")
+        below = lc < self.log_chi[0]
+        if np.any(below):
+            e_out, b_out = np.empty(c.shape), np.empty(c.shape)
+            if not np.all(below):
+                e_out[~below], b_out[~below] = self(c[~below])
+            for idx in zip(*np.nonzero(below)):
+                e_out[idx], b_out[idx] = max_restitution(float(c[idx]), damping=self.damping, break_at=self.break_at)
+            return e_out, b_out
         ok = self.eps_max > 0
         lx, ex, bx = self.log_chi[ok], self.eps_max[ok], self.log_beta_star[ok]
         inside = lc <= lx[-1]

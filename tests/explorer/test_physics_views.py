@@ -168,3 +168,14 @@ def test_a_view_never_switched_on_is_never_built():
     np.testing.assert_allclose(gv.src0.data["eps"][-1:], physics.restitution(
         np.array(gv.src0.data["v"][-1:]), target="plane", **{**MCC, "E": 7e9, "d": 2e-4}, method="direct"),
         rtol=1e-8)
+
+
+def test_weak_damping_below_the_fig6_table_gets_its_point_directly_and_says_why_there_is_no_curve():
+    # D = 0.1 Pa s: chi < 1e-9 (the table's start) for every gamma of the view; it once failed with
+    # "chi below the table range"
+    st = DashboardState(d=1e-4, D=0.1, gamma=10.0)
+    view = CohesionView(st)
+    c, f6, (e_now, v_star, d_c) = view.data
+    assert len(f6.gamma) == 0 and "No Fig. 6 curve" in view.alert.object
+    direct, _ = cohesion.fig6(np.array([10.0]), d=1e-4, target=st.target, E=st.E, nu=st.nu, rho=st.rho, D=0.1)
+    assert e_now == pytest.approx(float(direct[0]), abs=1e-12) and 0.997 < e_now < 1.0
