@@ -6,6 +6,7 @@ from __future__ import annotations
 import asyncio
 import contextlib
 import os
+import signal
 import socket
 import subprocess
 import sys
@@ -45,7 +46,9 @@ def served(port: int | None = None, timeout: float = 300.0, *, with_process: boo
     port = port or free_port()
     env = {**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
     argv = command(port) if command else [sys.executable, "-m", "explorer.cli", "serve", "--port", str(port)]
-    proc = subprocess.Popen(argv, cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+    # its own process group: `--num-procs N` forks N servers, and all of them are stopped below
+    proc = subprocess.Popen(argv, cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            start_new_session=True)
     url = f"http://127.0.0.1:{port}/"
     try:
         t0 = time.monotonic()
@@ -68,11 +71,29 @@ def served(port: int | None = None, timeout: float = 300.0, *, with_process: boo
                 time.sleep(0.3)  # not listening yet
         yield (url, proc) if with_process else url
     finally:
-        proc.terminate()
+        _stop_group(proc)
+
+
+def _stop_group(proc) -> None:
+    """Stop the server and every process it forked (its process group): TERM, then KILL after 10 s."""
+    try:
+        os.killpg(proc.pid, signal.SIGTERM)
+    except ProcessLookupError:
+        return
+    deadline = time.monotonic() + 10.0
+    while time.monotonic() < deadline:
         try:
-            proc.wait(10)
-        except subprocess.TimeoutExpired:
-            proc.kill()
+            os.killpg(proc.pid, 0)  # anyone of the group still there?
+        except ProcessLookupError:
+            break
+        proc.poll()  # reap the leader, so it does not linger as a zombie member
+        time.sleep(0.1)
+    else:
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+    proc.wait()
 
 
 def launch_chromium(playwright):
