@@ -42,10 +42,17 @@ def screens(url: str, browser, out) -> None:
         page.close()
 
 
-def main() -> int:
+def main(argv=None) -> int:
+    import argparse
+
     from playwright.sync_api import sync_playwright
 
-    if "--screens" in sys.argv:  # only the SCREENS pictures
+    ap = argparse.ArgumentParser(prog="python3 -m explorer.screenshots",
+                                 description="Write the dashboard's pictures in assets/ (serves the dashboard on a "
+                                             "free localhost port, photographs it with Debian's Chromium).")
+    ap.add_argument("--screens", action="store_true", help="only the first screen at each supported size")
+    args = ap.parse_args(argv)
+    if args.screens:
         out = ROOT / "assets"
         with served(timeout=240) as url, sync_playwright() as p:
             browser = launch_chromium(p)
