@@ -18,8 +18,9 @@ def pytest_addoption(parser):
 
 
 def pytest_collection_modifyitems(config, items):
-    """Cases marked ``exhaustive`` repeat a check over a long list (every payload, say); the README's
-    test command runs a representative few of them, ``--exhaustive`` all."""
+    """Cases marked ``exhaustive`` repeat a check over a long list (every payload, say), or are one
+    integration of many seconds; the README's test command runs a representative few of them,
+    ``--exhaustive`` all."""
     if config.getoption("--exhaustive"):
         return
     skip = pytest.mark.skip(reason="exhaustive case: python3 -m pytest --exhaustive (its own CI step)")

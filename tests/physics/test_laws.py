@@ -168,13 +168,16 @@ def test_dashpot_strong_damping_asymptote_force_criterion():
         assert r.eps * b**2.5 == pytest.approx(1.0, abs=5e-3 * 1e2 / b)
 
 
+@pytest.mark.exhaustive  # two integrations of the creep next to the capture group: ~20 s
 def test_dashpot_captures_with_the_overlap_criterion():
     bc = laws.DASHPOT_CAPTURE
     below = solve_reduced(bc * (1 - 2e-4), law="velocity", criterion="overlap")
     assert 0.0 < below.eps < 2e-3
     with pytest.raises(NeverSeparates, match="overlap does not return to zero"):
         solve_reduced(bc * (1 + 2e-4), law="velocity", criterion="overlap")
-    # and the API says so as a ValueError naming the law
+
+
+def test_the_api_names_the_dashpot_capture():
     with pytest.raises(ValueError, match="damping = 'mass_velocity' with criterion = 'overlap'"):
         physics.restitution([1e-4], d=1e-3, damping="mass_velocity", eta0=1e6, criterion="overlap", **MCC)
 

@@ -67,6 +67,7 @@ def test_strong_damping_asymptote_above_the_force_table():
 
 
 @pytest.mark.slow
+@pytest.mark.exhaustive  # one integration of the overlap criterion's creep at beta = 1.6e3: ~11 s
 def test_strong_damping_asymptote_above_the_overlap_table():
     e, o, t, x = (a[0] for a in master.lookup(np.array([1.6e3]), "overlap"))
     r = solve_reduced(1.6e3, criterion="overlap")
