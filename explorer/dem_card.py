@@ -4,10 +4,11 @@ The lines come from :func:`physics.dem.dem_run` for the current material, diamet
 criterion and damping law at the traced velocity (time step for velocity Verlet over ``v/10 .. 10 v``,
 relative error 1e-3). HKK (eq. 5) is LAMMPS's ``damping viscoelastic`` with D; a law that is itself a
 LAMMPS damping model gets that model, its coefficient calibrated to the law's eps at the traced v
-(the law's own parameter, found back by the root); a law with no LAMMPS model is named and refused. The card computes only while open; in a served session the computation (a bounded
-velocity-Verlet error search, ~0.5 s) runs on a worker thread and the result is applied on the
-document's next tick, so a slider move never waits for it. A refused state (a target with no DEM
-counterpart) shows the reason and keeps the last good lines.
+(the law's own parameter, found back by the root); a law with no LAMMPS model is named and refused.
+The card computes only while open; in a served session the computation (a bounded velocity-Verlet
+error search, ~0.5 s) runs on a worker thread and the result is applied on the document's next tick,
+so a slider move never waits for it. A refused state (a target with no DEM counterpart) shows the
+reason and keeps the last good lines.
 """
 
 from __future__ import annotations
@@ -117,7 +118,7 @@ class DemCard:
     @staticmethod
     def _coefficient(run) -> str:
         f = format_html
-        if run.damping == "viscoelastic" and not run.calibrated:
+        if not run.calibrated:  # D given: only eq. 5 (LAMMPS's viscoelastic) reads it
             return f"D = {f(run.D, 6)} Pa s &rarr; damping coefficient D/m<sub>eff</sub> = {f(run.coeff, 6)} 1/(m s)"
         unit = f" {html.escape(run.coeff_unit)}" if run.coeff_unit else ""
         return (f"damping {html.escape(run.damping)} with {html.escape(run.coeff_name)} = {f(run.coeff, 6)}{unit}, "

@@ -21,7 +21,7 @@ from physics import laws
 
 from . import law_store
 from .state import DashboardState, format_html, format_si
-from .views import LABELS, Dashboard, bokeh_edit, card, html_pane, pool, served_doc
+from .views import Dashboard, bokeh_edit, card, html_pane, param_text, pool, served_doc
 
 __all__ = ["LawOverlay", "PALETTE", "DASHES"]
 
@@ -128,7 +128,7 @@ class LawOverlay:
                 continue
             self.sources[name].data = {"v": np.asarray(o.v), "eps": np.asarray(o.eps)}
             r.visible = True
-            items.append(LegendItem(label=f"{o.name}: {_param_text(o.param, o.value, o.unit)}", renderers=[r]))
+            items.append(LegendItem(label=f"{o.name}: {param_text(o.param, o.value, o.unit)}", renderers=[r]))
         self.legend.items = items
         self.legend.visible = bool(items)
         self.table.object = self._table(ov)
@@ -141,13 +141,13 @@ class LawOverlay:
                 f"{format_si(ov.v)} m/s and d = {format_si(ov.d)} m ({html.escape(sel.label)}'s value there); "
                 f"what each then predicts for d = {format_si(d_small)} m at the same v:</div>")
         own = "" if math.isfinite(ov.eps_small) else f"for d = {format_si(d_small)} m its group is beyond its tables"
-        rows = [(sel.label, ", ".join(_param_text(p.name, getattr(st, p.name), p.unit) for p in sel.params),
+        rows = [(sel.label, ", ".join(param_text(p.name, getattr(st, p.name), p.unit) for p in sel.params),
                  ov.eps_small, own, True)]
         for o in ov.others:
             if o.message:
                 rows.append((o.label, "\u2014", math.nan, o.message, False))
             else:
-                rows.append((o.label, _param_text(o.param, o.value, o.unit), o.eps_small, o.note, False))
+                rows.append((o.label, param_text(o.param, o.value, o.unit), o.eps_small, o.note, False))
         dash = "\u2014"
         body = "".join(
             f"<tr{BOLD if bold else ''}><td>{html.escape(label)}</td>"
@@ -161,8 +161,3 @@ class LawOverlay:
     def close(self):
         if self._job is not None:
             self._job.close()
-
-
-def _param_text(name: str, value: float, unit: str) -> str:
-    sym = LABELS.get(name, (name,))[0]
-    return f"{sym} = {format_si(value, 4)}{' ' + unit if unit else ''}"

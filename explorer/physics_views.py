@@ -25,7 +25,7 @@ from .figure_pane import FigurePane
 from .state import DashboardState, format_html, format_si
 from .figures import legend, plot_frame
 from .theme import CARD, COLORS, CSS, INK
-from .views import bokeh_edit, html_pane, served_doc
+from .views import bokeh_edit, html_pane, param_text, served_doc
 
 __all__ = ["GravityView", "CohesionView", "GRAVITY_CAPTION", "COHESION_CAPTION"]
 
@@ -237,8 +237,7 @@ class GravityView(_PhysicsView):
         """The damping as the drop used it: the law's parameter with its unit."""
         st = self.state
         law = st.law
-        vals = ", ".join(f"{p.name} = {format_si(getattr(st, p.name))}{' ' + p.unit if p.unit else ''}"
-                         for p in law.params)
+        vals = ", ".join(param_text(p.name, getattr(st, p.name), p.unit) for p in law.params)
         return vals if st.damping == laws.DEFAULT else f"{law.label}, {vals}"
 
     def show(self, g):

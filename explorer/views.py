@@ -30,7 +30,8 @@ from .presets import PRESETS
 from .state import UNITS, DashboardState, LinkReading, format_html, format_si, parse_entry
 from .theme import CARD, COLORS, CSS, TEXT_SIZES
 
-__all__ = ["Dashboard", "LogControl", "tau_axis_range", "html_pane", "card", "served_doc", "bokeh_edit", "apply_soon"]
+__all__ = ["Dashboard", "LogControl", "tau_axis_range", "html_pane", "card", "served_doc", "bokeh_edit", "apply_soon",
+           "param_text"]
 
 LABELS = {
     "E": ("E", "Young's modulus"), "D": ("D", "damping constant"), "d": ("d", "diameter"),
@@ -38,6 +39,12 @@ LABELS = {
     "nu": ("\u03bd", "Poisson's ratio"), "eta0": ("\u03b7\u2080", "damping coefficient"),
     "eps0": ("\u03b5\u2080", "prescribed restitution coefficient"),
 }
+
+def param_text(name: str, value: float, unit: str) -> str:
+    """A law parameter as the page writes it: its symbol, 4 significant figures and its unit."""
+    sym = LABELS.get(name, (name,))[0]
+    return f"{sym} = {format_si(value, 4)}{' ' + unit if unit else ''}"
+
 
 #: Delay [ms] between sending the curves and integrating the trace (see Dashboard._schedule_trace):
 #: about the time the browser needs to receive and paint the curves.

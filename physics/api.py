@@ -191,7 +191,7 @@ def _reduced_arrays_unchecked(group: np.ndarray, law: str, criterion: str, metho
 
         form = _laws.get(law).form
         if form.table is not None:
-            if form.table != "master_tables":  # beyond a generic form's table its groups are integrated
+            if form.table != master.SPEC.name:  # beyond a generic form's table its groups are integrated
                 _check_direct_regime(group.ravel(), law, criterion, method)
             return master.lookup(group, criterion, form=form.name)
         method = "direct"  # a group free of v: one cached solve answers all
@@ -247,7 +247,7 @@ def _verlet_warn(eps, exact, dt) -> None:
 OVERLAP_DIRECT_MAX = 3e3
 TAU_DIRECT_MAX = {"DOP853": 1e10, "direct": 1e10, "RK45": 1e10, "LSODA": 1e7, "Radau": 1e7, "verlet": 1e7}
 #: Above this group the adaptive solver no longer resolves the turning point of HKK's force criterion
-#: (first missed at beta = 6.3e32): :attr:`physics.laws.ReducedForm.direct_max` of its form, where every
+#: (first missed at beta = 5.6e32): :attr:`physics.laws.ReducedForm.direct_max` of its form, where every
 #: form has its own.
 FORCE_DIRECT_MAX = _laws.FORMS["sqrt"].direct_max
 
@@ -259,7 +259,9 @@ def _check_direct_regime(flat: np.ndarray, law: str, criterion: str, method: str
     form = _laws.get(law).form
     top = float(np.max(flat))
     if alternative is None:
-        alternative = ("method = 'table' (exact asymptote eps = 5.158 beta^-5)" if form.table == "master_tables"
+        from . import master
+
+        alternative = ("method = 'table' (exact asymptote eps = 5.158 beta^-5)" if form.table == master.SPEC.name
                        else f"parameters giving a group of at most {form.direct_max:g} (a weaker damping "
                             "parameter, a larger sphere or another impact velocity)")
     if criterion == "force" and top > form.direct_max:

@@ -345,7 +345,7 @@ def solve_reduced(
         s_turn = sol.t_events[1][0]
         x_max = sol.y_events[1][0][0] / q
         t_max = s_turn**m / q
-    else:  # pragma: no cover - missed only above beta ~ 5.6e32, which physics.api refuses by name
+    else:  # pragma: no cover - missed only above the form's direct_max, which physics.api refuses by name
         raise RuntimeError("no turning point found")
     if eps > 0.5:
         one_minus = (2.0 * w_end + 0.8 * a * x_end**2.5) / (1.0 + eps)

@@ -137,7 +137,7 @@ class ReducedForm:
     direct_max : float
         Largest group integrated directly with the force criterion. Beyond it the first-touch phase is
         shorter than the adaptive solver's smallest step relative to the contact and the turning point
-        is missed; the bound is a hundredth of the first group where that happened on a scan (see
+        is missed; the bound is at most a hundredth of the first group where that happened (see
         :data:`FORMS`).
     """
 
@@ -216,8 +216,9 @@ class ReducedForm:
 
 
 #: The reduced forms of the registered laws. ``direct_max``: DOP853 at rtol 1e-13 (physics.integrate)
-#: first missed the turning point at b = 6.3e32 (sqrt), 1.0e27 (quarter) and 7.9e21 (dashpot) on a scan
-#: of 31 groups per decade-range below those (tests/physics/test_direct_bounds.py checks each bound).
+#: first missed the turning point at b = 5.6e32 (sqrt, found by the fuzz test; 6.3e32 on the scan),
+#: 1.0e27 (quarter) and 7.9e21 (dashpot) on a scan of 31 groups over the decades below those
+#: (tests/physics/test_direct_bounds.py checks each bound).
 FORMS: dict[str, ReducedForm] = {
     "sqrt": ReducedForm("sqrt", 0.5, table="master_tables", direct_max=1e30),
     "quarter": ReducedForm("quarter", 0.25, direct_max=1e25),
