@@ -683,8 +683,10 @@ class Animation:
         values = [f"T = {fr.time_unit:.3g} s" if fr.time_unit else "",
                   f"\u03b5 = {fr.eps:.3f}" if fr.eps is not None else ""]
         self.values_label.text = "   ".join(v for v in values if v)
+        # the factor itself is in the title and the axis label (drawn on the canvas): a caption whose
+        # text changes with it would re-render and re-lay out the page on every release that changes it
         self.caption.text = (f"Reduced time t/T{' (T: the time unit, upper right)' if fr.time_unit else ''}; "
-                             f"{who}. Overlap and gap drawn {fr.magnification:g}\u00d7 "
+                             f"{who}. Overlap and gap drawn magnified by the factor in the title "
                              f"(orange: in contact; hatched: the residual deformation after separation, "
                              f"dashed: outline at separation). Arrows: each body's velocity (as long as the "
                              f"radius at the impact speed). Keys: space play/pause, \u2190 \u2192 step.")

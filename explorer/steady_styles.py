@@ -7,9 +7,16 @@ fill and text colour asks for a CSS variable): each of those reads then recomput
 thirty recomputations per frame of a slider drag across the four plots that follow it. Writing a
 stylesheet only when its text differs leaves the DOM exactly as before and the style clean.
 
-:data:`STEADY_STYLES_JS` does that once per page (BokehJS's ``InlineStyleSheet`` is shared by every
-view); :func:`install` runs it when a figure is first laid out, in the served page and the static
-export alike.
+The same paint reads each glyph's CSS variables (``--bk-line-color``, ``--bk-text-color``, ...: a
+page may style glyphs by CSS) once per use, not once per glyph: a tick label's colour alone is
+asked for three times per label set, about 1,300 reads per drag frame (6 ms in this Chromium) for
+some 300 distinct ones. The reads of one synchronous paint are remembered and forgotten at its end
+(a microtask) and at every stylesheet write: within one paint nothing else can change a style, so
+every read gives what ``getComputedStyle`` would.
+
+:data:`STEADY_STYLES_JS` does both once per page (BokehJS's ``InlineStyleSheet`` and
+``VisualProperties`` are shared by every view); :func:`install` runs it when a figure is first laid
+out, in the served page and the static export alike.
 """
 
 from __future__ import annotations
@@ -18,16 +25,37 @@ from bokeh.models import CustomJS
 
 __all__ = ["STEADY_STYLES_JS", "install"]
 
-#: JS (CustomJS body): wrap ``InlineStyleSheet._update`` of BokehJS's ``core/dom`` so that a write of
-#: the text the stylesheet already holds is skipped (once per page; ``window.__hkk_style_writes``
-#: counts the writes made, for the tests).
+#: JS (CustomJS body), once per page: wrap ``InlineStyleSheet._update`` of BokehJS's ``core/dom`` so
+#: that a write of the text the stylesheet already holds is skipped, and ``VisualProperties.
+#: _get_css_value`` of ``core/visuals/visual`` so that one paint reads each CSS variable of each view
+#: once. ``window.__hkk_style_writes`` and ``window.__hkk_css_reads`` count the writes made and the
+#: computed-style reads made, for the tests.
 STEADY_STYLES_JS = """
 const proto = Bokeh.require('core/dom').InlineStyleSheet.prototype;
+const visual = Bokeh.require('core/visuals/visual').VisualProperties.prototype;
 if (!proto.__hkk_steady) {
+  const memo = new Map();  // view element -> (CSS variable -> value), for one synchronous paint
+  let pending = false;
+  const forget = () => { memo.clear(); pending = false; };
   const write = proto._update;
   window.__hkk_style_writes = 0;
+  window.__hkk_css_reads = 0;
   proto._update = function (css) {
-    if (this.el.textContent !== css) { window.__hkk_style_writes += 1; write.call(this, css); }
+    if (this.el.textContent !== css) { window.__hkk_style_writes += 1; memo.clear(); write.call(this, css); }
+  };
+  const read = visual._get_css_value;
+  visual._get_css_value = function (name) {
+    const el = this.obj.el, key = this.css_prefix + name;
+    let seen = memo.get(el);
+    if (seen === undefined) { seen = new Map(); memo.set(el, seen); }
+    let value = seen.get(key);
+    if (value === undefined) {
+      window.__hkk_css_reads += 1;
+      value = read.call(this, name);
+      seen.set(key, value);
+      if (!pending) { pending = true; queueMicrotask(forget); }
+    }
+    return value;
   };
   proto.__hkk_steady = true;
 }

@@ -12,7 +12,7 @@ import warnings
 import numpy as np
 import pytest
 from bokeh.document import Document
-from bokeh.models import ColumnDataSource, GlyphRenderer
+from bokeh.models import ColumnDataSource, Div, GlyphRenderer
 from bokeh.util.warnings import BokehUserWarning
 
 import physics
@@ -124,3 +124,19 @@ def test_the_energy_bars_off_screen_keep_their_title_until_they_are_back():
     eps = float(an.data.eps)
     assert an.energy_fig.title.text != title0 and f"{eps ** 2:.3f}" in an.energy_fig.title.text
     assert an.eps2_span.location == pytest.approx(eps**2)
+
+
+def test_a_new_magnification_changes_the_canvas_texts_only():
+    """The overlap's drawing factor changes with the collision: the title and the axis label (drawn on the
+    canvas) say it; no HTML text of the animation changes with it (a Div whose text changes is rendered
+    again and lays out the page again)."""
+    an = animation.Animation(_trace("plane", v=0.1), "plane", d=1e-3)
+    m0 = an.data.magnification
+    seen = _events(an.layout)
+    an.update(_trace("plane", v=3.0), "plane", d=1e-3)  # a larger overlap: a smaller factor
+    assert an.data.magnification != m0
+    assert f"\u00d7 {an.data.magnification:g}" in an.fig.title.text
+    assert f"\u00d7 {an.data.magnification:g}" in an.fig.xaxis[0].axis_label
+    divs = {m for m in an.layout.select({"type": Div})}
+    assert divs, "the animation has its caption"
+    assert not [(m.name, attr) for m, attr in seen if m in divs], seen

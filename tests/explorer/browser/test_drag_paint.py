@@ -94,3 +94,50 @@ def test_a_drag_frame_recomputes_the_page_style_a_few_times_only(dragged):
     # curves' own boxes) rewrites its position. Rewriting the unchanged ones too gave ~34 per frame.
     assert recalcs <= 12 * N, recalcs / N
     assert 0 <= counts["style_writes"] <= 20 * N, counts["style_writes"] / N
+
+
+#: Count every CSS-variable lookup BokehJS's visuals make from now on (window.__hkk_css_calls), on top of
+#: the page's own wrapper (which counts the computed-style reads it lets through: window.__hkk_css_reads).
+COUNT_CSS = """() => { const visual = Bokeh.require('core/visuals/visual').VisualProperties.prototype;
+  if (!visual.__hkk_calls_counted) {
+    const f = visual._get_css_value;
+    visual._get_css_value = function (name) { window.__hkk_css_calls += 1; return f.call(this, name); };
+    visual.__hkk_calls_counted = true;
+  }
+  window.__hkk_css_calls = 0; return window.__hkk_css_reads === undefined ? NaN : window.__hkk_css_reads; }"""
+
+
+def test_a_drag_frame_reads_each_css_variable_once_per_paint(dragged, app_page):
+    reads0 = app_page.evaluate(COUNT_CSS)
+    dragged()
+    calls = app_page.evaluate("() => window.__hkk_css_calls")
+    reads = app_page.evaluate("() => window.__hkk_css_reads") - reads0  # NaN: reads are not remembered
+    # each glyph's colour, alpha and width (a tick label's colour three times per label set): ~1,300
+    # lookups per frame for the four plots that follow, of which ~55 % are distinct within one paint
+    assert calls >= 400 * N, calls / N
+    assert 0 < reads <= 0.7 * calls, (reads / N, calls / N)
+
+
+#: An axis's line colour from CSS, read twice: the page's style sets the variable in between.
+CSS_FRESH = """async () => { const axis = Bokeh.index.query_one(v => v.visuals && v.visuals.axis_line
+                                                     && typeof v.visuals.axis_line._get_css_value === 'function');
+  const line = axis.visuals.axis_line, read = () => line._get_css_value('line-color');
+  const first = read();
+  document.documentElement.style.setProperty('--bk-axis-line-color', 'rgb(255, 0, 0)');
+  const same_task = read();
+  await new Promise(r => setTimeout(r, 0));
+  const later = read();
+  document.documentElement.style.removeProperty('--bk-axis-line-color');
+  await new Promise(r => setTimeout(r, 0));
+  return [first, same_task, later, read()]; }"""
+
+
+def test_remembered_css_reads_end_with_the_paint(app_page, server_url):
+    """A CSS variable the page sets takes effect from the next paint on: nothing is remembered past the
+    synchronous run that read it."""
+    app_page.goto(server_url)
+    wait_for_curves(app_page)
+    first, same_task, later, back = app_page.evaluate(CSS_FRESH)
+    assert first == "" and same_task == ""  # one paint sees one style
+    assert later.strip() == "rgb(255, 0, 0)"
+    assert back == ""
