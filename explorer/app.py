@@ -22,7 +22,7 @@ from explorer.downloads import DataDownloads  # noqa: E402
 from explorer.physics_views import CohesionView, GravityView  # noqa: E402
 from explorer.size_map import SizeMap  # noqa: E402
 from explorer.links import bind_location  # noqa: E402
-from explorer.memory import release_soon, settle  # noqa: E402
+from explorer.memory import session_closed, session_opened, settle  # noqa: E402
 from explorer.state import DashboardState  # noqa: E402
 from explorer.tour import TourPanel, apply_step  # noqa: E402
 from explorer.transport import configure as configure_transport  # noqa: E402
@@ -155,8 +155,9 @@ def create_app(state: DashboardState | None = None) -> pn.viewable.Viewable:
     if pn.state.curdoc is not None and pn.state.curdoc.session_context is not None:
         def destroyed(_ctx):
             close_page(root)
-            release_soon()  # the session's models are freed, and their memory returned, once it is gone
+            session_closed()  # the session's models are freed, and their memory returned, once it is gone
 
+        session_opened()
         pn.state.on_session_destroyed(destroyed)
     return root
 

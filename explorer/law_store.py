@@ -28,7 +28,8 @@ from physics.geometry import target_geometry
 from .store import TRACE_RTOL, CurveData, PointData, TraceData, quantise, trace_data
 
 __all__ = ["GROUP_GRID", "N_LAW", "FLAT_V", "SMALL_GROUP", "SIZE_RATIO", "curves", "point", "is_lookup",
-           "trace", "trace_with_energy", "OverlayLaw", "Overlay", "overlay", "values_key", "calibrated", "pool_kw", "check_tabulated"]
+           "trace", "trace_with_energy", "OverlayLaw", "Overlay", "overlay", "values_key", "calibrated", "pool_kw", "check_tabulated",
+           "clear_caches"]
 
 #: Group range of a law's curve grid: from deep in the small-damping regime up to the top of its
 #: master table (capped), where eps has fallen to a few per cent or less.
@@ -293,3 +294,16 @@ def calibrated(*, name: str, damping: str, criterion: str = "force", E, nu, rho,
     g = target_geometry(target, E=q(E), nu=q(nu), rho=q(rho), d=q(d))
     eps = _eps_at(src, g, src.check(dict(values)), q(v), criterion)
     return dict(calibration.calibrate(law.name, eps, g, q(v), criterion).values)
+
+
+#: This module's result caches (the LRU functions above), for :func:`clear_caches`.
+_CACHES = (_curves, _point, _trace, _overlay)
+
+
+def clear_caches() -> int:
+    """Empty this module's result caches; returns the number of entries dropped (as
+    :func:`explorer.store.clear_caches`)."""
+    n = sum(f.cache_info().currsize for f in _CACHES)
+    for f in _CACHES:
+        f.cache_clear()
+    return n

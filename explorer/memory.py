@@ -12,17 +12,25 @@ session's garbage. Measured on a served dashboard: 10 sessions closed, 48 of tho
 (+50 MB). So ``explorer serve`` runs its server process with ``PYTHONMALLOC=malloc``
 (:func:`serve_with_system_malloc`): every object comes from glibc, whose free pages the trim hands
 back wherever they lie (the same 10 sessions: +6 % of the idle memory).
+
+The result caches the sessions of a process share (:data:`RESULT_CACHES`) serve their hits while
+any session is open; once the last one is gone they serve nobody, and their entries, made among the
+sessions' now freed memory, would keep the pages around them. So the release that follows the last
+session's destroy hook empties them too (:func:`release`), and the process's memory returns to
+what it held before its first session: a class keeps its cache hits for as long as it stays.
 """
 
 from __future__ import annotations
 
 import ctypes
 import gc
+import importlib
 import os
 import platform
 import sys
 
-__all__ = ["RELEASE_DELAY_S", "release", "release_soon", "settle", "serve_with_system_malloc"]
+__all__ = ["RELEASE_DELAY_S", "RESULT_CACHES", "release", "release_soon", "settle", "serve_with_system_malloc",
+           "session_opened", "session_closed", "open_sessions", "clear_result_caches"]
 
 #: Quiet time [s] after the last session's destroy hook before the release: sessions closing
 #: together share one release, after the last of them (a release in the middle of them returns
@@ -36,7 +44,33 @@ RELEASE_MAX_WAIT_S = 10.0
 #: after the last hook, back near idle after a release some seconds later).
 RELEASE_AGAIN_S = 8.0
 
+#: Modules holding result caches shared by a process's sessions, each with ``clear_caches() -> int``
+#: (entries dropped): emptied by the release after the last session of the process is gone.
+RESULT_CACHES = ("explorer.store", "explorer.law_store", "explorer.pool")
+
 _PENDING = {"handle": None, "since": 0.0, "again": None}
+_SESSIONS = {"open": 0}
+
+
+def session_opened() -> None:
+    """A served session's page is built (its destroy hook will call :func:`session_closed`)."""
+    _SESSIONS["open"] += 1
+
+
+def session_closed() -> None:
+    """A served session is destroyed: its memory is released soon (:func:`release_soon`)."""
+    _SESSIONS["open"] -= 1
+    release_soon()
+
+
+def open_sessions() -> int:
+    """Served sessions of this process whose destroy hook has not run yet."""
+    return _SESSIONS["open"]
+
+
+def clear_result_caches() -> int:
+    """Empty every cache of :data:`RESULT_CACHES`; returns the number of entries dropped."""
+    return sum(importlib.import_module(name).clear_caches() for name in RESULT_CACHES)
 
 
 def _trims() -> bool:
@@ -45,9 +79,12 @@ def _trims() -> bool:
 
 
 def release() -> None:
-    """Collect unreachable cycles now and return the freed heap to the system (glibc)."""
+    """Collect unreachable cycles now and return the freed heap to the system (glibc); with no
+    session open in this process, empty the shared result caches first (:data:`RESULT_CACHES`)."""
     _PENDING["handle"] = None
     _PENDING["again"] = None
+    if _SESSIONS["open"] == 0:
+        clear_result_caches()
     gc.collect()
     if _trims():
         ctypes.CDLL(None).malloc_trim(0)

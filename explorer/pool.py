@@ -27,7 +27,8 @@ import threading
 from . import transport
 
 __all__ = ["DEADLINE_S", "BUSY_AFTER_S", "DEFAULT_WORKERS", "configure", "workers", "start", "submit", "shutdown",
-           "Latest", "StillComputing"]
+           "Latest", "StillComputing",
+           "cached_results", "clear_caches"]
 
 #: Every request the dashboard sends to the pool answers or is refused within this time [s] (2 s
 #: from the release, with the time the release and the answer take to travel).
@@ -152,6 +153,15 @@ def submit(fn, /, **kwargs) -> cf.Future:
 def cached_results() -> int:
     """Number of results held in this process's cache (bounded by :data:`RESULT_CACHE_ITEMS`)."""
     return len(_RESULTS)
+
+
+def clear_caches() -> int:
+    """Empty this process's result cache; returns the number of results dropped (as
+    :func:`explorer.store.clear_caches`)."""
+    with _LOCK:
+        n = len(_RESULTS)
+        _RESULTS.clear()
+    return n
 
 
 def shutdown() -> None:

@@ -34,7 +34,7 @@ from .presets import DEFAULT_PRESET, PRESETS
 __all__ = [
     "CurveData", "PointData", "TraceData", "CANONICAL_V", "curves", "point", "trace", "trace_from_table", "trace_data",
     "curve_shift", "quantise", "energy", "ENERGY_RTOL", "gravity_view", "cohesion_curve", "fig6_curve",
-    "fig6_point", "cohesion_view",
+    "fig6_point", "cohesion_view", "clear_caches",
 ]
 
 #: Canonical impact velocities [m/s] of the MCC preset (free sphere, d = 100 um): beta from 1e-3 to 100
@@ -477,3 +477,19 @@ def cohesion_view(*, E, nu, rho, D, d, target, gamma) -> tuple:
     """Everything the cohesion view draws: ``(cohesion_curve, fig6_curve, fig6_point)`` (cached)."""
     kw = dict(E=E, nu=nu, rho=rho, D=D, d=d, target=target)
     return cohesion_curve(**kw, gamma=gamma), fig6_curve(**kw), fig6_point(**kw, gamma=gamma)
+
+
+#: This module's result caches (the LRU functions above), for :func:`clear_caches`.
+_CACHES = (_curves, _point, _trace, _energy, _gravity_view, _cohesion_curve, _fig6, _fig6_point)
+
+
+def clear_caches() -> int:
+    """Empty this module's result caches; returns the number of entries dropped.
+
+    A serving process calls it once its last session is gone (:func:`explorer.memory.release`):
+    entries made during the sessions would otherwise pin the heap pages around them.
+    """
+    n = sum(f.cache_info().currsize for f in _CACHES)
+    for f in _CACHES:
+        f.cache_clear()
+    return n
