@@ -29,7 +29,7 @@ from .store import TRACE_RTOL, CurveData, PointData, TraceData, quantise, trace_
 
 __all__ = ["GROUP_GRID", "N_LAW", "FLAT_V", "SMALL_GROUP", "SIZE_RATIO", "curves", "point", "is_lookup",
            "trace", "trace_with_energy", "OverlayLaw", "Overlay", "overlay", "values_key", "calibrated", "pool_kw", "check_tabulated",
-           "clear_caches"]
+           "clear_caches", "cached_entries"]
 
 #: Group range of a law's curve grid: from deep in the small-damping regime up to the top of its
 #: master table (capped), where eps has fallen to a few per cent or less.
@@ -303,7 +303,12 @@ _CACHES = (_curves, _point, _trace, _overlay)
 def clear_caches() -> int:
     """Empty this module's result caches; returns the number of entries dropped (as
     :func:`explorer.store.clear_caches`)."""
-    n = sum(f.cache_info().currsize for f in _CACHES)
+    n = cached_entries()
     for f in _CACHES:
         f.cache_clear()
     return n
+
+
+def cached_entries() -> int:
+    """Entries held in this module's result caches."""
+    return sum(f.cache_info().currsize for f in _CACHES)

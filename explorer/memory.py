@@ -30,7 +30,8 @@ import platform
 import sys
 
 __all__ = ["RELEASE_DELAY_S", "RESULT_CACHES", "release", "release_soon", "settle", "serve_with_system_malloc",
-           "session_opened", "session_closed", "open_sessions", "clear_result_caches"]
+           "session_opened", "session_closed", "open_sessions", "cached_result_entries",
+           "clear_result_caches"]
 
 #: Quiet time [s] after the last session's destroy hook before the release: sessions closing
 #: together share one release, after the last of them (a release in the middle of them returns
@@ -45,7 +46,8 @@ RELEASE_MAX_WAIT_S = 10.0
 RELEASE_AGAIN_S = 8.0
 
 #: Modules holding result caches shared by a process's sessions, each with ``clear_caches() -> int``
-#: (entries dropped): emptied by the release after the last session of the process is gone.
+#: (entries dropped) and ``cached_entries() -> int``: emptied by the release after the last session
+#: of the process is gone.
 RESULT_CACHES = ("explorer.store", "explorer.law_store", "explorer.pool")
 
 _PENDING = {"handle": None, "since": 0.0, "again": None}
@@ -66,6 +68,11 @@ def session_closed() -> None:
 def open_sessions() -> int:
     """Served sessions of this process whose destroy hook has not run yet."""
     return _SESSIONS["open"]
+
+
+def cached_result_entries() -> int:
+    """Entries held in the caches of :data:`RESULT_CACHES`."""
+    return sum(importlib.import_module(name).cached_entries() for name in RESULT_CACHES)
 
 
 def clear_result_caches() -> int:

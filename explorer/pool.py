@@ -28,7 +28,7 @@ from . import transport
 
 __all__ = ["DEADLINE_S", "BUSY_AFTER_S", "DEFAULT_WORKERS", "configure", "workers", "start", "submit", "shutdown",
            "Latest", "StillComputing",
-           "cached_results", "clear_caches"]
+           "cached_entries", "clear_caches"]
 
 #: Every request the dashboard sends to the pool answers or is refused within this time [s] (2 s
 #: from the release, with the time the release and the answer take to travel).
@@ -150,7 +150,7 @@ def submit(fn, /, **kwargs) -> cf.Future:
     return fut
 
 
-def cached_results() -> int:
+def cached_entries() -> int:
     """Number of results held in this process's cache (bounded by :data:`RESULT_CACHE_ITEMS`)."""
     return len(_RESULTS)
 

@@ -34,7 +34,7 @@ from .presets import DEFAULT_PRESET, PRESETS
 __all__ = [
     "CurveData", "PointData", "TraceData", "CANONICAL_V", "curves", "point", "trace", "trace_from_table", "trace_data",
     "curve_shift", "quantise", "energy", "ENERGY_RTOL", "gravity_view", "cohesion_curve", "fig6_curve",
-    "fig6_point", "cohesion_view", "clear_caches",
+    "fig6_point", "cohesion_view", "clear_caches", "cached_entries",
 ]
 
 #: Canonical impact velocities [m/s] of the MCC preset (free sphere, d = 100 um): beta from 1e-3 to 100
@@ -489,7 +489,12 @@ def clear_caches() -> int:
     A serving process calls it once its last session is gone (:func:`explorer.memory.release`):
     entries made during the sessions would otherwise pin the heap pages around them.
     """
-    n = sum(f.cache_info().currsize for f in _CACHES)
+    n = cached_entries()
     for f in _CACHES:
         f.cache_clear()
     return n
+
+
+def cached_entries() -> int:
+    """Entries held in this module's result caches."""
+    return sum(f.cache_info().currsize for f in _CACHES)

@@ -73,7 +73,7 @@ def test_release_soon_schedules_one_release_for_many_sessions():
 
 
 def _cached_entries() -> int:
-    return store._curves.cache_info().currsize + store._point.cache_info().currsize + pool.cached_results()
+    return memory.cached_result_entries()
 
 
 def _fill_caches(E: float) -> None:
@@ -117,6 +117,7 @@ def test_clear_result_caches_empties_every_module_listed():
                      values={"eta0": 1e-3})
     dropped = memory.clear_result_caches()
     assert dropped >= 4
+    assert memory.cached_result_entries() == 0
     for name in memory.RESULT_CACHES:
         assert importlib.import_module(name).clear_caches() == 0, name
 

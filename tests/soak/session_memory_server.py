@@ -3,8 +3,9 @@
 Run as ``python3 tests/soak/session_memory_server.py serve --port PORT``. Two changes to the real
 command, both for the test only: Bokeh checks for closed sessions every 0.5 s instead of every 17 s
 (and destroys them 0.5 s after their connection went, instead of 15 s), and ``/alive`` answers with
-JSON: the number of sessions the server holds and, with ``?count=1``, the dashboards and Bokeh
-documents still alive after a garbage collection. Nothing of this ships with the package.
+JSON: the number of sessions the server holds, the entries of its shared result caches and, with
+``?count=1``, the dashboards and Bokeh documents still alive after a garbage collection. Nothing of
+this ships with the package.
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ import panel as pn  # noqa: E402
 from bokeh.document import Document  # noqa: E402
 from tornado.web import RequestHandler  # noqa: E402
 
-from explorer import app, cli, memory  # noqa: E402
+from explorer import cli, memory  # noqa: E402
 from explorer.views import Dashboard  # noqa: E402
 
 #: Bokeh's closed-session check period and the time a session outlives its connection [ms].
@@ -28,11 +29,12 @@ CLEANUP_MS = 500
 
 
 class Alive(RequestHandler):
-    """``GET /alive[?count=1]``: ``{"sessions": n[, "dashboards": n, "documents": n]}``."""
+    """``GET /alive[?count=1]``: ``{"sessions": n, "cached": n[, "dashboards": n, "documents": n]}``."""
 
     def get(self):
         contexts = [c for c in self.application._applications.values()]
-        out = {"sessions": sum(len(list(c.sessions)) for c in contexts), **CALLS}
+        out = {"sessions": sum(len(list(c.sessions)) for c in contexts), "cached": memory.cached_result_entries(),
+               **CALLS}
         if self.get_argument("count", ""):
             gc.collect()
             objs = gc.get_objects()
@@ -61,7 +63,7 @@ def _counted(name, fn):
     return counted
 
 
-app.release_soon = _counted("release_soon", app.release_soon)
+memory.release_soon = _counted("release_soon", memory.release_soon)
 memory.release = _counted("release", memory.release)
 
 if __name__ == "__main__":

@@ -55,8 +55,9 @@ def _use(client: BokehClient, k: int) -> None:
     client.run_until(lambda: False, 0.5)
 
 
-def _sessions(url: str, n: int, threads: int) -> None:
-    """Open ``n`` sessions in ``threads`` threads, all open together, use each, then close them all."""
+def _sessions(url: str, n: int, threads: int, during=None) -> None:
+    """Open ``n`` sessions in ``threads`` threads, all open together, use each, then close them all
+    (``during()`` is called once all are open and used, before they close)."""
     errors, opened = [], []
     both_open = threading.Barrier(threads)
 
@@ -72,6 +73,8 @@ def _sessions(url: str, n: int, threads: int) -> None:
             errors.append(exc)
         finally:
             try:
+                if both_open.wait(180) == 0 and during is not None:
+                    during()
                 both_open.wait(180)
             except threading.BrokenBarrierError:
                 pass
@@ -102,8 +105,9 @@ def test_closed_sessions_free_their_dashboards_and_memory(server):
     warm = _alive(url, count=True)
     assert warm["dashboards"] == 0, f"{warm['dashboards']} dashboards of closed warm-up sessions are alive"
     idle = rss_mb(proc.pid)
+    during = []
 
-    _sessions(url, SESSIONS, THREADS)
+    _sessions(url, SESSIONS, THREADS, during=lambda: during.append(_alive(url)))
     peak = rss_mb(proc.pid)
     _all_closed(url)
     t_end = time.monotonic() + RSS_WITHIN_S
@@ -112,6 +116,9 @@ def test_closed_sessions_free_their_dashboards_and_memory(server):
     left = _alive(url, count=True)
     assert left["release"] > warm["release"], f"no release after the sessions closed: {left}"
     assert left["dashboards"] == 0, f"{left['dashboards']} of {SESSIONS} closed sessions' dashboards are alive"
+    # the shared result caches serve their hits while sessions are open, and are emptied after the last
+    assert during and during[0]["cached"] > 0, f"no cached results while {SESSIONS} sessions were open: {during}"
+    assert left["cached"] == 0, f"{left['cached']} cached results kept after every session closed: {left}"
     assert left["documents"] <= warm["documents"], f"Bokeh documents alive: {warm['documents']} -> {left['documents']}"
     assert after <= idle * (1 + RSS_TOLERANCE), (
         f"server RSS {after:.0f} MB after {SESSIONS} sessions closed, warmed idle {idle:.0f} MB "
