@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from bokeh.models import Arrow, ColumnDataSource, HoverTool, Label, Legend, NormalHead, Range1d, Span
 from bokeh.plotting import figure
 
-from . import steady_styles
+from . import local_drag, steady_styles
 from .layout import PLOT_BASIS, dodge_legend, flex_item
 from .theme import COLORS, GRID, GRID_PROJECTOR, INK, PLOT_BG, PLOT_OUTLINE, TEXT_SIZES
 
@@ -64,6 +64,7 @@ def plot_frame(**kw):
     f.title.text_color = INK
     dress(f)
     steady_styles.install(f)  # its paints rewrite no unchanged stylesheet (the page's style stays clean)
+    local_drag.install(f)  # the page's slider drags reach the server at their release only
     return f
 
 

@@ -1,0 +1,51 @@
+"""A slider's drag stays in the browser; its release tells the server where it ended.
+
+The page follows a drag by itself (:mod:`explorer.clientside`: the Table II rescale, the trace and
+the animation from the tables) and the server recomputes on ``value_throttled`` only. BokehJS
+would still send the server every ``value`` of the drag, one message per frame: the server parses
+it and Panel runs its widget machinery for it (about 5 ms of server CPU per frame measured, so a
+class of students dragging at 60 frames a second would keep a core busy for nothing).
+
+:data:`LOCAL_DRAG_JS` changes BokehJS's slider view once per page: a ``slide`` sets ``value`` in
+the browser only (``{sync: false}``: every callback of the page runs as before), and the ``change``
+that ends it (release, key press, click on the bar: noUiSlider ends each of them so) sends the final
+``value`` and then ``value_throttled``, as a drag did before. The server's record of the slider is
+therefore the browser's after every release. ``window.__hkk_local_slides`` counts the slides kept in
+the browser, for the tests.
+"""
+
+from __future__ import annotations
+
+from bokeh.models import CustomJS
+
+__all__ = ["LOCAL_DRAG_JS", "install"]
+
+#: JS (CustomJS body): wrap ``_slide`` and ``_change`` of BokehJS's ``AbstractSliderView`` (once per page).
+LOCAL_DRAG_JS = """
+const view = Bokeh.require('models/widgets/sliders/abstract_slider').AbstractSliderView.prototype;
+if (!view.__hkk_local) {
+  window.__hkk_local_slides = 0;
+  view._slide = function (values) {
+    window.__hkk_local_slides += 1;
+    this.__hkk_slid = true;
+    this.model.setv({value: this._calc_from(values)}, {sync: false});
+  };
+  const change = view._change;
+  view._change = function (values) {
+    if (this.__hkk_slid) {
+      this.__hkk_slid = false;
+      const value = this._calc_from(values);
+      this.model.setv({value}, {sync: false});
+      // the server has seen none of the drag: the value it ends on goes first, then the release
+      this.model._push_changes([[this.model.properties.value, undefined, value]], true);
+    }
+    change.call(this, values);
+  };
+  view.__hkk_local = true;
+}
+"""
+
+
+def install(model) -> None:
+    """Run :data:`LOCAL_DRAG_JS` once ``model`` (a figure: any laid-out one of the page will do) is laid out."""
+    model.js_on_change("inner_width", CustomJS(code=LOCAL_DRAG_JS))

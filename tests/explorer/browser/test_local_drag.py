@@ -1,0 +1,75 @@
+"""A slider dragged with the mouse: the page follows every frame, the server hears of the release only.
+
+The drag's frames are drawn in the browser (the curves rescale, the trace follows); the server
+recomputes on the release. So the websocket carries nothing while the handle moves, and at the
+release the slider's final ``value`` and its ``value_throttled``; the server's curves then are those
+of the released value.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import pytest
+
+from explorer.serving import wait_for_curves
+
+pytestmark = pytest.mark.ui
+
+HANDLE = """() => { for (const m of Bokeh.documents[0].all_models) { if (m.type === 'Slider'
+  && String(m.title).startsWith('E [')) { const v = Bokeh.index.query_one(w => w.model === m);
+    const h = v.shadow_el.querySelector('.noUi-handle').getBoundingClientRect();
+    const bar = v.shadow_el.querySelector('.noUi-target').getBoundingClientRect();
+    return {id: m.id, x: h.x + h.width / 2, y: h.y + h.height / 2, w: bar.width, value: m.value}; } } return null; }"""
+
+
+def _sent_slider_changes(frames, slider_id):
+    """(attr, value) of every change of the slider in the page's sent websocket frames."""
+    out = []
+    for text in frames:
+        try:
+            msg = json.loads(text)
+        except (TypeError, ValueError):
+            continue
+        for ev in msg.get("events", []) if isinstance(msg, dict) else []:
+            if ev.get("kind") == "ModelChanged" and ev.get("model", {}).get("id") == slider_id:
+                out.append((ev["attr"], ev["new"]))
+    return out
+
+
+def test_a_mouse_drag_is_sent_at_its_release_only(app_page, server_url):
+    sent = []
+    app_page.on("websocket", lambda ws: ws.on("framesent", lambda f: sent.append(f)))
+    app_page.set_viewport_size({"width": 1500, "height": 1100})
+    app_page.goto(server_url)
+    wait_for_curves(app_page)
+    app_page.wait_for_timeout(500)
+    h = app_page.evaluate(HANDLE)
+    curves0 = app_page.evaluate("() => Array.from(Bokeh.documents[0].get_model_by_name('curves').data.v)")
+    sent.clear()
+    app_page.mouse.move(h["x"], h["y"])
+    app_page.mouse.down()
+    steps = 12
+    for i in range(1, steps + 1):
+        app_page.mouse.move(h["x"] + 0.25 * h["w"] * i / steps, h["y"])
+        app_page.wait_for_timeout(30)
+    moved = app_page.evaluate("""() => [window.__hkk_local_slides,
+        Array.from(Bokeh.documents[0].get_model_by_name('curves').data.v)]""")
+    during = _sent_slider_changes(sent, h["id"])
+    app_page.mouse.up()
+    # the server answers the release with the exact curves of the rounded value (base source: E)
+    app_page.wait_for_function("""([E0]) => { const b = Bokeh.documents[0].get_model_by_name('curve_base');
+        return b && Math.abs(b.data.E[0] / E0 - 1) > 1e-3; }""", arg=[10 ** h["value"]])
+    after = _sent_slider_changes(sent, h["id"])
+    slides, curves_moved = moved
+    assert during == [], during  # the server heard nothing while the handle moved
+    assert curves_moved != curves0  # ... and the page followed it
+    assert slides >= steps // 2, slides  # ... frame by frame
+    attrs = [a for a, _ in after]
+    assert attrs == ["value", "value_throttled"], after
+    released = after[-1][1]
+    assert after[0][1] == released and released > h["value"] + 0.05
+    E = app_page.evaluate("() => Bokeh.documents[0].get_model_by_name('curve_base').data.E[0]")
+    assert math.isclose(E, float(f"{10 ** released:.3g}"), rel_tol=1e-12)
+    assert not app_page.errors, app_page.errors
