@@ -9,7 +9,8 @@ class of students dragging at 60 frames a second would keep a core busy for noth
 :data:`LOCAL_DRAG_JS` changes BokehJS's slider view once per page: a ``slide`` sets ``value`` in
 the browser only (``{sync: false}``: every callback of the page runs as before), and the ``change``
 that ends it (release, key press, click on the bar: noUiSlider ends each of them so) sends the final
-``value`` and then ``value_throttled``, as a drag did before. The server's record of the slider is
+``value`` and ``value_throttled`` together, in one message (the server handles one where a drag's
+last frame and its release made two). The server's record of the slider is
 therefore the browser's after every release. ``window.__hkk_local_slides`` counts the slides kept in
 the browser, for the tests.
 """
@@ -32,14 +33,14 @@ if (!view.__hkk_local) {
   };
   const change = view._change;
   view._change = function (values) {
-    if (this.__hkk_slid) {
-      this.__hkk_slid = false;
-      const value = this._calc_from(values);
-      this.model.setv({value}, {sync: false});
-      // the server has seen none of the drag: the value it ends on goes first, then the release
-      this.model._push_changes([[this.model.properties.value, undefined, value]], true);
-    }
-    change.call(this, values);
+    if (!this.__hkk_slid) { change.call(this, values); return; }
+    this.__hkk_slid = false;
+    const value = this._calc_from(values);
+    this.model.setv({value, value_throttled: value}, {sync: false});
+    // the server has seen none of the drag: the value it ends on and the release, in one message
+    const {properties} = this.model;
+    this.model._push_changes([[properties.value, undefined, value],
+                              [properties.value_throttled, undefined, value]], true);
   };
   view.__hkk_local = true;
 }

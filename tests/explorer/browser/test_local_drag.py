@@ -2,8 +2,8 @@
 
 The drag's frames are drawn in the browser (the curves rescale, the trace follows); the server
 recomputes on the release. So the websocket carries nothing while the handle moves, and at the
-release the slider's final ``value`` and its ``value_throttled``; the server's curves then are those
-of the released value.
+release one message with the slider's final ``value`` and its ``value_throttled``; the server's
+curves then are those of the released value.
 """
 
 from __future__ import annotations
@@ -25,22 +25,28 @@ HANDLE = """() => { for (const m of Bokeh.documents[0].all_models) { if (m.type 
 
 
 def _sent_slider_changes(frames, slider_id):
-    """(attr, value) of every change of the slider in the page's sent websocket frames."""
+    """The page's sent websocket messages that change the slider: one list of (attr, value) per message."""
     out = []
     for text in frames:
         try:
             msg = json.loads(text)
         except (TypeError, ValueError):
             continue
-        for ev in msg.get("events", []) if isinstance(msg, dict) else []:
-            if ev.get("kind") == "ModelChanged" and ev.get("model", {}).get("id") == slider_id:
-                out.append((ev["attr"], ev["new"]))
+        evs = [(ev["attr"], ev["new"]) for ev in (msg.get("events", []) if isinstance(msg, dict) else [])
+               if ev.get("kind") == "ModelChanged" and ev.get("model", {}).get("id") == slider_id]
+        if evs:
+            out.append(evs)
     return out
 
 
 def test_a_mouse_drag_is_sent_at_its_release_only(app_page, server_url):
-    sent = []
-    app_page.on("websocket", lambda ws: ws.on("framesent", lambda f: sent.append(f)))
+    sent, received = [], []
+
+    def on_ws(ws):
+        ws.on("framesent", lambda f: sent.append(f))
+        ws.on("framereceived", lambda f: received.append(f))
+
+    app_page.on("websocket", on_ws)
     app_page.set_viewport_size({"width": 1500, "height": 1100})
     app_page.goto(server_url)
     wait_for_curves(app_page)
@@ -48,6 +54,7 @@ def test_a_mouse_drag_is_sent_at_its_release_only(app_page, server_url):
     h = app_page.evaluate(HANDLE)
     curves0 = app_page.evaluate("() => Array.from(Bokeh.documents[0].get_model_by_name('curves').data.v)")
     sent.clear()
+    received.clear()
     app_page.mouse.move(h["x"], h["y"])
     app_page.mouse.down()
     steps = 12
@@ -66,10 +73,12 @@ def test_a_mouse_drag_is_sent_at_its_release_only(app_page, server_url):
     assert during == [], during  # the server heard nothing while the handle moved
     assert curves_moved != curves0  # ... and the page followed it
     assert slides >= steps // 2, slides  # ... frame by frame
-    attrs = [a for a, _ in after]
-    assert attrs == ["value", "value_throttled"], after
-    released = after[-1][1]
-    assert after[0][1] == released and released > h["value"] + 0.05
+    assert len(after) == 1 and [a for a, _ in after[0]] == ["value", "value_throttled"], after  # one message
+    released = after[0][1][1]
+    assert after[0][0][1] == released and released > h["value"] + 0.05
     E = app_page.evaluate("() => Bokeh.documents[0].get_model_by_name('curve_base').data.E[0]")
     assert math.isclose(E, float(f"{10 ** released:.3g}"), rel_tol=1e-12)
+    # the server's record is the released value: the rounded E (within half a step) moves no handle back
+    app_page.wait_for_timeout(300)
+    assert _sent_slider_changes(received, h["id"]) == []
     assert not app_page.errors, app_page.errors
