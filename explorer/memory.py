@@ -18,6 +18,12 @@ any session is open; once the last one is gone they serve nobody, and their entr
 sessions' now freed memory, would keep the pages around them. So the release that follows the last
 session's destroy hook empties them too (:func:`release`), and the process's memory returns to
 what it held before its first session: a class keeps its cache hits for as long as it stays.
+Measured (10 sessions releasing sliders for 30 s, then closed): +15 % of the idle memory left with
+the caches kept, +2 % with them emptied. What is left then is not objects (``tracemalloc``, idle
+against released: < 0.1 MB more) but heap the allocator keeps (109 -> 112 MB of ``[heap]``). Tried
+and not kept: a fixed ``malloc`` mmap threshold (``MALLOC_MMAP_THRESHOLD_``) and two arenas at most
+(``MALLOC_ARENA_MAX``): the same +2 % (+15 % with the caches kept). The arrays here, a few kB, lie
+far below any mmap threshold, and the heap outside the main arena stays at 3-5 MB.
 """
 
 from __future__ import annotations
