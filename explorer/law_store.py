@@ -25,7 +25,7 @@ import physics
 from physics import calibration, closed_forms, laws
 from physics.geometry import target_geometry
 
-from .store import TRACE_RTOL, CurveData, PointData, TraceData, quantise, trace_data
+from .store import TRACE_RTOL, CurveData, PointData, TraceData, clear_lru, lru_entries, quantise, trace_data
 
 __all__ = ["GROUP_GRID", "N_LAW", "FLAT_V", "SMALL_GROUP", "SIZE_RATIO", "curves", "point", "is_lookup",
            "trace", "trace_with_energy", "OverlayLaw", "Overlay", "overlay", "values_key", "calibrated", "pool_kw", "check_tabulated",
@@ -303,12 +303,9 @@ _CACHES = (_curves, _point, _trace, _overlay)
 def clear_caches() -> int:
     """Empty this module's result caches; returns the number of entries dropped (as
     :func:`explorer.store.clear_caches`)."""
-    n = cached_entries()
-    for f in _CACHES:
-        f.cache_clear()
-    return n
+    return clear_lru(_CACHES)
 
 
 def cached_entries() -> int:
     """Entries held in this module's result caches."""
-    return sum(f.cache_info().currsize for f in _CACHES)
+    return lru_entries(_CACHES)

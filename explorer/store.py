@@ -34,7 +34,7 @@ from .presets import DEFAULT_PRESET, PRESETS
 __all__ = [
     "CurveData", "PointData", "TraceData", "CANONICAL_V", "curves", "point", "trace", "trace_from_table", "trace_data",
     "curve_shift", "quantise", "energy", "ENERGY_RTOL", "gravity_view", "cohesion_curve", "fig6_curve",
-    "fig6_point", "cohesion_view", "clear_caches", "cached_entries",
+    "fig6_point", "cohesion_view", "clear_caches", "cached_entries", "lru_entries", "clear_lru",
 ]
 
 #: Canonical impact velocities [m/s] of the MCC preset (free sphere, d = 100 um): beta from 1e-3 to 100
@@ -489,12 +489,22 @@ def clear_caches() -> int:
     A serving process calls it once its last session is gone (:func:`explorer.memory.release`):
     entries made during the sessions would otherwise pin the heap pages around them.
     """
-    n = cached_entries()
-    for f in _CACHES:
-        f.cache_clear()
-    return n
+    return clear_lru(_CACHES)
 
 
 def cached_entries() -> int:
     """Entries held in this module's result caches."""
-    return sum(f.cache_info().currsize for f in _CACHES)
+    return lru_entries(_CACHES)
+
+
+def lru_entries(functions) -> int:
+    """Entries held in the caches of these ``functools.lru_cache`` functions."""
+    return sum(f.cache_info().currsize for f in functions)
+
+
+def clear_lru(functions) -> int:
+    """Empty the caches of these ``functools.lru_cache`` functions; returns the entries dropped."""
+    n = lru_entries(functions)
+    for f in functions:
+        f.cache_clear()
+    return n
