@@ -41,11 +41,12 @@ from dataclasses import dataclass
 import numpy as np
 from bokeh.layouts import column, row
 from bokeh.models import (
-    Arrow, Button, CheckboxGroup, ColumnDataSource, CustomJS, Div, FactorRange, Label, Range1d, RadioButtonGroup,
+    Annotation, Arrow, Button, CheckboxGroup, ColumnDataSource, CustomJS, Div, FactorRange, Label, Range1d, RadioButtonGroup,
     Slider, Span, Toggle, VeeHead,
 )
 from bokeh.plotting import figure
 
+from . import overlay_layer
 from .sources import replace_data
 from .theme import BLUE, COLORS, GREEN, GRID, INK, PLOT_BG, PLOT_OUTLINE, PURPLE, VERMILION
 
@@ -478,21 +479,23 @@ class Animation:
         f.xaxis.axis_label_text_font_size = "10pt"
         f.quad(left="left", right="right", bottom="bottom", top="top", source=self.support, fill_color="white",
                hatch_pattern="/", hatch_color="#52606d", hatch_scale=10, line_color=None, name="anim_support_glyph")
-        f.quad(left="left", right="right", bottom="bottom", top="top", source=self.box, fill_color=_COL["target"],
-               line_color="#52606d", line_width=1.5, name="anim_target_box_glyph")
-        f.circle(x="x", y="y", radius="r", source=self.tsph, fill_color=_COL["target"], line_color="#52606d",
-                 line_width=1.5, name="anim_target_sphere_glyph")
-        f.circle(x="x", y="y", radius="r", source=self.sph, fill_color=_COL["sphere"], fill_alpha=0.88,
-                 line_color="#003f7f", line_width=1.5, name="anim_sphere_glyph")
-        f.circle(x="x", y="y", radius="r", source=self.ghost, fill_color=None, line_color=_COL["ink"],
-                 line_dash="dashed", line_width=1.5, name="anim_ghost_glyph")
-        f.patch(x="x", y="y", source=self.lens, fill_color=_COL["contact"], fill_alpha=0.9, line_color="#8a3c00",
-                name="anim_overlap_glyph")
-        f.patch(x="x", y="y", source=self.resid, fill_color="white", hatch_pattern="x", hatch_color=_COL["residual"],
-                hatch_scale=6, line_color=_COL["residual"], line_width=1.5, name="anim_residual_glyph")
-        f.scatter(x="x", y="y", source=self.com, marker="cross", size=14, line_color=_COL["ink"], line_width=2)
-        f.text(x="x", y="y", text="text", source=self.com, text_font_size="9.5pt", text_color="#52606d",
-               x_offset=10, text_baseline="middle", name="anim_com_text")
+        moving = [
+            f.quad(left="left", right="right", bottom="bottom", top="top", source=self.box, fill_color=_COL["target"],
+                   line_color="#52606d", line_width=1.5, name="anim_target_box_glyph"),
+            f.circle(x="x", y="y", radius="r", source=self.tsph, fill_color=_COL["target"], line_color="#52606d",
+                     line_width=1.5, name="anim_target_sphere_glyph"),
+            f.circle(x="x", y="y", radius="r", source=self.sph, fill_color=_COL["sphere"], fill_alpha=0.88,
+                     line_color="#003f7f", line_width=1.5, name="anim_sphere_glyph"),
+            f.circle(x="x", y="y", radius="r", source=self.ghost, fill_color=None, line_color=_COL["ink"],
+                     line_dash="dashed", line_width=1.5, name="anim_ghost_glyph"),
+            f.patch(x="x", y="y", source=self.lens, fill_color=_COL["contact"], fill_alpha=0.9, line_color="#8a3c00",
+                    name="anim_overlap_glyph"),
+            f.patch(x="x", y="y", source=self.resid, fill_color="white", hatch_pattern="x",
+                    hatch_color=_COL["residual"], hatch_scale=6, line_color=_COL["residual"], line_width=1.5,
+                    name="anim_residual_glyph"),
+            f.scatter(x="x", y="y", source=self.com, marker="cross", size=14, line_color=_COL["ink"], line_width=2),
+            f.text(x="x", y="y", text="text", source=self.com, text_font_size="9.5pt", text_color="#52606d",
+                   x_offset=10, text_baseline="middle", name="anim_com_text")]
         self.clock_text = f.text(x="x", y="y", text="text", source=self.clock, text_font_size="11pt",
                                  text_color=_COL["ink"], text_baseline="top", name="anim_clock_text")
         # The values that change with every trace live in the canvas: a changed Div re-lays out the
@@ -503,9 +506,12 @@ class Animation:
                                   background_fill_color="white", background_fill_alpha=0.8, name="anim_values")
         f.add_layout(self.values_label)
         # velocity arrows (over the impact speed: an arrow as long as the radius is the impact speed)
-        f.add_layout(Arrow(end=VeeHead(size=12, fill_color=_COL["ink"], line_color=_COL["ink"]), source=self.arrows,
-                           x_start="x0", y_start="y", x_end="x1", y_end="y", line_width=2.5, line_color=_COL["ink"],
-                           name="anim_velocity"))
+        velocity = Arrow(end=VeeHead(size=12, fill_color=_COL["ink"], line_color=_COL["ink"]), source=self.arrows,
+                         x_start="x0", y_start="y", x_end="x1", y_end="y", line_width=2.5, line_color=_COL["ink"],
+                         name="anim_velocity")
+        f.add_layout(velocity)
+        # a frame (of a drag or of the playing clock) repaints the bodies, not the hatched support and the axis
+        overlay_layer.lift(f, [*moving, self.clock_text, self.values_label, velocity])
         return f
 
     def _energy_bars(self):
@@ -514,13 +520,14 @@ class Animation:
                    x_range=Range1d(0, 1.0), y_range=FactorRange(*reversed(ENERGY_NAMES)), tools="",
                    toolbar_location=None, title="Energy / initial kinetic energy", name="anim_energy_fig",
                    background_fill_color="#ffffff", border_fill_color="#ffffff", outline_line_color=PLOT_OUTLINE)
-        f.hbar(y="name", right="value", left=0, height=0.62, source=self.energy, fill_color="color",
-               line_color=None, name="anim_energy_bars")
-        f.text(x="at", y="name", text="text", source=self.energy, text_baseline="middle", text_font_size="10pt",
-               text_color=_COL["ink"], name="anim_energy_text")
+        bars = f.hbar(y="name", right="value", left=0, height=0.62, source=self.energy, fill_color="color",
+                      line_color=None, name="anim_energy_bars")
+        text = f.text(x="at", y="name", text="text", source=self.energy, text_baseline="middle",
+                      text_font_size="10pt", text_color=_COL["ink"], name="anim_energy_text")
         self.eps2_span = Span(location=0, dimension="height", line_color=_COL["ink"], line_dash="dashed",
                               line_width=1.5, name="anim_eps2")
         f.add_layout(self.eps2_span)
+        overlay_layer.lift(f, [bars, text, self.eps2_span])
         f.xaxis.axis_label = "fraction of the initial kinetic energy [-]"
         f.ygrid.visible = False
         f.title.text_font_size = "10pt"
@@ -546,10 +553,13 @@ class Animation:
     def _link(self, fig):
         if fig is None:
             return
-        fig.segment(x0="t", x1="t", y0="y0", y1="y1", source=self.cursor, line_color=_COL["residual"],
-                    line_width=2, line_alpha=0.9, name="anim_cursor_line")
-        fig.scatter("t", "dn", source=self.cursor, size=12, fill_color=_COL["residual"], line_color="white",
-                    line_width=2, name="anim_trace_marker")
+        line = fig.segment(x0="t", x1="t", y0="y0", y1="y1", source=self.cursor, line_color=_COL["residual"],
+                           line_width=2, line_alpha=0.9, name="anim_cursor_line")
+        marker = fig.scatter("t", "dn", source=self.cursor, size=12, fill_color=_COL["residual"], line_color="white",
+                             line_width=2, name="anim_trace_marker")
+        # the playing clock moves the cursor alone: with the annotations drawn above it (the end of
+        # contact, its label), it is what a frame repaints
+        overlay_layer.lift(fig, [line, marker, *(a for a in fig.center if isinstance(a, Annotation))])
 
     def _install_js(self):
         args = dict(fig=self.fig, arrows=self.arrows, energy=self.energy, frames=self.frames, meta=self.meta, sph=self.sph, tsph=self.tsph, box=self.box, lens=self.lens,

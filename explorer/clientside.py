@@ -206,13 +206,27 @@ function hkk_trace_point(tab, spec, b) {
           eps: Math.exp(s[4]), fd: Math.exp(s[5]) * Math.max(1.0, s[6]), ft: Math.exp(s[7]) * Math.max(1.0, s[8]),
           nodes: nodes, N: spec.nodes, m: spec.m, alpha: spec.alpha};
 }
+function hkk_cheb(N) {
+  // the Chebyshev-Lobatto points of [0, 1], their barycentric weights and a scratch row, made once per
+  // page and N: a drag frame interpolates ~1500 times (a cosine per node and a new row each cost ~2 ms)
+  const cache = globalThis.__hkk_cheb || (globalThis.__hkk_cheb = {});
+  let C = cache[N];
+  if (!C) {
+    C = cache[N] = {x: new Float64Array(N + 1), w: new Float64Array(N + 1), q: new Float64Array(N + 1)};
+    for (let k = 0; k <= N; k++) {
+      C.x[k] = 0.5 * (1.0 - Math.cos(Math.PI * k / N));
+      C.w[k] = ((k % 2 === 0) ? 1.0 : -1.0) * ((k === 0 || k === N) ? 0.5 : 1.0);
+    }
+  }
+  return C;
+}
 function hkk_bary(nodes, off, N, c) {  // barycentric interpolation on the Chebyshev-Lobatto points of [0, 1]
+  const C = hkk_cheb(N), q = C.q;
   let den = 0.0;
-  const q = new Float64Array(N + 1);
   for (let k = 0; k <= N; k++) {
-    const d = c - 0.5 * (1.0 - Math.cos(Math.PI * k / N));
+    const d = c - C.x[k];
     if (d === 0.0) { return [nodes[off + k], nodes[off + N + 1 + k]]; }
-    q[k] = ((k % 2 === 0) ? 1.0 : -1.0) * ((k === 0 || k === N) ? 0.5 : 1.0) / d;
+    q[k] = C.w[k] / d;
     den += q[k];
   }
   let y = 0.0, p = 0.0;

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from bokeh.models import Arrow, ColumnDataSource, HoverTool, Label, Legend, NormalHead, Range1d, Span
 from bokeh.plotting import figure
 
-from . import local_drag, steady_styles
+from . import local_drag, overlay_layer, steady_styles
 from .layout import PLOT_BASIS, dodge_legend, flex_item
 from .theme import COLORS, GRID, GRID_PROJECTOR, INK, PLOT_BG, PLOT_OUTLINE, TEXT_SIZES
 
@@ -167,7 +167,8 @@ def eps_figure(curves, reference, marker, arrows, *, ref_x: str = "v", large_lab
                    line_width=2.5, name="eps_large_guide")
     cur = f.line("v", "eps", source=curves, line_color=COLORS["current"][0], line_width=3, name="eps_curve")
     mk = _marker(f, marker, "eps", "eps_marker")
-    f.add_layout(_arrow(arrows, "eps_arrow"))
+    arrow = _arrow(arrows, "eps_arrow")
+    f.add_layout(arrow)
     f.add_tools(HoverTool(renderers=[cur], mode="vline", tooltips=[
         ("v", "@v{0.000e} m/s"), ("\u03b5", "@eps{0.0000}"), ("\u03c4", "@tau{0.000e} s"),
         ("\u03b2", "@beta{0.000e}")]))
@@ -176,6 +177,8 @@ def eps_figure(curves, reference, marker, arrows, *, ref_x: str = "v", large_lab
                  (marker_label, [mk])])
     f.add_layout(lg)
     dodge_legend(f, lg, marker, "v", "eps")  # never over the traced point
+    # what a drag moves, and what is drawn above it: a drag frame repaints neither axes nor grid
+    overlay_layer.lift(f, [small, large, cur, mk, arrow, lg])
     return CurveFigure(f, lg)
 
 
@@ -194,13 +197,15 @@ def tau_figure(curves, reference, marker, arrows, *, x_range, ref_x: str = "v", 
                 name="tau_elastic")
     cur = f.line("v", "tau", source=curves, line_color=COLORS["current"][0], line_width=3, name="tau_curve")
     mk = _marker(f, marker, "tau", "tau_marker")
-    f.add_layout(_arrow(arrows, "tau_arrow"))
+    arrow = _arrow(arrows, "tau_arrow")
+    f.add_layout(arrow)
     f.add_tools(HoverTool(renderers=[cur], mode="vline", tooltips=[
         ("v", "@v{0.000e} m/s"), ("\u03c4", "@tau{0.000e} s"), ("\u03b5", "@eps{0.0000}")]))
     lg = keyed_legend(f, [("current", [cur]), ("reference (preset)", [ref]),
                  ("elastic (eq. 4, this target): \u03c4 \u221d v^\u22121/5", [el]), ("traced v", [mk])])
     f.add_layout(lg)
     dodge_legend(f, lg, marker, "v", "tau")
+    overlay_layer.lift(f, [el, cur, mk, arrow, lg])
     return CurveFigure(f, lg)
 
 

@@ -17,6 +17,11 @@ every read gives what ``getComputedStyle`` would.
 :data:`STEADY_STYLES_JS` does both once per page (BokehJS's ``InlineStyleSheet`` and
 ``VisualProperties`` are shared by every view); :func:`install` runs it when a figure is first laid
 out, in the served page and the static export alike.
+
+A glyph renderer's own element holds nothing (the glyph is drawn on the canvas), yet BokehJS
+rewrites its position with the glyph's extent on every paint: a curve that moves rewrites it in
+every frame, and the next layout read (a legend measures itself as it paints) recomputes the
+page's style and layout. That element is left where it is.
 """
 
 from __future__ import annotations
@@ -58,6 +63,11 @@ if (!proto.__hkk_steady) {
     return value;
   };
   proto.__hkk_steady = true;
+}
+const glyph = Bokeh.require('models/renderers/glyph_renderer').GlyphRendererView.prototype;
+if (!glyph.__hkk_steady) {
+  glyph.update_position = function () {};  // an empty element: where it sits changes nothing drawn
+  glyph.__hkk_steady = true;
 }
 """
 

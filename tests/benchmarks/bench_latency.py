@@ -2,8 +2,9 @@
 
 Each row over 50 changes of the E slider (p50 / p95, milliseconds):
 
-* client-side follow: slider ``value`` set -> CustomJS Table II rescale -> next painted frame
-  (what a user sees while dragging; no server round trip);
+* client-side follow: slider ``value`` set -> CustomJS Table II rescale -> next animation frame
+  (what a user sees while dragging; no server round trip), and -> the end of the frame after it,
+  in which BokehJS paints the plots (the whole cost of a drag frame to the page);
 * server recompute: as in a drag, the handle's ``value`` is set first (the browser rescales and
   paints), then ``value_throttled`` (the release), and the clock starts: the server recomputes eps(v),
   tau(v) (``physics.collide(method="table")``), sends them, then integrates the trace
@@ -37,6 +38,16 @@ CLIENT = """async ([id, x]) => { const m = Bokeh.documents[0].get_model_by_id(id
   const t0 = performance.now(); m.setv({value: x}); const t1 = performance.now();
   await new Promise(r => requestAnimationFrame(r));
   return [t1 - t0, performance.now() - t0]; }"""
+
+#: The same change, until the frame that shows it is painted: BokehJS paints the plots in animation
+#: frame callbacks queued after the value change, so in the frame after the one ``CLIENT`` waits for;
+#: a task queued from that frame's first callback runs once the frame (every plot's paint, the
+#: page's layout, paint and commit) is done.
+CLIENT_PAINTED = """async ([id, x]) => { const m = Bokeh.documents[0].get_model_by_id(id);
+  await new Promise(r => requestAnimationFrame(r));
+  const t0 = performance.now(); m.setv({value: x});
+  await new Promise(r => requestAnimationFrame(r)); await new Promise(r => setTimeout(r, 0));
+  return performance.now() - t0; }"""
 
 #: Baseline: a cheap server round trip (a refused typed entry -> its message under the widget).
 ROUNDTRIP = """async (i) => { const doc = Bokeh.documents[0];
@@ -115,6 +126,7 @@ def measure(p, tree: Path | None = None) -> dict[str, list[float]]:
         x0 = page.evaluate("(id) => Bokeh.documents[0].get_model_by_id(id).value", sid)
         pairs = [page.evaluate(CLIENT, [sid, x0 + 0.02 * ((i % 10) - 5)]) for i in range(N)]
         callback, client = [a for a, _ in pairs], [b for _, b in pairs]
+        painted = [page.evaluate(CLIENT_PAINTED, [sid, x0 + 0.02 * ((i % 10) - 5)]) for i in range(N)]
         page.evaluate(CLIENT, [sid, x0])
         roundtrip = [page.evaluate(ROUNDTRIP, i) for i in range(N)]
         server_curves, server = [], []
@@ -135,6 +147,7 @@ def measure(p, tree: Path | None = None) -> dict[str, list[float]]:
     return dict([
         ("client-side follow: CustomJS rescale alone (synchronous)", callback),
         ("client-side follow: slider value -> next frame", client),
+        ("client-side follow: slider value -> that frame painted (every plot, layout, commit)", painted),
         ("server recompute: value_throttled -> exact eps(v), tau(v) painted (Fig. 1 card open)", server_curves),
         ("server recompute: value_throttled -> then trace + readout painted (Fig. 1 card open)", server),
         ("server recompute, Fig. 1 card collapsed: exact eps(v), tau(v) + readout, next frame", curves_only),
