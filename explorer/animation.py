@@ -446,8 +446,10 @@ class Animation:
         self.speed = RadioButtonGroup(labels=[f"{s:g}\u00d7" for s in SPEEDS], active=DEFAULT_SPEED, width=250,
                                       name="anim_speed")
         self.loop = CheckboxGroup(labels=["loop"], active=[0], width=60, name="anim_loop")
+        # the title shows the time; a tooltip repeating it would be rebuilt whenever the range or the
+        # value changes (every frame of a drag, ten times a second while playing)
         self.slider = Slider(start=-PRE, end=PRE, value=0.0, step=0.001, title="t / T", sizing_mode="stretch_width",
-                             min_width=200, name="anim_time", format="0.000")
+                             min_width=200, name="anim_time", format="0.000", tooltips=False)
         self.caption = Div(text="", sizing_mode="stretch_width", name="anim_caption",
                            styles={"color": "#52606d", "font-size": "0.92em"})
         self.strip = self._strip() if (strip and link_figure is None) else None

@@ -4,7 +4,9 @@ While E is dragged the eps(v), tau(v) curves, the Fig. 1 trace and the animation
 browser. A frame must repaint those plots and nothing more: no legend rebuilt (a legend rebuilds its
 entries whenever a source of its renderers changes), no stylesheet rewritten with the text it holds
 (each write makes the next computed-style read recompute the page's style), none of the animation's
-sources that did not change re-emitted (each emit rebuilds that glyph and repaints).
+sources that did not change re-emitted (each emit rebuilds that glyph and repaints), only the overlay
+canvas of a plot whose axes stay (what moves is drawn there: ``explorer.overlay_layer``) and no axis
+measured again for it, no text of the page changed but the dragged slider's.
 """
 
 from __future__ import annotations
@@ -26,6 +28,41 @@ COUNT = """() => { const C = window.__hkk_count = {legend: 0};
     proto._render_items = function () { window.__hkk_count.legend += 1; return f.call(this); };
     proto.__hkk_counted = true;
   }
+  const plot = Bokeh.require('models/plots/plot_canvas').PlotView.prototype;
+  if (!plot.__hkk_counted) {  // which canvas of which plot a paint draws
+    for (const layer of ['_paint_primary', '_paint_overlays']) {
+      const g = plot[layer];
+      plot[layer] = function (ctx) {
+        // a plot by its name, else by its first named renderer (eps_reference: the eps(v) plot)
+        const r = this.model.renderers.find((r) => r.name);
+        const C = window.__hkk_count, k = (this.model.name || (r ? r.name : this.model.id)) + layer.slice(6);
+        C[k] = (C[k] || 0) + 1; return g.call(this, ctx);
+      };
+    }
+    plot.__hkk_counted = true;
+  }
+  const side = Bokeh.require('core/layout/side_panel').SideLayout.prototype;
+  if (!side.__hkk_counted) {  // an axis, title or side legend measured (its tick labels' text) before a paint
+    const h = side.has_size_changed;
+    side.has_size_changed = function () { window.__hkk_count.measures += 1; return h.call(this); };
+    side.__hkk_counted = true;
+  }
+  C.measures = 0;
+  // text changed anywhere in the page (its shadow roots included): by the nearest element with a
+  // class, and the title of the slider it is part of
+  const where = (n) => { let x = n.nodeType === 3 ? n.parentNode : n;
+    while (x && !(x.classList && x.classList.length)) { x = x.parentNode || x.host; }
+    let h = x, title = '';
+    while (h && !(h.shadowRoot && h.shadowRoot.querySelector('.bk-slider-title'))) { h = h.parentNode || h.host; }
+    if (h) { title = ' in ' + h.shadowRoot.querySelector('.bk-slider-title').textContent.split(':')[0]; }
+    return (x ? x.classList[0] : '?') + title; };
+  C.texts = [];
+  const obs = new MutationObserver((l) => { for (const r of l) {
+    if (r.type === 'characterData' || (r.type === 'childList' && [...r.addedNodes, ...r.removedNodes].some(
+        (n) => n.nodeType === 3 || (n.textContent || '').length))) { C.texts.push(where(r.target)); } } });
+  const walk = (root) => { obs.observe(root, {subtree: true, childList: true, characterData: true});
+    for (const el of root.querySelectorAll('*')) { if (el.shadowRoot) walk(el.shadowRoot); } };
+  walk(document);
   const doc = Bokeh.documents[0];
   for (const name of ['anim_overlap', 'anim_residual', 'anim_ghost', 'anim_com', 'anim_support', 'anim_target_box',
                       'anim_clock', 'curves']) {
@@ -90,10 +127,34 @@ def test_a_drag_frame_rebuilds_no_legend_and_emits_only_what_moved(dragged):
 def test_a_drag_frame_recomputes_the_page_style_a_few_times_only(dragged):
     counts, events = dragged()
     recalcs = sum(1 for e in events if e.get("name") == "UpdateLayoutTree" and e.get("ph") == "X")
-    # Four plots follow; each annotation that moves (the shift arrows, the animation's bodies, the
-    # curves' own boxes) rewrites its position. Rewriting the unchanged ones too gave ~34 per frame.
-    assert recalcs <= 12 * N, recalcs / N
-    assert 0 <= counts["style_writes"] <= 20 * N, counts["style_writes"] / N
+    # Rewriting every renderer's position stylesheet on each paint gave ~34 recalculations per frame;
+    # rewriting the glyphs' own (empty) elements with the moving curves' extents ~12, each forced
+    # by the next legend measuring itself. What is left: the frame's own style update, the sliders'.
+    assert recalcs <= 4 * N, recalcs / N
+    assert 0 <= counts["style_writes"] <= 2 * N, counts["style_writes"] / N
+
+
+def test_a_drag_frame_repaints_only_the_overlay_canvas_of_plots_whose_axes_stay(dragged):
+    counts, _ = dragged()
+    # eps(v), tau(v) (their axes are fixed; tau's is kept while the curves stay inside it), the
+    # animation: what moves is on the overlay canvas, so the primary one (axes, grid, title) is
+    # not repainted. Fig. 1's time axis ends at the end of contact, which moves: all of it repaints.
+    for fig in ("eps_reference", "tau_reference", "anim_figure"):
+        assert counts.get(f"{fig}_primary", 0) == 0, (fig, counts)
+        assert counts.get(f"{fig}_overlays", 0) >= N, (fig, counts)
+    assert counts.get("trace_delta_primary", 0) >= N, counts
+    # only Fig. 1's side panels (axes, title, toolbar, legend: 6) are measured again: ~30 per frame
+    # when every plot's were
+    assert counts["measures"] <= 8 * N, counts["measures"] / N
+
+
+def test_a_drag_frame_changes_no_text_but_the_dragged_sliders(dragged):
+    counts, _ = dragged()
+    # the slider's title shows its value; the animation's caption, the readout, every Div, the
+    # animation's time slider stay as they are (a changed text re-lays out the page around it)
+    where = {w.split(" in ")[-1] if " in " in w else w for w in counts["texts"]}
+    assert where <= {"E [Pa]"}, sorted(set(counts["texts"]))
+    assert counts["texts"].count("bk-slider-title in E [Pa]") >= N, counts["texts"]
 
 
 #: Count every CSS-variable lookup BokehJS's visuals make from now on (window.__hkk_css_calls), on top of
