@@ -307,6 +307,8 @@ function hkk_draw(t) {
   // every drawn frame (60 a second while playing): kept in the browser, never sent to the server
   hkk_put(arrows, {x0: [x1, xc2], x1: [tip(x1, va), tip(xc2, vb)], y: [ay, ay]});
   if (m.energy && m.energy[0] && hkk_onscreen('energy')) {
+    const later = frames._hkk_energy;  // frames of a drag whose energy waited for the bars to be in sight
+    if (later) { frames._hkk_energy = null; if (later.data === F) { later.fill(); } }
     const e = [L(F.kin), L(F.el), L(F.dis)];
     hkk_put(energy, {value: e, text: e.map((x) => (100 * x).toFixed(1) + ' %'),
                      at: e.map((x) => Math.min(x, 0.86) + 0.01)});

@@ -212,7 +212,8 @@ function hkk_cheb(N) {
   const cache = globalThis.__hkk_cheb || (globalThis.__hkk_cheb = {});
   let C = cache[N];
   if (!C) {
-    C = cache[N] = {x: new Float64Array(N + 1), w: new Float64Array(N + 1), q: new Float64Array(N + 1)};
+    C = cache[N] = {x: new Float64Array(N + 1), w: new Float64Array(N + 1), q: new Float64Array(N + 1),
+                    out: new Float64Array(2)};
     for (let k = 0; k <= N; k++) {
       C.x[k] = 0.5 * (1.0 - Math.cos(Math.PI * k / N));
       C.w[k] = ((k % 2 === 0) ? 1.0 : -1.0) * ((k === 0 || k === N) ? 0.5 : 1.0);
@@ -220,18 +221,21 @@ function hkk_cheb(N) {
   }
   return C;
 }
-function hkk_bary(nodes, off, N, c) {  // barycentric interpolation on the Chebyshev-Lobatto points of [0, 1]
-  const C = hkk_cheb(N), q = C.q;
+function hkk_bary(nodes, off, N, c) {
+  // barycentric interpolation on the Chebyshev-Lobatto points of [0, 1]: [y, p], in a row reused by
+  // the next call (read it before)
+  const C = hkk_cheb(N), q = C.q, out = C.out;
   let den = 0.0;
   for (let k = 0; k <= N; k++) {
     const d = c - C.x[k];
-    if (d === 0.0) { return [nodes[off + k], nodes[off + N + 1 + k]]; }
+    if (d === 0.0) { out[0] = nodes[off + k]; out[1] = nodes[off + N + 1 + k]; return out; }
     q[k] = C.w[k] / d;
     den += q[k];
   }
   let y = 0.0, p = 0.0;
   for (let k = 0; k <= N; k++) { const qk = q[k] / den; y += nodes[off + k] * qk; p += nodes[off + N + 1 + k] * qk; }
-  return [y, p];
+  out[0] = y; out[1] = p;
+  return out;
 }
 function hkk_trace_sample(P, npts) {
   const nA = Math.floor(npts / 2), nB = npts - nA, N = P.N, m = P.m, tmax = P.tmax;
@@ -380,7 +384,9 @@ def trace_drag_code(specs: dict, anim: dict) -> str:
     ``v``, ``criterion``, ``trace_on`` and ``anim_on``, 0 while that view is collapsed or off screen); the trace is
     :data:`TRACE_JS` at that ``beta``, the frames :data:`FRAMES_JS` at the animation's magnification.
     Arguments: ``trace_tab`` (the current criterion's table), ``trace_src``, ``trace_end``,
-    ``end_span``, ``trace_x`` and the animation's ``frames``, ``meta``, ``sph``, ``tsph``, ``aslider``.
+    ``end_span``, ``trace_x``, the animation's ``frames``, ``meta``, ``sph``, ``tsph``, ``aslider`` and
+    ``viewport`` (:class:`explorer.onscreen.Viewport`'s source, or ``None``: the energy of frames whose
+    bars are off screen is computed when the animation draws them in sight).
     ``specs`` maps criterion to :func:`trace_spec`; ``anim`` holds ``pre, post, n`` of the frames and
     ``energy_panels`` of :data:`ENERGY_JS` (the energy bars' frames follow as well).
     """
@@ -412,9 +418,16 @@ if ((follow_trace || follow_anim) && trace_tab.data.scalars.length) {
                                unit: md.unit[0], pre: ANIM.pre, post: ANIM.post, n: frames.data.t.length});
       const fd = frames.data;
       for (const k of ["t", "x1", "x2", "delta_n", "force_n"]) { for (let i = 0; i < F[k].length; i++) { fd[k][i] = F[k][i]; } }
+      frames._hkk_energy = null;
       if (md.energy && md.energy[0]) {  // the energy bars follow too (same table trace)
-        const E = hkk_energy(P, F.t, ANIM.energy_panels);
-        for (let i = 0; i < F.t.length; i++) { fd.kin[i] = E.kin[i]; fd.el[i] = E.el[i]; fd.dis[i] = E.dis[i]; }
+        const fill = () => {
+          const E = hkk_energy(P, F.t, ANIM.energy_panels);
+          for (let i = 0; i < F.t.length; i++) { fd.kin[i] = E.kin[i]; fd.el[i] = E.el[i]; fd.dis[i] = E.dis[i]; }
+        };
+        // off screen, when they come back in sight (the animation's draw runs it, unless the server's
+        // frames replaced these meanwhile)
+        const i = viewport ? viewport.data.view.indexOf('energy') : -1;
+        if (i < 0 || viewport.data.shown[i] === 1) { fill(); } else { frames._hkk_energy = {data: fd, fill: fill}; }
       }
       frames.change.emit();
       // the radius moves with d only (a repaint each otherwise)

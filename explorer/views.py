@@ -377,7 +377,7 @@ class Dashboard:
                 "snu": self.nu, "trace_tab": self.trace_tab, "trace_base": self.trace_base,
                 "trace_src": self.trace_src, "trace_end": self.trace_end, "end_span": self.end_span,
                 "trace_x": self.trace_fig.x_range, "frames": an.frames, "meta": an.meta, "sph": an.sph,
-                "tsph": an.tsph, "aslider": an.slider}
+                "tsph": an.tsph, "aslider": an.slider, "viewport": self.viewport.source}
         # Panel's callback registry is keyed weakly by the widget, but each callback's args hold the
         # widgets themselves: only unwatching them (close) lets a closed session's page be freed
         self._js_callbacks = [w.jscallback(value=code, args=args) for w in (

@@ -79,7 +79,12 @@ ENERGY = """() => { const d = Bokeh.documents[0]; const v = d.get_model_by_name(
   return {shown, anim_on: d.get_model_by_name('trace_base').data.anim_on[0], value: Array.from(e.data.value), t: c.t[0], ft: Array.from(f.t), kin: Array.from(f.kin)}; }"""
 
 
-def test_offscreen_energy_bars_are_not_redrawn_while_the_animation_follows_a_drag(app_page, server_url):
+DRAG_E = """(x) => { const m = [...Bokeh.documents[0].all_models].find((m) => m.type === 'Slider'
+  && String(m.title).startsWith('E [')); m.setv({value: x}); }"""
+
+
+def test_offscreen_energy_bars_are_neither_computed_nor_redrawn_while_the_animation_follows_a_drag(
+        app_page, server_url):
     app_page.set_viewport_size({"width": 1500, "height": 700})
     app_page.goto(server_url)
     wait_for_curves(app_page)
@@ -89,16 +94,22 @@ def test_offscreen_energy_bars_are_not_redrawn_while_the_animation_follows_a_dra
                                " && s.shown.energy === 0 && s.anim_on === 1 && s.kin.length > 0; }")
     before = app_page.evaluate(ENERGY)
     x = app_page.evaluate(SLIDER) + 0.3
-    app_page.evaluate("""(x) => { const m = [...Bokeh.documents[0].all_models].find((m) => m.type === 'Slider'
-      && String(m.title).startsWith('E [')); m.setv({value: x}); }""", x)  # a drag: the frames follow
+    app_page.evaluate(DRAG_E, x)  # a drag: the frames follow
     dragged = app_page.evaluate(ENERGY)
-    assert dragged["kin"] != before["kin"]  # the frames (with the energy) followed the drag
-    assert dragged["value"] == before["value"]  # the bars off screen were left alone
+    assert dragged["ft"] != before["ft"]  # the frames followed the drag
+    assert dragged["kin"] == before["kin"]  # their energy, for bars off screen, waits until they are in sight
+    assert dragged["value"] == before["value"]  # and the bars were left alone
     app_page.evaluate("""() => { const d = Bokeh.documents[0];
       const fig = [...d.all_models].find((m) => String(m.type).endsWith('Figure')
         && m.renderers.some((r) => r.name === 'anim_energy_bars'));
       Bokeh.index.find_one(fig).el.scrollIntoView({block: 'center'}); }""")
     app_page.wait_for_function(f"() => ({ENERGY})().shown.energy === 1")
     shown = app_page.evaluate(ENERGY)  # drawn at once: the kinetic share at the clock's time
+    assert shown["kin"] != before["kin"]  # of the dragged collision
     assert shown["value"][0] == pytest.approx(float(np.interp(shown["t"], shown["ft"], shown["kin"])), abs=1e-9)
+    # the same as computed with the bars in sight: away from x and back, on screen now
+    app_page.evaluate(DRAG_E, x + 0.05)
+    app_page.evaluate(DRAG_E, x)
+    again = app_page.evaluate(ENERGY)
+    assert again["ft"] == shown["ft"] and again["kin"] == shown["kin"]
     assert app_page.errors == []
