@@ -7,8 +7,9 @@ set, then the next painted frame). Two views of the same frames:
 * performance marks: the synchronous slider callbacks (the CustomJS rescale, the trace and the
   animation's frames) and each Bokeh plot's repaint (``PlotView.repaint``: its measurement of axes and its paint), by plot;
 * a Chrome trace (``devtools.timeline`` and the disabled-by-default timeline categories): the
-  renderer's main thread per frame by kind (script, style, layout, paint, commit, other), and the
-  raster threads.
+  renderer's main thread per frame by kind (script, style, layout, paint, commit), the raster
+  tasks and the compositor threads (the page's layers drawn in software: Chromium here runs
+  without a GPU).
 
 ``--tree DIR`` serves another checkout's ``explorer/app.py`` (``panel serve``) instead of this tree.
 Prints a table (milliseconds per frame, medians over the frames); writes nothing.
@@ -87,7 +88,7 @@ def _main_thread_summary(events: list[dict], frames: list[tuple[float, float]]) 
         if e.get("ph") == "M" and e.get("name") == "thread_name":
             names[(e["pid"], e["tid"])] = e["args"]["name"]
     main = {k for k, n in names.items() if n == "CrRendererMain"}
-    raster = {k for k, n in names.items() if "Raster" in n or "CompositorTile" in n}
+    compositor = {k for k, n in names.items() if n in ("Compositor", "VizCompositorThread")}
     out = collections.defaultdict(list)
     spans = [e for e in events if e.get("ph") == "X" and "dur" in e]
     for lo, hi in frames:
@@ -103,15 +104,18 @@ def _main_thread_summary(events: list[dict], frames: list[tuple[float, float]]) 
                 per[k] += e["dur"] / 1000
             if k is not None:
                 stack.append((e["ts"] + e["dur"], k))
-        per["raster threads"] = sum(e["dur"] for e in spans if (e["pid"], e["tid"]) in raster
-                                    and lo <= e["ts"] < hi and e["name"] in ("RasterTask", "TaskGraphRunner::RunTask")
-                                    ) / 1000
-        for k in (*KINDS, "raster threads"):
+        inside = [e for e in spans if lo <= e["ts"] < hi]
+        per["raster (worker threads)"] = sum(e["dur"] for e in inside if e["name"] == "RasterTask") / 1000
+        # their tasks (drawing the page's layers in software, committing, scheduling tiles)
+        per["compositor and display threads"] = sum(
+            e["dur"] for e in inside if (e["pid"], e["tid"]) in compositor and e["name"] == "ThreadControllerImpl::RunTask"
+        ) / 1000
+        for k in (*KINDS, "raster (worker threads)", "compositor and display threads"):
             out[k].append(per[k])
     return out
 
 
-def profile(p, tree: Path | None, size: tuple[int, int], n: int, dump: Path | None = None) -> list[str]:
+def profile(p, tree: Path | None, size: tuple[int, int], n: int, dump: Path | None = None, exp=None) -> list[str]:
     with served(command=_serve_tree(tree) if tree else None, timeout=180) as url:
         url = url + "app" if tree else url
         browser = launch_chromium(p)
@@ -121,6 +125,8 @@ def profile(p, tree: Path | None, size: tuple[int, int], n: int, dump: Path | No
         page.wait_for_timeout(1500)
         sid = page.evaluate(FIND)
         x0 = page.evaluate("(id) => Bokeh.documents[0].get_model_by_id(id).value", sid)
+        if exp:
+            page.evaluate(exp)
         page.evaluate(INSTRUMENT)
         for i in range(5):  # warm: the first frames build what later ones reuse
             page.evaluate(FRAME, [sid, x0 + 0.02 * ((i % 10) - 5)])
@@ -130,7 +136,7 @@ def profile(p, tree: Path | None, size: tuple[int, int], n: int, dump: Path | No
         cdp.on("Tracing.dataCollected", lambda e: events.extend(e["value"]))
         cdp.on("Tracing.tracingComplete", lambda e: done.append(1))
         cats = ",".join(["devtools.timeline", "disabled-by-default-devtools.timeline", "blink.user_timing",
-                         "disabled-by-default-devtools.timeline.frame", "toplevel", "cc", "v8.execute"])
+                         "disabled-by-default-devtools.timeline.frame", "toplevel", "cc", "viz", "v8.execute"])
         cdp.send("Tracing.start", {"categories": cats, "transferMode": "ReportEvents"})
         for i in range(n):
             page.evaluate(FRAME, [sid, x0 + 0.02 * ((i % 10) - 5)])
@@ -174,13 +180,14 @@ def main() -> int:
     ap.add_argument("--tree", type=Path, help="serve this checkout's explorer/app.py instead of this tree")
     ap.add_argument("--size", default="1500x1100", help="viewport WxH [px]")
     ap.add_argument("-n", type=int, default=30, help="drag frames profiled")
+    ap.add_argument("--exp", help="JS run in the page before profiling (an experiment)")
     ap.add_argument("--dump", type=Path, help="write the Chrome trace here (JSON, for chrome://tracing or Perfetto)")
     a = ap.parse_args()
     size = tuple(int(x) for x in a.size.lower().split("x"))
     from playwright.sync_api import sync_playwright
 
     with sync_playwright() as p:
-        print("\n".join(profile(p, a.tree.resolve() if a.tree else None, size, a.n, a.dump)))
+        print("\n".join(profile(p, a.tree.resolve() if a.tree else None, size, a.n, a.dump, a.exp)))
     return 0
 
 
