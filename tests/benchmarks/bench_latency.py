@@ -1,12 +1,14 @@
 """Latency of the served dashboard in Chromium: ``python3 tests/benchmarks/bench_latency.py``.
 
-Each row over 50 changes of the E slider (p50 / p95, milliseconds):
+Each row over 50 changes of the E slider (p50 / p95, milliseconds). The slider is driven as noUiSlider
+drives it when a handle is dragged: its view's ``_slide`` for a move, ``_change`` for the release
+(whatever the page does with them, in this tree or another).
 
 * client-side follow: slider ``value`` set -> CustomJS Table II rescale -> next animation frame
   (what a user sees while dragging; no server round trip), and -> the end of the frame after it,
   in which BokehJS paints the plots (the whole cost of a drag frame to the page);
-* server recompute: as in a drag, the handle's ``value`` is set first (the browser rescales and
-  paints), then ``value_throttled`` (the release), and the clock starts: the server recomputes eps(v),
+* server recompute: as in a drag, the handle moves to its value first (the browser rescales and
+  paints), then it is released, and the clock starts: the server recomputes eps(v),
   tau(v) (``physics.collide(method="table")``), sends them, then integrates the trace
   (``physics.trace``) and sends it with the readout and the animation -> next painted frame after
   each. Every change is a new E, so the store's cache does not answer.
@@ -34,8 +36,9 @@ FIND = """() => { for (const m of Bokeh.documents[0].all_models) { if (m.type ==
   && String(m.title).startsWith('E [')) return m.id; } return null; }"""
 
 CLIENT = """async ([id, x]) => { const m = Bokeh.documents[0].get_model_by_id(id);
+  const view = Bokeh.index.query_one(w => w.model === m);  // driven as noUiSlider drives it in a drag
   await new Promise(r => requestAnimationFrame(r));
-  const t0 = performance.now(); m.setv({value: x}); const t1 = performance.now();
+  const t0 = performance.now(); view._slide([x]); const t1 = performance.now();
   await new Promise(r => requestAnimationFrame(r));
   return [t1 - t0, performance.now() - t0]; }"""
 
@@ -44,8 +47,9 @@ CLIENT = """async ([id, x]) => { const m = Bokeh.documents[0].get_model_by_id(id
 #: a task queued from that frame's first callback runs once the frame (every plot's paint, the
 #: page's layout, paint and commit) is done.
 CLIENT_PAINTED = """async ([id, x]) => { const m = Bokeh.documents[0].get_model_by_id(id);
+  const view = Bokeh.index.query_one(w => w.model === m);
   await new Promise(r => requestAnimationFrame(r));
-  const t0 = performance.now(); m.setv({value: x});
+  const t0 = performance.now(); view._slide([x]);
   await new Promise(r => requestAnimationFrame(r)); await new Promise(r => setTimeout(r, 0));
   return performance.now() - t0; }"""
 
@@ -64,8 +68,9 @@ SERVER = """async ([id, x, E]) => { const doc = Bokeh.documents[0]; const m = do
   const base = doc.get_model_by_name('curve_base'); const tr = doc.get_model_by_name('trace');
   const oldTrace = tr.data.delta;
   // as in a drag: the handle reaches x (the browser rescales), then the release is sent
-  m.setv({value: x}); await new Promise(r => requestAnimationFrame(r)); await new Promise(r => setTimeout(r, 20));
-  const t0 = performance.now(); m.setv({value_throttled: x});
+  const view = Bokeh.index.query_one(w => w.model === m);
+  view._slide([x]); await new Promise(r => requestAnimationFrame(r)); await new Promise(r => setTimeout(r, 20));
+  const t0 = performance.now(); view._change([x]);
   while (!(Math.abs(base.data.E[0] / E - 1) < 1e-12)) {
     await new Promise(r => setTimeout(r, 1));
     if (performance.now() - t0 > 20000) return [-1, -1]; }
@@ -81,8 +86,9 @@ SERVER = """async ([id, x, E]) => { const doc = Bokeh.documents[0]; const m = do
 #: The same, waiting only for the exact eps(v), tau(v) curves (the Fig. 1 card collapsed: no trace).
 SERVER_CURVES = """async ([id, x, E]) => { const doc = Bokeh.documents[0]; const m = doc.get_model_by_id(id);
   const base = doc.get_model_by_name('curve_base');
-  m.setv({value: x}); await new Promise(r => requestAnimationFrame(r)); await new Promise(r => setTimeout(r, 20));
-  const t0 = performance.now(); m.setv({value_throttled: x});
+  const view = Bokeh.index.query_one(w => w.model === m);
+  view._slide([x]); await new Promise(r => requestAnimationFrame(r)); await new Promise(r => setTimeout(r, 20));
+  const t0 = performance.now(); view._change([x]);
   while (!(Math.abs(base.data.E[0] / E - 1) < 1e-12)) {
     await new Promise(r => setTimeout(r, 1));
     if (performance.now() - t0 > 20000) return -1; }
