@@ -331,7 +331,8 @@ _CONTROL_JS = _DRAW_JS + """
 const S = clock._hkk || (clock._hkk = {raf: null, last: null, syncs: 0});
 const m = meta.data;
 const tmin = m.tmin[0], tmax = m.tmax[0];
-function set_slider(t) { S.internal = true; slider.value = Math.min(Math.max(t, slider.start), slider.end); S.internal = false; }
+// {sync: false}: the clock is the browser's; the server, which never reads it, is not sent ~10 values a second
+function set_slider(t) { S.internal = true; slider.setv({value: Math.min(Math.max(t, slider.start), slider.end)}, {sync: false}); S.internal = false; }
 function stop() { if (S.raf !== null) { cancelAnimationFrame(S.raf); S.raf = null; } S.last = null; clock.data.playing[0] = 0; clock.change.emit(); }
 function tick(ts) {
   if (!play.active) { stop(); return; }

@@ -82,3 +82,25 @@ def test_a_mouse_drag_is_sent_at_its_release_only(app_page, server_url):
     app_page.wait_for_timeout(300)
     assert _sent_slider_changes(received, h["id"]) == []
     assert not app_page.errors, app_page.errors
+
+
+def test_the_playing_animation_sends_nothing(app_page, server_url):
+    """The animation's clock runs in the browser; its time slider follows it there (~10 Hz) and the
+    websocket stays quiet, so a class watching the animation costs the server nothing."""
+    sent = []
+    app_page.on("websocket", lambda ws: ws.on("framesent", lambda f: sent.append(f)))
+    app_page.set_viewport_size({"width": 1500, "height": 2400})
+    app_page.goto(server_url)
+    wait_for_curves(app_page)
+    app_page.wait_for_timeout(1000)
+    slider = app_page.evaluate("() => Bokeh.documents[0].get_model_by_name('anim_time').value")
+    sent.clear()
+    app_page.evaluate("() => { Bokeh.documents[0].get_model_by_name('anim_play').active = true; }")
+    app_page.wait_for_timeout(1500)
+    moved = app_page.evaluate("() => Bokeh.documents[0].get_model_by_name('anim_time').value")
+    assert moved != slider  # the handle follows the clock
+    app_page.evaluate("() => { Bokeh.documents[0].get_model_by_name('anim_play').active = false; }")
+    app_page.wait_for_timeout(300)
+    anim = app_page.evaluate("() => Bokeh.documents[0].get_model_by_name('anim_time').id")
+    assert [m for m in _sent_slider_changes(sent, anim)] == [], sent[:3]
+    assert not app_page.errors, app_page.errors
