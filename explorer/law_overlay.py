@@ -19,7 +19,7 @@ from bokeh.models import ColumnDataSource, Legend, LegendItem
 
 from physics import laws
 
-from . import law_store
+from . import law_store, overlay_layer
 from .state import DashboardState, format_html, format_si
 from .views import Dashboard, bokeh_edit, card, html_pane, param_text, pool, served_doc
 
@@ -100,6 +100,8 @@ class LawOverlay:
             self.legend = Legend(items=[], location="top_right", background_fill_alpha=0.85,
                                  label_text_font_size="8.5pt", spacing=0, padding=4, visible=False, name="overlay_legend")
             fig.add_layout(self.legend)
+            # drawn above the current curve and its legend, as added: on the overlay canvas with them
+            overlay_layer.lift(fig, [*self.renderers.values(), self.legend])
 
     @bokeh_edit
     def _hide(self):

@@ -70,6 +70,9 @@ def test_choosing_a_law_draws_its_curves_and_the_overlay_shows_the_others(app_pa
                 continue  # a law that cannot reach this eps is listed in the table, not drawn
             app_page.wait_for_function(f"() => ({OVERLAY_JS})({name!r}) !== null")
     assert app_page.evaluate(OVERLAY_JS, "velocity") is None  # the selected law is the drawn curve
+    # added to a plot already shown, above the current curve and its legend: on the overlay canvas with them
+    assert app_page.evaluate("""() => { const d = Bokeh.documents[0]; return ['overlay_line_hkk', 'overlay_legend',
+      'eps_curve'].map((n) => d.get_model_by_name(n).level); }""") == ["overlay"] * 3
     body = app_page.locator(".overlay-table table").inner_text()
     assert "nan" not in body.lower() and "HKK" in body and math.isfinite(eps_sel)
     assert app_page.errors == []
