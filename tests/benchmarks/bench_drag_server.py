@@ -69,7 +69,7 @@ def main() -> int:
     trees = {"this tree": ROOT}
     if "--against" in sys.argv:
         other = Path(sys.argv[sys.argv.index("--against") + 1]).resolve()
-        trees[str(other)] = other
+        trees["OTHER"] = other
     runs = {k: [] for k in trees}
     with sync_playwright() as p:
         for _ in range(3):
