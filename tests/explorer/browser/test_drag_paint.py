@@ -202,3 +202,30 @@ def test_remembered_css_reads_end_with_the_paint(app_page, server_url):
     assert first == "" and same_task == ""  # one paint sees one style
     assert later.strip() == "rgb(255, 0, 0)"
     assert back == ""
+
+
+#: Opaque pixels of each lifted plot's overlay canvas outside its frame (its curves run past the axes).
+OUTSIDE_FRAME = """() => { const out = {};
+  for (const name of ['eps_curve', 'tau_curve']) {
+    const r = Bokeh.documents[0].get_model_by_name(name);
+    const pv = Bokeh.index.query_one((v) => v.model.renderers !== undefined && v.model.renderers.includes(r));
+    const cv = pv.canvas_view, canvas = cv.overlays.canvas, k = canvas.width / cv.bbox.width, f = pv.frame.bbox;
+    const px = cv.overlays.ctx.getImageData(0, 0, canvas.width, canvas.height).data;
+    let n = 0;
+    for (let y = 0; y < canvas.height; y++) {
+      for (let x = 0; x < canvas.width; x++) {
+        const inside = x >= f.left * k - 1 && x <= f.right * k + 1 && y >= f.top * k - 1 && y <= f.bottom * k + 1;
+        if (!inside && px[4 * (y * canvas.width + x) + 3] > 0) { n += 1; }
+      }
+    }
+    out[name] = [r.level, n];
+  }
+  return out; }"""
+
+
+def test_what_is_drawn_on_the_overlay_canvas_stays_inside_the_plot_frame(dragged, app_page):
+    dragged()
+    # the curves extend past the velocity window (for panning): clipped to the frame as on the primary
+    # canvas, they are not drawn over the axes
+    for name, (level, outside) in app_page.evaluate(OUTSIDE_FRAME).items():
+        assert level == "overlay" and outside == 0, (name, level, outside)
