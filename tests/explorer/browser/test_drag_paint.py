@@ -134,7 +134,26 @@ def test_a_drag_frame_recomputes_the_page_style_a_few_times_only(dragged):
     assert 0 <= counts["style_writes"] <= 2 * N, counts["style_writes"] / N
 
 
-def test_a_drag_frame_repaints_only_the_overlay_canvas_of_plots_whose_axes_stay(dragged):
+#: Opaque pixels of each lifted plot's overlay canvas outside its frame (its curves run past the axes).
+OUTSIDE_FRAME = """() => { const out = {};
+  for (const name of ['eps_curve', 'tau_curve']) {
+    const r = Bokeh.documents[0].get_model_by_name(name);
+    const pv = Bokeh.index.query_one((v) => v.model.renderers !== undefined && v.model.renderers.includes(r));
+    const cv = pv.canvas_view, canvas = cv.overlays.canvas, k = canvas.width / cv.bbox.width, f = pv.frame.bbox;
+    const px = cv.overlays.ctx.getImageData(0, 0, canvas.width, canvas.height).data;
+    let n = 0;
+    for (let y = 0; y < canvas.height; y++) {
+      for (let x = 0; x < canvas.width; x++) {
+        const inside = x >= f.left * k - 1 && x <= f.right * k + 1 && y >= f.top * k - 1 && y <= f.bottom * k + 1;
+        if (!inside && px[4 * (y * canvas.width + x) + 3] > 0) { n += 1; }
+      }
+    }
+    out[name] = [r.level, n];
+  }
+  return out; }"""
+
+
+def test_a_drag_frame_repaints_only_the_overlay_canvas_of_plots_whose_axes_stay(dragged, app_page):
     counts, _ = dragged()
     # eps(v), tau(v) (their axes are fixed; tau's is kept while the curves stay inside it), the
     # animation: what moves is on the overlay canvas, so the primary one (axes, grid, title) is
@@ -146,6 +165,10 @@ def test_a_drag_frame_repaints_only_the_overlay_canvas_of_plots_whose_axes_stay(
     # only Fig. 1's side panels (axes, title, toolbar, legend: 6) are measured again: ~30 per frame
     # when every plot's were
     assert counts["measures"] <= 8 * N, counts["measures"] / N
+    # the curves extend past the velocity window (for panning): clipped to the frame as on the primary
+    # canvas, they are not drawn over the axes
+    for name, (level, outside) in app_page.evaluate(OUTSIDE_FRAME).items():
+        assert level == "overlay" and outside == 0, (name, level, outside)
 
 
 def test_a_drag_frame_changes_no_text_but_the_dragged_sliders(dragged):
@@ -203,29 +226,3 @@ def test_remembered_css_reads_end_with_the_paint(app_page, server_url):
     assert later.strip() == "rgb(255, 0, 0)"
     assert back == ""
 
-
-#: Opaque pixels of each lifted plot's overlay canvas outside its frame (its curves run past the axes).
-OUTSIDE_FRAME = """() => { const out = {};
-  for (const name of ['eps_curve', 'tau_curve']) {
-    const r = Bokeh.documents[0].get_model_by_name(name);
-    const pv = Bokeh.index.query_one((v) => v.model.renderers !== undefined && v.model.renderers.includes(r));
-    const cv = pv.canvas_view, canvas = cv.overlays.canvas, k = canvas.width / cv.bbox.width, f = pv.frame.bbox;
-    const px = cv.overlays.ctx.getImageData(0, 0, canvas.width, canvas.height).data;
-    let n = 0;
-    for (let y = 0; y < canvas.height; y++) {
-      for (let x = 0; x < canvas.width; x++) {
-        const inside = x >= f.left * k - 1 && x <= f.right * k + 1 && y >= f.top * k - 1 && y <= f.bottom * k + 1;
-        if (!inside && px[4 * (y * canvas.width + x) + 3] > 0) { n += 1; }
-      }
-    }
-    out[name] = [r.level, n];
-  }
-  return out; }"""
-
-
-def test_what_is_drawn_on_the_overlay_canvas_stays_inside_the_plot_frame(dragged, app_page):
-    dragged()
-    # the curves extend past the velocity window (for panning): clipped to the frame as on the primary
-    # canvas, they are not drawn over the axes
-    for name, (level, outside) in app_page.evaluate(OUTSIDE_FRAME).items():
-        assert level == "overlay" and outside == 0, (name, level, outside)
