@@ -41,8 +41,8 @@ from dataclasses import dataclass
 import numpy as np
 from bokeh.layouts import column, row
 from bokeh.models import (
-    Annotation, Arrow, Button, CheckboxGroup, ColumnDataSource, CustomJS, Div, FactorRange, Label, Range1d, RadioButtonGroup,
-    Slider, Span, Toggle, VeeHead,
+    Annotation, Arrow, Button, CheckboxGroup, ColumnDataSource, CustomJS, Div, FactorRange, Label, Range1d,
+    RadioButtonGroup, Slider, Span, Toggle, VeeHead,
 )
 from bokeh.plotting import figure
 

@@ -11,10 +11,10 @@ BokehJS clips the glyph renderers of the overlay layer to nothing (annotations c
 so a curve extending past the axes (the eps(v) curves do, for panning) would be drawn over them.
 :data:`LIFT_JS` makes a glyph renderer on that layer clip to the frame, as the primary layer clips
 every glyph, and only then moves the renderers tagged :data:`TAG` there (in the browser only: the
-server's models keep their level), those of the page and any added or tagged later. Until it has run they
-are drawn on the primary canvas: the same picture, repainted with the plot. The picture does not
-change: within each layer the renderers keep their order, and whatever a moved renderer was drawn
-beneath (the legend over a curve) moves with it.
+server's models keep their level), those of the page and any added or tagged later. Until it has
+run they are drawn on the primary canvas: the same picture, repainted with the plot. The picture
+does not change: within each layer the renderers keep their order, and whatever a moved renderer
+was drawn beneath (the legend over a curve) moves with it.
 
 Before each paint BokehJS also measures the plot's axes, title and side legends again (their tick
 labels' text) in case one changed size. A paint of overlay renderers alone changes none of them (a
@@ -34,17 +34,21 @@ TAG = "hkk-overlay"
 #: JS (CustomJS body), once per page: glyph renderers on the overlay layer clip to the plot's frame,
 #: a paint of overlay renderers alone re-measures no axis (``window.__hkk_measures`` counts the
 #: measurements made, for the tests), and every renderer tagged :data:`TAG` goes to the overlay layer
-#: (not synced to the server): those of the page now, those added later as their views are built.
+#: (not synced to the server): those of the page now, those added or tagged later as their views are
+#: built or their tags change.
 LIFT_JS = f"""
 const TAG = {TAG!r};
-const up = (m) => {{ if (m.tags.includes(TAG) && m.level !== 'overlay') {{ m.setv({{level: 'overlay'}}, {{sync: false}}); }} }};
+const up = (m) => {{
+  if (m.tags.includes(TAG) && m.level !== 'overlay') {{ m.setv({{level: 'overlay'}}, {{sync: false}}); }}
+}};
 const watch = (m) => {{  // now, and when the server tags it later
   up(m);
   if (!m.__hkk_watched) {{ m.__hkk_watched = true; m.properties.tags.change.connect(() => up(m)); }}
 }};
 const proto = Bokeh.require('models/renderers/glyph_renderer').GlyphRendererView.prototype;
 if (!proto.__hkk_overlay_clip) {{
-  Object.defineProperty(proto, 'needs_clip', {{configurable: true, get() {{ return this.model.level === 'overlay'; }}}});
+  Object.defineProperty(proto, 'needs_clip',
+                        {{configurable: true, get() {{ return this.model.level === 'overlay'; }}}});
   proto.__hkk_overlay_clip = true;
 }}
 const plot = Bokeh.require('models/plots/plot_canvas').PlotView.prototype;
@@ -65,7 +69,9 @@ if (!view.__hkk_overlay_lift) {{
   const init = view.initialize;
   view.initialize = function () {{ watch(this.model); return init.call(this); }};
   view.__hkk_overlay_lift = true;
-  for (const doc of Bokeh.documents) {{ for (const m of doc.all_models) {{ if (m.tags && m.level !== undefined) {{ watch(m); }} }} }}
+  for (const doc of Bokeh.documents) {{
+    for (const m of doc.all_models) {{ if (m.tags && m.level !== undefined) {{ watch(m); }} }}
+  }}
 }}
 """
 
@@ -81,5 +87,6 @@ def lift(fig, renderers) -> None:
     for r in renderers:
         if TAG not in r.tags:
             r.tags = [*r.tags, TAG]
-    if not any(getattr(cb, "code", None) == LIFT_JS for cb in fig.js_property_callbacks.get("change:inner_width", [])):
+    installed = fig.js_property_callbacks.get("change:inner_width", [])
+    if not any(getattr(cb, "code", None) == LIFT_JS for cb in installed):
         fig.js_on_change("inner_width", CustomJS(code=LIFT_JS))
