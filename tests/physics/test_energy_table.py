@@ -23,7 +23,8 @@ from physics.energy import TABLE_MAX, energy_fractions, quadrature_energy_at, ta
 BOUND = 1e-9
 
 
-@pytest.mark.parametrize("criterion", ["force", "overlap"])
+# the overlap criterion's integrations creep (~10 s for the examples): its own CI step; the force one here
+@pytest.mark.parametrize("criterion", ["force", pytest.param("overlap", marks=pytest.mark.exhaustive)])
 @settings(max_examples=12, deadline=None)
 @given(logb=st.floats(-8.0, 7.0))
 def test_table_energy_equals_the_integrated_one(criterion, logb):

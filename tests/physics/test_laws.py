@@ -177,6 +177,7 @@ def test_dashpot_captures_with_the_overlap_criterion():
         solve_reduced(bc * (1 + 2e-4), law="velocity", criterion="overlap")
 
 
+@pytest.mark.exhaustive  # one creep integration of ~16 s (the capture itself is checked above, in reduced form)
 def test_the_api_names_the_dashpot_capture():
     with pytest.raises(ValueError, match="damping = 'mass_velocity' with criterion = 'overlap'"):
         physics.restitution([1e-4], d=1e-3, damping="mass_velocity", eta0=1e6, criterion="overlap", **MCC)

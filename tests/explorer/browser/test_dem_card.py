@@ -25,7 +25,7 @@ def _expected(d):
                    tol=DEM_TOL, criterion=st.criterion).lines
 
 
-@pytest.mark.parametrize("d", [2e-3, 5e-4])
+@pytest.mark.parametrize("d", [2e-3, pytest.param(5e-4, marks=pytest.mark.exhaustive)])
 def test_dem_card_lines_follow_the_linked_diameter(app_page, server_url, d):
     want = _expected(d)
     assert want != _expected(1e-3)  # the coefficient D/m_eff and the step depend on d

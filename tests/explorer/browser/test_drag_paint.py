@@ -191,17 +191,6 @@ COUNT_CSS = """() => { const visual = Bokeh.require('core/visuals/visual').Visua
   window.__hkk_css_calls = 0; return window.__hkk_css_reads === undefined ? NaN : window.__hkk_css_reads; }"""
 
 
-def test_a_drag_frame_reads_each_css_variable_once_per_paint(dragged, app_page):
-    reads0 = app_page.evaluate(COUNT_CSS)
-    dragged()
-    calls = app_page.evaluate("() => window.__hkk_css_calls")
-    reads = app_page.evaluate("() => window.__hkk_css_reads") - reads0  # NaN: reads are not remembered
-    # each glyph's colour, alpha and width (a tick label's colour three times per label set): ~1,300
-    # lookups per frame for the four plots that follow, of which ~55 % are distinct within one paint
-    assert calls >= 400 * N, calls / N
-    assert 0 < reads <= 0.7 * calls, (reads / N, calls / N)
-
-
 #: An axis's line colour from CSS, read twice: the page's style sets the variable in between.
 CSS_FRESH = """async () => { const axis = Bokeh.index.query_one(v => v.visuals && v.visuals.axis_line
                                                      && typeof v.visuals.axis_line._get_css_value === 'function');
@@ -216,13 +205,18 @@ CSS_FRESH = """async () => { const axis = Bokeh.index.query_one(v => v.visuals &
   return [first, same_task, later, read()]; }"""
 
 
-def test_remembered_css_reads_end_with_the_paint(app_page, server_url):
-    """A CSS variable the page sets takes effect from the next paint on: nothing is remembered past the
-    synchronous run that read it."""
-    app_page.goto(server_url)
-    wait_for_curves(app_page)
+def test_a_drag_frame_reads_each_css_variable_once_per_paint(dragged, app_page):
+    reads0 = app_page.evaluate(COUNT_CSS)
+    dragged()
+    calls = app_page.evaluate("() => window.__hkk_css_calls")
+    reads = app_page.evaluate("() => window.__hkk_css_reads") - reads0  # NaN: reads are not remembered
+    # each glyph's colour, alpha and width (a tick label's colour three times per label set): ~1,300
+    # lookups per frame for the four plots that follow, of which ~55 % are distinct within one paint
+    assert calls >= 400 * N, calls / N
+    assert 0 < reads <= 0.7 * calls, (reads / N, calls / N)
+    # what is remembered ends with the synchronous run that read it: a CSS variable the page sets
+    # takes effect from the next paint on
     first, same_task, later, back = app_page.evaluate(CSS_FRESH)
     assert first == "" and same_task == ""  # one paint sees one style
     assert later.strip() == "rgb(255, 0, 0)"
     assert back == ""
-

@@ -3,7 +3,7 @@
 The drag's frames are drawn in the browser (the curves rescale, the trace follows); the server
 recomputes on the release. So the websocket carries nothing while the handle moves, and at the
 release one message with the slider's final ``value`` and its ``value_throttled``; the server's
-curves then are those of the released value.
+curves then are those of the released value. A playing animation sends nothing at all.
 """
 
 from __future__ import annotations
@@ -39,7 +39,7 @@ def _sent_slider_changes(frames, slider_id):
     return out
 
 
-def test_a_mouse_drag_is_sent_at_its_release_only(app_page, server_url):
+def test_a_mouse_drag_is_sent_at_its_release_only_and_a_playing_animation_never(app_page, server_url):
     sent, received = [], []
 
     def on_ws(ws):
@@ -47,7 +47,7 @@ def test_a_mouse_drag_is_sent_at_its_release_only(app_page, server_url):
         ws.on("framereceived", lambda f: received.append(f))
 
     app_page.on("websocket", on_ws)
-    app_page.set_viewport_size({"width": 1500, "height": 1100})
+    app_page.set_viewport_size({"width": 1500, "height": 2400})  # the animation on screen too
     app_page.goto(server_url)
     wait_for_curves(app_page)
     app_page.wait_for_timeout(500)
@@ -81,26 +81,17 @@ def test_a_mouse_drag_is_sent_at_its_release_only(app_page, server_url):
     # the server's record is the released value: the rounded E (within half a step) moves no handle back
     app_page.wait_for_timeout(300)
     assert _sent_slider_changes(received, h["id"]) == []
-    assert not app_page.errors, app_page.errors
 
-
-def test_the_playing_animation_sends_nothing(app_page, server_url):
-    """The animation's clock runs in the browser; its time slider follows it there (~10 Hz) and the
-    websocket stays quiet, so a class watching the animation costs the server nothing."""
-    sent = []
-    app_page.on("websocket", lambda ws: ws.on("framesent", lambda f: sent.append(f)))
-    app_page.set_viewport_size({"width": 1500, "height": 2400})
-    app_page.goto(server_url)
-    wait_for_curves(app_page)
-    app_page.wait_for_timeout(1000)
-    slider = app_page.evaluate("() => Bokeh.documents[0].get_model_by_name('anim_time').value")
+    # the animation's clock runs in the browser; its time slider follows it there (~10 Hz) and the
+    # websocket stays quiet, so a class watching the animation costs the server nothing
+    doc = "Bokeh.documents[0].get_model_by_name"
+    t0 = app_page.evaluate(f"() => {doc}('anim_time').value")
     sent.clear()
-    app_page.evaluate("() => { Bokeh.documents[0].get_model_by_name('anim_play').active = true; }")
+    app_page.evaluate(f"() => {{ {doc}('anim_play').active = true; }}")
     app_page.wait_for_timeout(1500)
-    moved = app_page.evaluate("() => Bokeh.documents[0].get_model_by_name('anim_time').value")
-    assert moved != slider  # the handle follows the clock
-    app_page.evaluate("() => { Bokeh.documents[0].get_model_by_name('anim_play').active = false; }")
+    assert app_page.evaluate(f"() => {doc}('anim_time').value") != t0  # the handle follows the clock
+    app_page.evaluate(f"() => {{ {doc}('anim_play').active = false; }}")
     app_page.wait_for_timeout(300)
-    anim = app_page.evaluate("() => Bokeh.documents[0].get_model_by_name('anim_time').id")
-    assert [m for m in _sent_slider_changes(sent, anim)] == [], sent[:3]
+    assert _sent_slider_changes(sent, app_page.evaluate(f"() => {doc}('anim_time').id")) == []
     assert not app_page.errors, app_page.errors
+

@@ -153,7 +153,7 @@ def _random_link(rng: random.Random):
     return pairs, expect
 
 
-@pytest.mark.parametrize("seed", [1, 2])
+@pytest.mark.parametrize("seed", [1, pytest.param(2, marks=pytest.mark.exhaustive)])
 def test_random_links_render_apply_the_valid_and_name_the_invalid(guarded, server_url, seed):
     pairs, expect = _random_link(random.Random(seed))
     query = urlencode(pairs)
