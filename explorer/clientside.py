@@ -1,7 +1,8 @@
 """The dashboard's only JavaScript: Table II rescaling of the eps(v) and tau(v) curves in the browser.
 
 While a slider is dragged the server does nothing and hears nothing (it recomputes on
-``value_throttled``, drag end; :mod:`explorer.local_drag` keeps the drag's values in the page); the browser moves the curves at frame rate with the exact factors of :mod:`physics.scaling`. Every
+``value_throttled``, drag end; :mod:`explorer.local_drag` keeps the drag's values in the page); the
+browser moves the curves at frame rate with the exact factors of :mod:`physics.scaling`. Every
 damping law of :mod:`physics.laws` has a group ``b = K/m_eff k^(-2(1+alpha)/5) v^n``, a monomial in
 the material, the size and its parameter ``P``: with the ratios ``r_X`` new/base,
 

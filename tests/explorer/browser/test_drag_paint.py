@@ -210,8 +210,8 @@ def test_a_drag_frame_reads_each_css_variable_once_per_paint(dragged, app_page):
     dragged()
     calls = app_page.evaluate("() => window.__hkk_css_calls")
     reads = app_page.evaluate("() => window.__hkk_css_reads") - reads0  # NaN: reads are not remembered
-    # each glyph's colour, alpha and width (a tick label's colour three times per label set): ~1,300
-    # lookups per frame for the four plots that follow, of which ~55 % are distinct within one paint
+    # each glyph's colour, alpha and width (a tick label's colour three times per label set): ~460
+    # lookups per frame on the overlay canvases that follow, of which ~45 % are distinct within one paint
     assert calls >= 400 * N, calls / N
     assert 0 < reads <= 0.7 * calls, (reads / N, calls / N)
     # what is remembered ends with the synchronous run that read it: a CSS variable the page sets
