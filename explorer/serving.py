@@ -16,7 +16,7 @@ import urllib.request
 from pathlib import Path
 
 __all__ = ["free_port", "served", "CHROMIUM", "CHROMIUM_ARGS", "launch_chromium", "wait_for_curves",
-           "BokehClient", "rss_mb", "OPEN_TIMEOUT_S", "wait_to_open_as_a_browser"]
+           "BokehClient", "rss_mb", "OPEN_TIMEOUT_S", "wait_to_open_as_a_browser", "E_HANDLE_JS"]
 
 CHROMIUM = "/usr/bin/chromium"
 CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
@@ -111,6 +111,15 @@ def wait_for_curves(page, timeout: float = 30_000):
     """Wait until the eps_curve has data; returns it."""
     page.wait_for_function(f"() => {{ const c = ({CURVE_JS})(); return c && c.v.length > 0; }}", timeout=timeout)
     return page.evaluate(CURVE_JS)
+
+
+#: JS: where the E slider's handle is, for a mouse to drag it: ``{id, x, y, w, value}`` (the slider
+#: model's id, the handle's centre and the bar's width in CSS pixels, the slider's value), or null.
+E_HANDLE_JS = """() => { for (const m of Bokeh.documents[0].all_models) { if (m.type === 'Slider'
+  && String(m.title).startsWith('E [')) { const v = Bokeh.index.query_one(w => w.model === m);
+    const h = v.shadow_el.querySelector('.noUi-handle').getBoundingClientRect();
+    const bar = v.shadow_el.querySelector('.noUi-target').getBoundingClientRect();
+    return {id: m.id, x: h.x + h.width / 2, y: h.y + h.height / 2, w: bar.width, value: m.value}; } } return null; }"""
 
 
 def rss_mb(pid: int) -> float:

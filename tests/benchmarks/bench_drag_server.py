@@ -21,19 +21,10 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from bench_latency import _serve_tree  # noqa: E402
-from explorer.serving import launch_chromium, served, wait_for_curves  # noqa: E402
+from bench_load import server_cpu  # noqa: E402 - the sibling benchmark's server CPU (user + system, not the pool)
+from explorer.serving import E_HANDLE_JS, launch_chromium, served, wait_for_curves  # noqa: E402
 
 MOVES = 200
-HANDLE = """() => { for (const m of Bokeh.documents[0].all_models) { if (m.type === 'Slider'
-  && String(m.title).startsWith('E [')) { const v = Bokeh.index.query_one(w => w.model === m);
-    const h = v.shadow_el.querySelector('.noUi-handle').getBoundingClientRect();
-    const bar = v.shadow_el.querySelector('.noUi-target').getBoundingClientRect();
-    return {x: h.x + h.width / 2, y: h.y + h.height / 2, w: bar.width}; } } return null; }"""
-
-
-def _cpu_s(pid: int) -> float:
-    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
 def one_drag(p, tree: Path) -> tuple[float, int]:
@@ -46,9 +37,9 @@ def one_drag(p, tree: Path) -> tuple[float, int]:
         page.goto(url + "app")
         wait_for_curves(page)
         page.wait_for_timeout(2000)
-        h = page.evaluate(HANDLE)
+        h = page.evaluate(E_HANDLE_JS)
         sent.clear()
-        c0 = _cpu_s(proc.pid)
+        c0 = server_cpu(proc)
         page.mouse.move(h["x"], h["y"])
         page.mouse.down()
         for i in range(MOVES):  # back and forth over a fifth of the bar
@@ -57,7 +48,7 @@ def one_drag(p, tree: Path) -> tuple[float, int]:
             page.wait_for_timeout(30)
         page.mouse.up()
         page.wait_for_timeout(1000)
-        c1 = _cpu_s(proc.pid)
+        c1 = server_cpu(proc)
         messages = sum(1 for f in sent if isinstance(f, str) and f.startswith('{"events"'))
         browser.close()
     return (c1 - c0) * 1000.0 / MOVES, messages

@@ -13,15 +13,9 @@ import math
 
 import pytest
 
-from explorer.serving import wait_for_curves
+from explorer.serving import E_HANDLE_JS, wait_for_curves
 
 pytestmark = pytest.mark.ui
-
-HANDLE = """() => { for (const m of Bokeh.documents[0].all_models) { if (m.type === 'Slider'
-  && String(m.title).startsWith('E [')) { const v = Bokeh.index.query_one(w => w.model === m);
-    const h = v.shadow_el.querySelector('.noUi-handle').getBoundingClientRect();
-    const bar = v.shadow_el.querySelector('.noUi-target').getBoundingClientRect();
-    return {id: m.id, x: h.x + h.width / 2, y: h.y + h.height / 2, w: bar.width, value: m.value}; } } return null; }"""
 
 
 def _sent_slider_changes(frames, slider_id):
@@ -51,7 +45,7 @@ def test_a_mouse_drag_is_sent_at_its_release_only_and_a_playing_animation_never(
     app_page.goto(server_url)
     wait_for_curves(app_page)
     app_page.wait_for_timeout(500)
-    h = app_page.evaluate(HANDLE)
+    h = app_page.evaluate(E_HANDLE_JS)
     curves0 = app_page.evaluate("() => Array.from(Bokeh.documents[0].get_model_by_name('curves').data.v)")
     sent.clear()
     received.clear()
