@@ -30,6 +30,8 @@ import math
 
 import numpy as np
 
+from . import trace_axis
+
 __all__ = ["SHIFT_JS", "TAU_AXIS_JS", "TAU_PAD", "TAU_FILL", "TRACE_JS", "rescale_code", "shift_factors_js", "trace_spec",
            "trace_columns", "FRAMES_JS", "ENERGY_JS", "trace_drag_code", "shift_exponents", "shift_json", "LAW_SLIDERS"]
 
@@ -391,7 +393,7 @@ def trace_drag_code(specs: dict, anim: dict) -> str:
     ``specs`` maps criterion to :func:`trace_spec`; ``anim`` holds ``pre, post, n`` of the frames and
     ``energy_panels`` of :data:`ENERGY_JS` (the energy bars' frames follow as well).
     """
-    return (TRACE_JS + FRAMES_JS + ENERGY_JS + f"const TSPECS = {json.dumps(specs)}, ANIM = {json.dumps(anim)};" + """
+    return (TRACE_JS + trace_axis.JS + FRAMES_JS + ENERGY_JS + f"const TSPECS = {json.dumps(specs)}, ANIM = {json.dumps(anim)};" + """
 const B = trace_base.data;
 // each view follows while it is shown (the server sets the flags: 0 while collapsed or off screen)
 const follow_trace = B.trace_on.length && B.trace_on[0], follow_anim = B.anim_on.length && B.anim_on[0];
@@ -410,7 +412,9 @@ if ((follow_trace || follow_anim) && trace_tab.data.scalars.length) {
       // {sync: false}: what the browser draws for itself is not sent to the server (the release sends
       // the exact values the other way)
       end_span.setv({location: P.tau}, {sync: false});
-      trace_x.setv({end: P.tau}, {sync: false});
+      // the axis stays while the end of contact moves within a step (a moved axis repaints the plot whole)
+      const x1 = hkk_trace_axis_end(P.tau);
+      if (trace_x.start !== 0 || trace_x.end !== x1) { trace_x.setv({start: 0, end: x1}, {sync: false}); }
     }
     const md = meta.data;
     if (follow_anim && frames.data.t.length && md.mag) {

@@ -359,7 +359,7 @@ if (PT !== null) {
   trace_src.data = c;
   trace_end.data = {t: [PT.tau], y: [xe]};
   end_span.location = PT.tau;
-  trace_x.start = 0; trace_x.end = PT.tau * 1.02;
+  trace_x.start = 0; trace_x.end = hkk_trace_axis_end(PT.tau);
   end_label.text = "end of contact (" + (crit === "force" ? "F = 0" : "\u03b4 = 0") + ") at t/T = "
     + PT.tau.toFixed(3) + "\nresidual \u03b4/\u03b4max = " + xe.toFixed(3);
   trace_note.text = "<b>Trace:</b> at \u03b2 = " + fmt_si(beta, 4) + " from the embedded trace table "
@@ -461,7 +461,7 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
     from physics import closed_forms, energy, laws, reduced, scaling
     from physics.api import Collision, Material
 
-    from . import animation, clientside, figures, store
+    from . import animation, clientside, figures, store, trace_axis
     from .presets import PRESETS
     from .state import DashboardState, format_si
     from .figures import V_WINDOW, target_icon
@@ -560,7 +560,7 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
     anim = animation.Animation(tr0, p["target"], d=p["d"], energy=e0)
     code = (clientside.shift_factors_js()
             + "".join(f"const {k} = {json.dumps(v)};\n" for k, v in consts.items()) + PAGE_JS
-            + clientside.TRACE_JS + clientside.FRAMES_JS + clientside.ENERGY_JS + ANIM_JS + UPDATE_JS)
+            + clientside.TRACE_JS + trace_axis.JS + clientside.FRAMES_JS + clientside.ENERGY_JS + ANIM_JS + UPDATE_JS)
     cb = CustomJS(code=code, args=dict(
         state=state, bank_force=banks["force"], bank_overlap=banks["overlap"], src=src, arrow_eps=arrow_eps,
         arrow_tau=arrow_tau, marker=marker, trace_src=trace_src, trace_end=trace_end,

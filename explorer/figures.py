@@ -18,7 +18,9 @@ from dataclasses import dataclass
 from bokeh.models import Arrow, ColumnDataSource, HoverTool, Label, Legend, NormalHead, Range1d, Span
 from bokeh.plotting import figure
 
-from . import local_drag, overlay_layer, steady_styles
+from physics.closed_forms import TAU_ELASTIC
+
+from . import local_drag, overlay_layer, steady_styles, trace_axis
 from .layout import PLOT_BASIS, dodge_legend, flex_item
 from .theme import COLORS, GRID, GRID_PROJECTOR, INK, PLOT_BG, PLOT_OUTLINE, TEXT_SIZES
 
@@ -213,11 +215,12 @@ def trace_figure(trace, trace_end, *, title: str) -> TraceFigure:
     """Fig. 1: overlap, its rate and the forces of one collision, each over its maximum, against t/T.
 
     ``trace`` has the columns ``t`` [-] and those of :data:`TRACE_LINES`; ``trace_end`` the residual
-    overlap at separation (``t``, ``y``). The x range is fixed (set with each trace).
+    overlap at separation (``t``, ``y``). The x range is fixed, set with each trace to
+    :func:`explorer.trace_axis.end` of its end of contact; what moves is drawn on the overlay canvas.
     """
     f = plot_frame(height=TRACE_HEIGHT, sizing_mode="stretch_width", min_width=280, title=title,
                    x_axis_label="reduced time t / T", y_axis_label="normalised [-]",
-                   x_range=Range1d(0.0, 3.3), y_range=Range1d(-1.15, 1.15))
+                   x_range=Range1d(0.0, trace_axis.end(TAU_ELASTIC)), y_range=Range1d(-1.15, 1.15))
     f.toolbar_location = "below"  # above, it runs into the title on a narrow screen
     items = []
     for key, label, dash in TRACE_LINES:
@@ -227,14 +230,16 @@ def trace_figure(trace, trace_end, *, title: str) -> TraceFigure:
     end_span = Span(location=0, dimension="height", line_color=INK, line_dash="dotdash", line_width=1.5,
                     name="trace_end_span")
     f.add_layout(end_span)
-    f.scatter("t", "y", source=trace_end, size=10, fill_color=COLORS["delta"][0], line_color="white",
-              name="trace_residual")
+    residual = f.scatter("t", "y", source=trace_end, size=10, fill_color=COLORS["delta"][0], line_color="white",
+                         name="trace_residual")
     end_label = Label(x=8, x_units="screen", y=-1.1, text="", text_font_size=TEXT_SIZES["legend"][0],
                       text_color=INK, background_fill_color="white", background_fill_alpha=0.8, text_align="left",
                       name="trace_end_label")
     f.add_layout(end_label)
     lg = keyed_legend(f, items, "top_left", background_fill_alpha=0.0, spacing=2, padding=4, border_line_alpha=0)
     f.add_layout(lg, "right")
+    # the legend is beside the frame: nothing is drawn over the moving lines but the label
+    overlay_layer.lift(f, [*(r for _, (r,) in items), residual, end_span, end_label])
     return TraceFigure(f, lg, end_span, end_label)
 
 

@@ -10,9 +10,9 @@ stylesheet only when its text differs leaves the DOM exactly as before and the s
 The same paint reads each glyph's CSS variables (``--bk-line-color``, ``--bk-text-color``, ...: a
 page may style glyphs by CSS) once per use, not once per glyph: a tick label's colour alone is
 asked for three times per label set. Counted by ``tests/explorer/browser/test_drag_paint.py`` at
-1500 x 2400 px: ~1,650 lookups per drag frame while whole plots repainted, ~460 since a frame
-repaints the overlay canvases only (:mod:`explorer.overlay_layer`), of which ~45 % are distinct
-within one paint. The reads of one synchronous paint are remembered and forgotten at its end (a
+1500 x 2400 px: ~1,650 lookups per drag frame while whole plots repainted, ~460 once the frame
+repainted the overlay canvases only (:mod:`explorer.overlay_layer`) but Fig. 1 whole, ~115 since
+Fig. 1's axis moves in steps (:mod:`explorer.trace_axis`). The reads of one synchronous paint are remembered and forgotten at its end (a
 microtask) and at every stylesheet write: within one paint nothing else can change a style, so
 every read gives what ``getComputedStyle`` would.
 

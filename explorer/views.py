@@ -21,7 +21,7 @@ import physics
 from physics import laws
 from physics.energy import PANELS as ENERGY_PANELS
 
-from . import clientside, figures, law_caption, law_store, pool, store, transport
+from . import clientside, figures, law_caption, law_store, pool, store, trace_axis, transport
 from .onscreen import Viewport
 from .animation import Animation
 from .figure_pane import FigurePane
@@ -774,7 +774,11 @@ class Dashboard:
             self.end_label.text = (f"end of contact ({end_word}) at t/T = {tr.t_end:.3f}\n"
                                    f"residual \u03b4/\u03b4max = {tr.delta_end_rel:.3f}")
             # a fixed range set here: an auto-range would be computed in the browser and sent back
-            self.trace_fig.x_range.update(start=0.0, end=float(tr.t[-1]))
+            xr, x1 = self.trace_fig.x_range, trace_axis.end(tr.t_end)
+            if xr.start == 0.0 and xr.end == x1:  # resent: a drag moves the browser's copy, unsynced
+                xr.trigger("end", x1, x1)
+            else:
+                xr.update(start=0.0, end=x1)
             self._drawn["trace"] = self._trace_key()
         anim_on = self.animation_shown()
         if anim_on:  # a collapsed or off-screen animation computes and sends nothing

@@ -5,8 +5,9 @@ browser. A frame must repaint those plots and nothing more: no legend rebuilt (a
 entries whenever a source of its renderers changes), no stylesheet rewritten with the text it holds
 (each write makes the next computed-style read recompute the page's style), none of the animation's
 sources that did not change re-emitted (each emit rebuilds that glyph and repaints), only the overlay
-canvas of a plot whose axes stay (what moves is drawn there: ``explorer.overlay_layer``) and no axis
-measured again for it, no text of the page changed but the dragged slider's.
+canvas of a plot whose axes stay (what moves is drawn there: ``explorer.overlay_layer``; Fig. 1's time
+axis moves in steps, ``explorer.trace_axis``) and no axis measured again for it, no text of the page
+changed but the dragged slider's.
 """
 
 from __future__ import annotations
@@ -64,6 +65,9 @@ COUNT = """() => { const C = window.__hkk_count = {legend: 0};
     for (const el of root.querySelectorAll('*')) { if (el.shadowRoot) walk(el.shadowRoot); } };
   walk(document);
   const doc = Bokeh.documents[0];
+  C.trace_axis = 0;  // changes of Fig. 1's time axis (a moved axis repaints its plot whole)
+  const trace_plot = [...doc.all_models].find((m) => m.renderers && m.renderers.includes(doc.get_model_by_name('trace_delta')));
+  trace_plot.x_range.properties.end.change.connect(() => { window.__hkk_count.trace_axis += 1; });
   for (const name of ['anim_overlap', 'anim_residual', 'anim_ghost', 'anim_com', 'anim_support', 'anim_target_box',
                       'anim_clock', 'curves']) {
     C[name] = 0;
@@ -156,15 +160,18 @@ OUTSIDE_FRAME = """() => { const out = {};
 def test_a_drag_frame_repaints_only_the_overlay_canvas_of_plots_whose_axes_stay(dragged, app_page):
     counts, _ = dragged()
     # eps(v), tau(v) (their axes are fixed; tau's is kept while the curves stay inside it), the
-    # animation: what moves is on the overlay canvas, so the primary one (axes, grid, title) is
-    # not repainted. Fig. 1's time axis ends at the end of contact, which moves: all of it repaints.
+    # animation, Fig. 1 (its time axis ends at a step past the end of contact: it stays while the end
+    # moves within the step): what moves is on the overlay canvas, so the primary one (axes, grid,
+    # title) is not repainted. Fig. 1 is repainted whole in the frames whose step changes.
+    for fig in ("eps_reference", "tau_reference", "anim_figure", "trace_delta"):
+        assert counts.get(f"{fig}_overlays", 0) >= N, (fig, counts)
     for fig in ("eps_reference", "tau_reference", "anim_figure"):
         assert counts.get(f"{fig}_primary", 0) == 0, (fig, counts)
-        assert counts.get(f"{fig}_overlays", 0) >= N, (fig, counts)
-    assert counts.get("trace_delta_primary", 0) >= N, counts
-    # only Fig. 1's side panels (axes, title, toolbar, legend: 6) are measured again: ~30 per frame
-    # when every plot's were
-    assert counts["measures"] <= 8 * N, counts["measures"] / N
+    assert counts["trace_axis"] < N, counts  # the drag has frames in which the axis stays
+    assert counts.get("trace_delta_primary", 0) <= counts["trace_axis"], counts
+    # no axis is measured again but in those frames (Fig. 1's side panels: axes, title, toolbar,
+    # legend: 6); ~30 per frame when every plot's were
+    assert counts["measures"] <= 8 * counts["trace_axis"], (counts["measures"], counts["trace_axis"])
     # the curves extend past the velocity window (for panning): clipped to the frame as on the primary
     # canvas, they are not drawn over the axes
     for name, (level, outside) in app_page.evaluate(OUTSIDE_FRAME).items():
@@ -210,9 +217,9 @@ def test_a_drag_frame_reads_each_css_variable_once_per_paint(dragged, app_page):
     dragged()
     calls = app_page.evaluate("() => window.__hkk_css_calls")
     reads = app_page.evaluate("() => window.__hkk_css_reads") - reads0  # NaN: reads are not remembered
-    # each glyph's colour, alpha and width (a tick label's colour three times per label set): ~460
-    # lookups per frame on the overlay canvases that follow, of which ~45 % are distinct within one paint
-    assert calls >= 400 * N, calls / N
+    # each glyph's colour, alpha and width: ~115 lookups per frame on the overlay canvases that follow
+    # (~460 while Fig. 1's axes and their tick labels were drawn again in every frame)
+    assert calls >= 80 * N, calls / N
     assert 0 < reads <= 0.7 * calls, (reads / N, calls / N)
     # what is remembered ends with the synchronous run that read it: a CSS variable the page sets
     # takes effect from the next paint on
