@@ -102,6 +102,13 @@ FIG1_CARD = """(collapsed) => { const doc = Bokeh.documents[0];
     && m.children.some(c => c.renderers && c.renderers.some(r => r.name === 'trace_delta')));
   if (!card) return false; card.setv({collapsed}); return true; }"""
 
+#: Collapse the open card that holds the plot named ``name`` (at any depth); false if there is none.
+COLLAPSE_CARD = """(name) => { const doc = Bokeh.documents[0];
+  const holds = (m) => m !== null && typeof m === 'object' && (m.name === name
+    || (Array.isArray(m) ? m.some(holds) : Array.isArray(m.children) && m.children.some(holds)));
+  const card = [...doc.all_models].find(m => String(m.type).endsWith('Card') && !m.collapsed && holds(m));
+  if (!card) return false; card.setv({collapsed: true}); return true; }"""
+
 
 def pct(xs, q):
     xs = sorted(xs)
@@ -142,18 +149,26 @@ def measure(p, tree: Path | None = None) -> dict[str, list[float]]:
             c, t = page.evaluate(SERVER, [sid, x, E])
             server_curves.append(c)
             server.append(t)
-        curves_only = []
+        curves_only, client_curves, painted_curves = [], [], []
         if page.evaluate(FIG1_CARD, True):
             page.wait_for_timeout(1000)
             for i in range(N):
                 x = x0 + 0.011 * (i + 1) * (1 if i % 2 else -1)
                 E = float(f"{10 ** x:.3g}")
                 curves_only.append(page.evaluate(SERVER_CURVES, [sid, x, E]))
+            if page.evaluate(COLLAPSE_CARD, "anim_figure"):  # the drag follows with the curves alone
+                page.wait_for_timeout(1000)
+                x1 = page.evaluate("(id) => Bokeh.documents[0].get_model_by_id(id).value", sid)
+                client_curves = [page.evaluate(CLIENT, [sid, x1 + 0.02 * ((i % 10) - 5)])[1] for i in range(N)]
+                painted_curves = [page.evaluate(CLIENT_PAINTED, [sid, x1 + 0.02 * ((i % 10) - 5)]) for i in range(N)]
         browser.close()
     return dict([
         ("client-side follow: CustomJS rescale alone (synchronous)", callback),
         ("client-side follow: slider value -> next frame", client),
         ("client-side follow: slider value -> that frame painted (every plot, layout, commit)", painted),
+        ("client-side follow, Fig. 1 and the animation collapsed (the curves alone): -> next frame", client_curves),
+        ("client-side follow, Fig. 1 and the animation collapsed (the curves alone): -> frame painted",
+         painted_curves),
         ("server recompute: value_throttled -> exact eps(v), tau(v) painted (Fig. 1 card open)", server_curves),
         ("server recompute: value_throttled -> then trace + readout painted (Fig. 1 card open)", server),
         ("server recompute, Fig. 1 card collapsed: exact eps(v), tau(v) + readout, next frame", curves_only),
@@ -207,10 +222,10 @@ def floor(p) -> int:
     return 0
 
 
-def against(p, checkout: Path, repeat: int) -> int:
+def against(p, checkout: Path, repeat: int, out: str = "latency-layout.md") -> int:
     """This tree and another checkout (e.g. the previous layout), runs alternating, in one run.
 
-    Writes ``results/latency-layout.md``: the same paths as the main table, side by side.
+    Writes ``results/<out>``: the same paths as the main table, side by side.
     """
     runs = {"this tree": [], str(checkout): []}
     for _ in range(repeat):  # both served the same way: panel serve TREE/explorer/app.py
@@ -221,17 +236,20 @@ def against(p, checkout: Path, repeat: int) -> int:
     lines = ["# Dashboard latency, two layouts in one run", "",
              f"Measured {datetime.datetime.now().isoformat(timespec='minutes')}, {os.cpu_count()} cores shared "
              f"(load average {load[0]:.2f} at the end), by `python3 tests/benchmarks/bench_latency.py --against "
-             f"OTHER --repeat {repeat}`: runs alternate between this tree and OTHER (a checkout of the previous "
-             "revision), each a fresh server and page at 1500 x 1100, 50 changes per path and run, pooled.", "",
-             "| path | this tree p50 / p95 [ms] | other p50 / p95 [ms] |", "|---|---|---|"]
+             f"OTHER --repeat {repeat}{'' if out == 'latency-layout.md' else ' --out ' + out}`: runs alternate "
+             "between this tree and OTHER (a checkout of the previous revision), each a fresh server and page at "
+             "1500 x 1100, 50 changes per path and run, pooled.", "",
+             "| path | this tree p50 / p95 [ms] | p95 of each run | other p50 / p95 [ms] | p95 of each run |",
+             "|---|---|---|---|---|"]
     for name in names:
         cells = []
         for key in runs:
             xs = [t for r in runs[key] for t in r[name]]
-            cells.append(f"{statistics.median(xs):.1f} / {pct(xs, 0.95):.1f}" if xs else "not measured")
-        lines.append(f"| {name} | {cells[0]} | {cells[1]} |")
+            each = ", ".join(f"{pct(r[name], 0.95):.1f}" for r in runs[key] if r[name])
+            cells += [f"{statistics.median(xs):.1f} / {pct(xs, 0.95):.1f}", each] if xs else ["not measured", ""]
+        lines.append(f"| {name} | {' | '.join(cells)} |")
     text = "\n".join(lines) + "\n"
-    (ROOT / "tests" / "benchmarks" / "results" / "latency-layout.md").write_text(text)
+    (ROOT / "tests" / "benchmarks" / "results" / out).write_text(text)
     print(text)
     return 0
 
@@ -245,7 +263,8 @@ def main() -> int:
     repeat = int(sys.argv[sys.argv.index("--repeat") + 1]) if "--repeat" in sys.argv else 1
     if "--against" in sys.argv:
         with sync_playwright() as p:
-            return against(p, Path(sys.argv[sys.argv.index("--against") + 1]).resolve(), repeat)
+            out = sys.argv[sys.argv.index("--out") + 1] if "--out" in sys.argv else "latency-layout.md"
+            return against(p, Path(sys.argv[sys.argv.index("--against") + 1]).resolve(), repeat, out)
     with sync_playwright() as p:
         runs = [measure(p) for _ in range(repeat)]
     if any(t < 0 for r in runs for xs in r.values() for t in xs):
