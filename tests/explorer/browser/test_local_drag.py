@@ -89,3 +89,47 @@ def test_a_mouse_drag_is_sent_at_its_release_only_and_a_playing_animation_never(
     assert _sent_slider_changes(sent, app_page.evaluate(f"() => {doc}('anim_time').id")) == []
     assert not app_page.errors, app_page.errors
 
+
+
+#: Count animation frames (``P.frame``: frames begun so far) and record, for each pointer move, the
+#: frame that draws after it (``P.frame + 1`` when it is handled: the next rendering opportunity) and,
+#: for each plot's repaint, the frame it runs in, by the plot's first named renderer.
+FRAMES = """() => { const P = window.__hkk_frames = {frame: 0, moves: [], paints: []};
+  const loop = () => { P.frame += 1; requestAnimationFrame(loop); };
+  requestAnimationFrame(loop);
+  window.addEventListener('pointermove', () => P.moves.push(P.frame + 1), true);
+  const proto = Bokeh.require('models/plots/plot_canvas').PlotView.prototype;
+  const repaint = proto.repaint;
+  proto.repaint = function () {
+    const r = this.model.renderers.find((r) => r.name);
+    P.paints.push([this.model.name || (r ? r.name : this.model.id), P.frame]);
+    return repaint.call(this);
+  };
+  return true; }"""
+
+
+def test_each_move_of_a_mouse_drag_is_drawn_in_the_frame_it_arrives_in(app_page, server_url):
+    app_page.set_viewport_size({"width": 1500, "height": 2400})  # the curves, Fig. 1 and the animation on screen
+    app_page.goto(server_url)
+    wait_for_curves(app_page)
+    app_page.wait_for_function("() => { const b = Bokeh.documents[0].get_model_by_name('trace_base');"
+                               " return b && b.data.anim_on.length && b.data.anim_on[0] === 1; }")
+    app_page.wait_for_timeout(500)
+    h = app_page.evaluate(E_HANDLE_JS)
+    app_page.mouse.move(h["x"], h["y"])
+    app_page.mouse.down()
+    app_page.evaluate(FRAMES)
+    for i in range(1, 25):
+        app_page.mouse.move(h["x"] + 0.2 * h["w"] * i / 24, h["y"])
+    app_page.wait_for_timeout(100)
+    P = app_page.evaluate("() => window.__hkk_frames")
+    app_page.mouse.up()
+    plots = ("eps_reference", "tau_reference", "trace_delta", "anim_figure")
+    painted = {name: {f for n, f in P["paints"] if n == name} for name in plots}
+    moves = P["moves"][1:]  # the first may come before the counting began
+    assert len(moves) >= 20, P["moves"]
+    # input is handled at the start of a frame, before its animation-frame callbacks: the slide's
+    # callbacks ask for the repaints there, and they run in that frame, not one later
+    for name in plots:
+        late = [f for f in moves if f not in painted[name]]
+        assert not late, (name, late, sorted(painted[name]))
