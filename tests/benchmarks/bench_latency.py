@@ -6,7 +6,10 @@ drives it when a handle is dragged: its view's ``_slide`` for a move, ``_change`
 
 * client-side follow: slider ``value`` set -> CustomJS Table II rescale -> next animation frame
   (what a user sees while dragging; no server round trip), and -> the end of the frame after it,
-  in which BokehJS paints the plots (the whole cost of a drag frame to the page);
+  in which BokehJS paints the plots (the whole cost of a drag frame to the page); the same with Fig. 1
+  and the animation collapsed (the curves alone follow); and a real mouse drag of the handle: from a
+  pointer move's handler to the end of the frame that draws it (input is handled at the start of a
+  frame, so this is the frame's whole work: the callbacks, every plot's paint, layout, commit);
 * server recompute: as in a drag, the handle moves to its value first (the browser rescales and
   paints), then it is released, and the clock starts: the server recomputes eps(v),
   tau(v) (``physics.collide(method="table")``), sends them, then integrates the trace
@@ -28,7 +31,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
-from explorer.serving import launch_chromium, served, wait_for_curves  # noqa: E402
+from explorer.serving import E_HANDLE_JS, launch_chromium, served, wait_for_curves  # noqa: E402
 
 N = 50
 
@@ -52,6 +55,15 @@ CLIENT_PAINTED = """async ([id, x]) => { const m = Bokeh.documents[0].get_model_
   const t0 = performance.now(); view._slide([x]);
   await new Promise(r => requestAnimationFrame(r)); await new Promise(r => setTimeout(r, 0));
   return performance.now() - t0; }"""
+
+#: A real mouse drag (Playwright's mouse, as a user's): for each pointer move, the time from its
+#: handler (the start of the frame that draws it: input is handled before the frame's animation
+#: callbacks, in which BokehJS paints) to a task queued from an animation callback registered after
+#: the paints, which runs once that frame is rendered (paints, layout, commit).
+MOUSE_FRAMES = """() => { const P = window.__hkk_mouse = [];
+  window.addEventListener('pointermove', () => { const t0 = performance.now();
+    requestAnimationFrame(() => setTimeout(() => P.push(performance.now() - t0), 0)); });
+  return true; }"""
 
 #: Baseline: a cheap server round trip (a refused typed entry -> its message under the widget).
 ROUNDTRIP = """async (i) => { const doc = Bokeh.documents[0];
@@ -141,6 +153,18 @@ def measure(p, tree: Path | None = None) -> dict[str, list[float]]:
         callback, client = [a for a, _ in pairs], [b for _, b in pairs]
         painted = [page.evaluate(CLIENT_PAINTED, [sid, x0 + 0.02 * ((i % 10) - 5)]) for i in range(N)]
         page.evaluate(CLIENT, [sid, x0])
+        h = page.evaluate(E_HANDLE_JS)
+        page.evaluate(MOUSE_FRAMES)
+        page.mouse.move(h["x"], h["y"])
+        page.mouse.down()
+        for i in range(N + 1):  # back and forth over a tenth of the bar
+            k = i % 20
+            page.mouse.move(h["x"] + 0.1 * h["w"] * (k if k < 10 else 20 - k) / 10, h["y"])
+        page.wait_for_timeout(200)
+        mouse = page.evaluate("() => window.__hkk_mouse")[1:]  # the first move only grabs the handle
+        page.mouse.move(h["x"], h["y"])
+        page.mouse.up()
+        page.wait_for_timeout(1000)  # the release's recompute
         roundtrip = [page.evaluate(ROUNDTRIP, i) for i in range(N)]
         server_curves, server = [], []
         for i in range(N):
@@ -166,6 +190,7 @@ def measure(p, tree: Path | None = None) -> dict[str, list[float]]:
         ("client-side follow: CustomJS rescale alone (synchronous)", callback),
         ("client-side follow: slider value -> next frame", client),
         ("client-side follow: slider value -> that frame painted (every plot, layout, commit)", painted),
+        ("client-side follow, a real mouse drag: pointer move handled -> the frame drawing it rendered", mouse),
         ("client-side follow, Fig. 1 and the animation collapsed (the curves alone): -> next frame", client_curves),
         ("client-side follow, Fig. 1 and the animation collapsed (the curves alone): -> frame painted",
          painted_curves),
