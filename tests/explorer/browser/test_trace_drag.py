@@ -1,5 +1,6 @@
 """The served dashboard's Fig. 1 trace and animation while a slider is dragged: the trace table's
-values at the dragged parameters, computed in the browser (no server round trip)."""
+values at the dragged parameters, computed in the browser (no server round trip); Fig. 1's time axis
+on the step past the end of contact, in the drag and after the release."""
 
 from __future__ import annotations
 
@@ -11,7 +12,7 @@ import pytest
 from physics import scaling, trace_table as TT
 from physics.api import Collision, Material
 from physics.reduced import time_scale
-from explorer import animation, store
+from explorer import animation, store, trace_axis
 from explorer.serving import wait_for_curves
 from physics.energy import quadrature_energy_at
 
@@ -31,17 +32,39 @@ READ = """() => { const doc = Bokeh.documents[0], o = {};
   return o; }"""
 
 
+#: Fig. 1's time axis, its end-of-contact line and the trace's last time.
+AXIS = """() => { const doc = Bokeh.documents[0], r = doc.get_model_by_name('trace_delta');
+  const plot = [...doc.all_models].find((m) => m.renderers && m.renderers.includes(r));
+  return [plot.x_range.start, plot.x_range.end, doc.get_model_by_name('trace_end_span').location]; }"""
+
+#: A drag of a slider's handle to ``x`` (as noUiSlider makes it), then Fig. 1's axis set to ``wrong`` in
+#: the browser only (what a drag's frame may leave there), then the release; resolves once the server's
+#: trace has arrived.
+DRAG_RELEASE = """async ([id, x, wrong]) => { const doc = Bokeh.documents[0], m = doc.get_model_by_id(id);
+  const view = Bokeh.index.query_one((w) => w.model === m), tr = doc.get_model_by_name('trace'), old = tr.data;
+  view._slide([x]); await new Promise((r) => requestAnimationFrame(r));
+  const r = doc.get_model_by_name('trace_delta');
+  const plot = [...doc.all_models].find((p) => p.renderers && p.renderers.includes(r));
+  plot.x_range.setv({end: wrong}, {sync: false});
+  view._change([x]);
+  const t0 = performance.now();
+  while (tr.data === old) { await new Promise((r) => setTimeout(r, 5)); if (performance.now() - t0 > 20000) return false; }
+  await new Promise((r) => requestAnimationFrame(r)); return true; }"""
+
+
+
 def _col(p):
     return Collision(Material(E=p["E"], nu=p["nu"], rho=p["rho"], D=p["D"]), d=p["d"], target=p["target"])
 
 
-def test_D_drag_moves_trace_and_frames_to_the_table_values(app_page, server_url):
+def test_D_drag_moves_trace_frames_and_time_axis_to_the_table_values(app_page, server_url):
     app_page.set_viewport_size({"width": 1280, "height": 2400})  # Fig. 1 and the animation on screen
     app_page.goto(server_url)
     wait_for_curves(app_page)
     app_page.wait_for_function("() => { const b = Bokeh.documents[0].get_model_by_name('trace_base');"
                                " return b && b.data.trace_on.length && b.data.trace_on[0] === 1; }")
     o0 = app_page.evaluate(READ)
+    assert app_page.evaluate(AXIS) == [0, trace_axis.end(o0["t_end"]), o0["t_end"]]
     base = {k: o0["cur_" + k] for k in ("E", "nu", "rho", "d", "D", "target")}
     sid = app_page.evaluate(FIND_SLIDER, "D [")
     x0 = app_page.evaluate("(id) => Bokeh.documents[0].get_model_by_id(id).value", sid)
@@ -76,44 +99,7 @@ def test_D_drag_moves_trace_and_frames_to_the_table_values(app_page, server_url)
                           ("dis", np.where(before, 0.0, q_))):
             np.testing.assert_allclose(np.asarray(o["frame_" + key], float), want, rtol=0, atol=1e-12)
         assert not math.isclose(o["t"][-1], o0["t"][-1])
-    assert app_page.errors == []
-
-
-#: Fig. 1's time axis, its end-of-contact line and the trace's last time.
-AXIS = """() => { const doc = Bokeh.documents[0], r = doc.get_model_by_name('trace_delta');
-  const plot = [...doc.all_models].find((m) => m.renderers && m.renderers.includes(r));
-  return [plot.x_range.start, plot.x_range.end, doc.get_model_by_name('trace_end_span').location]; }"""
-
-#: A drag of a slider's handle to ``x`` (as noUiSlider makes it), then Fig. 1's axis set to ``wrong`` in
-#: the browser only (what a drag's frame may leave there), then the release; resolves once the server's
-#: trace has arrived.
-DRAG_RELEASE = """async ([id, x, wrong]) => { const doc = Bokeh.documents[0], m = doc.get_model_by_id(id);
-  const view = Bokeh.index.query_one((w) => w.model === m), tr = doc.get_model_by_name('trace'), old = tr.data;
-  view._slide([x]); await new Promise((r) => requestAnimationFrame(r));
-  const r = doc.get_model_by_name('trace_delta');
-  const plot = [...doc.all_models].find((p) => p.renderers && p.renderers.includes(r));
-  plot.x_range.setv({end: wrong}, {sync: false});
-  view._change([x]);
-  const t0 = performance.now();
-  while (tr.data === old) { await new Promise((r) => setTimeout(r, 5)); if (performance.now() - t0 > 20000) return false; }
-  await new Promise((r) => requestAnimationFrame(r)); return true; }"""
-
-
-def test_fig1_time_axis_ends_on_its_step_in_a_drag_and_after_the_release(app_page, server_url):
-    from explorer import trace_axis
-
-    app_page.set_viewport_size({"width": 1280, "height": 2400})
-    app_page.goto(server_url)
-    wait_for_curves(app_page)
-    app_page.wait_for_function("() => { const b = Bokeh.documents[0].get_model_by_name('trace_base');"
-                               " return b && b.data.trace_on.length && b.data.trace_on[0] === 1; }")
-    o0 = app_page.evaluate(READ)
-    assert app_page.evaluate(AXIS) == [0, trace_axis.end(o0["t_end"]), o0["t_end"]]
-    sid = app_page.evaluate(FIND_SLIDER, "D [")
-    x0 = app_page.evaluate("(id) => Bokeh.documents[0].get_model_by_id(id).value", sid)
-    for dx in (0.7, 1.4):  # beta x 5 and x 25: the end of contact moves by steps
-        app_page.evaluate(SET_SLIDER, [sid, "value", x0 + dx])
-        o = app_page.evaluate(READ)
+        # Fig. 1's time axis: the step past the end of contact (beta x 3.2, x 20: the end moves by steps)
         assert app_page.evaluate(AXIS) == [0, trace_axis.end(o["t_end"]), o["t_end"]]
     assert trace_axis.end(o["t_end"]) != trace_axis.end(o0["t_end"])
     # the release near the start, on the axis the server last sent: the server's axis is the page's,
@@ -124,3 +110,4 @@ def test_fig1_time_axis_ends_on_its_step_in_a_drag_and_after_the_release(app_pag
     assert trace_axis.end(o["t_end"]) == trace_axis.end(o0["t_end"])
     assert (start, end) == (0, trace_axis.end(o["t_end"])) and span == pytest.approx(o["t_end"], rel=1e-9)
     assert app_page.errors == []
+
