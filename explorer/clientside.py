@@ -412,9 +412,9 @@ if ((follow_trace || follow_anim) && trace_tab.data.scalars.length) {
       // {sync: false}: what the browser draws for itself is not sent to the server (the release sends
       // the exact values the other way)
       end_span.setv({location: P.tau}, {sync: false});
-      // the axis stays while the end of contact moves within a step (a moved axis repaints the plot whole)
-      const x1 = hkk_trace_axis_end(P.tau);
-      if (trace_x.start !== 0 || trace_x.end !== x1) { trace_x.setv({start: 0, end: x1}, {sync: false}); }
+      // the axis stays while the end of contact moves within a step (a moved axis repaints the plot
+      // whole); setv changes, and repaints, nothing for the values it already holds
+      trace_x.setv({start: 0, end: hkk_trace_axis_end(P.tau)}, {sync: false});
     }
     const md = meta.data;
     if (follow_anim && frames.data.t.length && md.mag) {

@@ -12,9 +12,9 @@ page may style glyphs by CSS) once per use, not once per glyph: a tick label's c
 asked for three times per label set. Counted by ``tests/explorer/browser/test_drag_paint.py`` at
 1500 x 2400 px: ~1,650 lookups per drag frame while whole plots repainted, ~460 once the frame
 repainted the overlay canvases only (:mod:`explorer.overlay_layer`) but Fig. 1 whole, ~115 since
-Fig. 1's axis moves in steps (:mod:`explorer.trace_axis`). The reads of one synchronous paint are remembered and forgotten at its end (a
-microtask) and at every stylesheet write: within one paint nothing else can change a style, so
-every read gives what ``getComputedStyle`` would.
+Fig. 1's axis moves in steps (:mod:`explorer.trace_axis`). The reads of one synchronous paint are
+remembered and forgotten at its end (a microtask) and at every stylesheet write: within one paint
+nothing else can change a style, so every read gives what ``getComputedStyle`` would.
 
 :data:`STEADY_STYLES_JS` does both once per page (BokehJS's ``InlineStyleSheet`` and
 ``VisualProperties`` are shared by every view); :func:`install` runs it when a figure is first laid
