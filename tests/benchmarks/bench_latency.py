@@ -149,9 +149,14 @@ def measure(p, tree: Path | None = None) -> dict[str, list[float]]:
         page.wait_for_timeout(1000)
         sid = page.evaluate(FIND)
         x0 = page.evaluate("(id) => Bokeh.documents[0].get_model_by_id(id).value", sid)
-        pairs = [page.evaluate(CLIENT, [sid, x0 + 0.02 * ((i % 10) - 5)]) for i in range(N)]
-        callback, client = [a for a, _ in pairs], [b for _, b in pairs]
-        painted = [page.evaluate(CLIENT_PAINTED, [sid, x0 + 0.02 * ((i % 10) - 5)]) for i in range(N)]
+
+        def follow(x):
+            """N drag frames around ``x``: (callback times, -> next frame, -> that frame painted)."""
+            pairs = [page.evaluate(CLIENT, [sid, x + 0.02 * ((i % 10) - 5)]) for i in range(N)]
+            painted = [page.evaluate(CLIENT_PAINTED, [sid, x + 0.02 * ((i % 10) - 5)]) for i in range(N)]
+            return [a for a, _ in pairs], [b for _, b in pairs], painted
+
+        callback, client, painted = follow(x0)
         page.evaluate(CLIENT, [sid, x0])
         h = page.evaluate(E_HANDLE_JS)
         page.evaluate(MOUSE_FRAMES)
@@ -182,9 +187,8 @@ def measure(p, tree: Path | None = None) -> dict[str, list[float]]:
                 curves_only.append(page.evaluate(SERVER_CURVES, [sid, x, E]))
             if page.evaluate(COLLAPSE_CARD, "anim_figure"):  # the drag follows with the curves alone
                 page.wait_for_timeout(1000)
-                x1 = page.evaluate("(id) => Bokeh.documents[0].get_model_by_id(id).value", sid)
-                client_curves = [page.evaluate(CLIENT, [sid, x1 + 0.02 * ((i % 10) - 5)])[1] for i in range(N)]
-                painted_curves = [page.evaluate(CLIENT_PAINTED, [sid, x1 + 0.02 * ((i % 10) - 5)]) for i in range(N)]
+                _, client_curves, painted_curves = follow(
+                    page.evaluate("(id) => Bokeh.documents[0].get_model_by_id(id).value", sid))
         browser.close()
     return dict([
         ("client-side follow: CustomJS rescale alone (synchronous)", callback),
