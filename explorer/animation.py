@@ -627,8 +627,11 @@ class Animation:
                 "energy": [int(fr.kinetic is not None)]}  # the frames' kin, el, dis hold an energy trace
 
     # -------------------------------------------------------------------- update
-    def update(self, trace, target: str, *, d: float, **kw) -> AnimationFrames:
-        """Replace the frames (server side, in place); the browser redraws the current time."""
+    def update(self, trace, target: str, *, d: float, send_frames: bool = True, **kw) -> AnimationFrames:
+        """Replace the frames (server side, in place); the browser redraws the current time.
+
+        ``send_frames=False``: everything but the frames' arrays, which the page computes itself (a
+        trace-table lookup, :func:`explorer.clientside.trace_release_code`)."""
         fr = animation_frames(trace, target, d=d, **kw)
         self.data = fr
         r = fr.radius
@@ -668,9 +671,10 @@ class Animation:
             replace_data(self.com, {"x": [], "y": [], "text": []})
         # every column as long as the others (NaN without an energy trace: meta's energy flag is 0)
         none = np.full(fr.t.size, np.nan)
-        self.frames.data = {"t": fr.t, "x1": fr.x1, "x2": fr.x2, "delta_n": fr.delta_n, "force_n": fr.force_n,
-                            **{k: (a if a is not None else none) for k, a in
-                               (("kin", fr.kinetic), ("el", fr.elastic), ("dis", fr.dissipated))}}
+        if send_frames:
+            self.frames.data = {"t": fr.t, "x1": fr.x1, "x2": fr.x2, "delta_n": fr.delta_n, "force_n": fr.force_n,
+                                **{k: (a if a is not None else none) for k, a in
+                                   (("kin", fr.kinetic), ("el", fr.elastic), ("dis", fr.dissipated))}}
         self.energy_fig.visible = fr.kinetic is not None
         if fr.kinetic is not None and fr.eps is not None:
             self._energy_text = (fr.eps**2, f"Energy / initial kinetic energy: at separation \u03b5\u00b2 = "

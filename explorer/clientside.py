@@ -33,7 +33,8 @@ import numpy as np
 from . import trace_axis
 
 __all__ = ["SHIFT_JS", "TAU_AXIS_JS", "TAU_PAD", "TAU_FILL", "TRACE_JS", "rescale_code", "shift_factors_js", "trace_spec",
-           "trace_columns", "FRAMES_JS", "ENERGY_JS", "trace_drag_code", "shift_exponents", "shift_json", "LAW_SLIDERS"]
+           "trace_columns", "FRAMES_JS", "ENERGY_JS", "FOLLOW_JS", "FOLLOW_MODELS", "trace_drag_code",
+           "trace_release_code", "shift_exponents", "shift_json", "LAW_SLIDERS"]
 
 #: ``law_shift(base, cur, X) -> [s, u]``; ``base``/``cur`` hold ``E, nu, rho, d, P, target`` (``P``: the
 #: law's parameter), ``X`` is :func:`shift_exponents` of the law.
@@ -379,73 +380,121 @@ function hkk_frames(tr, g) {
 """
 
 
+#: ``hkk_trace_follow(A, beta, T, d, target, fresh)``: the Fig. 1 trace and the animation's frames at
+#: ``beta`` (time unit ``T`` [s], sphere diameter ``d`` [m] on ``target``) from the trace table, for the
+#: views ``A.trace_base`` marks as followed. ``A`` holds the models of :func:`trace_drag_code`. A drag
+#: frame (``fresh`` false) writes into the shown arrays in place and moves the end of contact, the time
+#: axis, the bodies and the time slider with them; a server's release (``fresh`` true) replaces the
+#: trace and the frames only (new arrays, the dashboard's sizes): everything else came in its message.
+FOLLOW_JS = """
+function hkk_trace_follow(A, beta, T, d, target, fresh) {
+  const B = A.trace_base.data;
+  // each view follows while it is shown (the server sets the flags: 0 while collapsed or off screen)
+  const follow_trace = B.trace_on.length && B.trace_on[0], follow_anim = B.anim_on.length && B.anim_on[0];
+  if (!(follow_trace || follow_anim) || !A.trace_tab.data.scalars.length) { return; }
+  const spec = TSPECS[B.criterion[0]];
+  if (!spec || !(beta <= spec.hi)) { return; }
+  const P = hkk_trace_point(A.trace_tab.data, spec, beta);
+  const c = hkk_trace_sample(P, fresh ? ANIM.points : A.trace_src.data.t.length);
+  // {sync: false}: what the browser draws for itself is not sent to the server
+  if (follow_trace && fresh) {
+    A.trace_src.setv({data: c}, {sync: false});
+  } else if (follow_trace) {
+    const td = A.trace_src.data;
+    for (const k in c) { for (let i = 0; i < c[k].length; i++) { td[k][i] = c[k][i]; } }
+    A.trace_src.change.emit();
+    const xe = c.delta[c.delta.length - 1];
+    A.trace_end.data.t[0] = P.tau; A.trace_end.data.y[0] = xe; A.trace_end.change.emit();
+    A.end_span.setv({location: P.tau}, {sync: false});
+    // the axis stays while the end of contact moves within a step (a moved axis repaints the plot
+    // whole); setv changes, and repaints, nothing for the values it already holds
+    A.trace_x.setv({start: 0, end: hkk_trace_axis_end(P.tau)}, {sync: false});
+  }
+  const md = A.meta.data, frames = A.frames;
+  if (!(follow_anim && md.mag && md.mag.length && (fresh || frames.data.t.length))) { return; }
+  const F = hkk_frames(c, {te: P.tau, dmax: B.v[0] * T * P.xm, d: d, target: target, mag: md.mag[0],
+                           unit: md.unit[0], pre: ANIM.pre, post: ANIM.post, n: fresh ? ANIM.n : frames.data.t.length});
+  const n = F.t.length;
+  let fd = frames.data;
+  if (fresh) {  // every column as long as the others (NaN without an energy trace, as the server sends)
+    fd = {t: F.t, x1: F.x1, x2: F.x2, delta_n: F.delta_n, force_n: F.force_n, kin: new Float64Array(n).fill(NaN),
+          el: new Float64Array(n).fill(NaN), dis: new Float64Array(n).fill(NaN)};
+  } else {
+    for (const k of ["t", "x1", "x2", "delta_n", "force_n"]) { for (let i = 0; i < n; i++) { fd[k][i] = F[k][i]; } }
+  }
+  let fill = null;
+  if (md.energy && md.energy[0]) {  // the energy bars follow too (same table trace)
+    fill = () => {
+      const E = hkk_energy(P, F.t, ANIM.energy_panels);
+      for (let i = 0; i < n; i++) { fd.kin[i] = E.kin[i]; fd.el[i] = E.el[i]; fd.dis[i] = E.dis[i]; }
+    };
+    // off screen, when they come back in sight (the animation's draw runs it, unless newer frames
+    // replaced these meanwhile)
+    const i = A.viewport ? A.viewport.data.view.indexOf('energy') : -1;
+    if (i < 0 || A.viewport.data.shown[i] === 1) { fill(); fill = null; }
+  }
+  if (fresh) { frames.setv({data: fd}, {sync: false}); } else { frames.change.emit(); }
+  frames._hkk_energy = fill === null ? null : {data: frames.data, fill: fill};
+  if (fresh) { return; }
+  // the radius moves with d only (a repaint each otherwise)
+  if (A.sph.data.r.length && A.sph.data.r[0] !== F.r) { A.sph.data.r[0] = F.r; A.sph.change.emit(); }
+  if (A.tsph.data.r.length && A.tsph.data.r[0] !== F.r) { A.tsph.data.r[0] = F.r; A.tsph.change.emit(); }
+  A.aslider.setv({start: F.t[0], end: F.t[n - 1]}, {sync: false});
+  A.meta.setv({data: Object.assign({}, md, {r: [F.r], t_end: [P.tau], tmin: [F.t[0]], tmax: [F.t[n - 1]],
+    step: [(F.t[n - 1] - F.t[0]) / 100], ghost_x: [F.ghost_x],
+    box_len: [F.r * (target === "free-cylinder" ? 4.0 / 3.0 : 0.9)],
+    sep_text: ["separation at t/T = " + P.tau.toFixed(3) + ": residual \\u03b4 = " + F.delta_end_rel.toFixed(2)
+               + " \\u03b4max (hatched), no force"]})}, {sync: false});
+}
+"""
+
+#: The models :data:`FOLLOW_JS` reads and writes, by the names of the callbacks' arguments.
+FOLLOW_MODELS = ("trace_tab", "trace_base", "trace_src", "trace_end", "end_span", "trace_x", "frames", "meta", "sph",
+                 "tsph", "aslider", "viewport")
+
+
+def _follow_prelude(specs: dict, anim: dict) -> str:
+    return (TRACE_JS + trace_axis.JS + FRAMES_JS + ENERGY_JS + FOLLOW_JS
+            + f"const TSPECS = {json.dumps(specs)}, ANIM = {json.dumps(anim)};\n"
+            + f"const A = {{{', '.join(FOLLOW_MODELS)}}};\n")
+
+
 def trace_drag_code(specs: dict, anim: dict) -> str:
     """JS appended to :func:`rescale_code`: the Fig. 1 trace and the animation follow a drag.
 
     With ``s, u`` of the in-drag shift, the traced ``v`` keeps ``beta = beta_0 s^(-1/5)`` and
     ``T = T_0 u s^(1/5)`` (``beta_0, T_0``: the server's values at ``v``, in ``trace_base``, with
-    ``v``, ``criterion``, ``trace_on`` and ``anim_on``, 0 while that view is collapsed or off screen); the trace is
-    :data:`TRACE_JS` at that ``beta``, the frames :data:`FRAMES_JS` at the animation's magnification.
-    Arguments: ``trace_tab`` (the current criterion's table), ``trace_src``, ``trace_end``,
-    ``end_span``, ``trace_x``, the animation's ``frames``, ``meta``, ``sph``, ``tsph``, ``aslider`` and
-    ``viewport`` (:class:`explorer.onscreen.Viewport`'s source, or ``None``: the energy of frames whose
-    bars are off screen is computed when the animation draws them in sight).
-    ``specs`` maps criterion to :func:`trace_spec`; ``anim`` holds ``pre, post, n`` of the frames and
-    ``energy_panels`` of :data:`ENERGY_JS` (the energy bars' frames follow as well).
+    ``v``, ``d``, ``target``, ``criterion``, ``trace_on`` and ``anim_on``, 0 while that view is
+    collapsed or off screen); the trace is :data:`TRACE_JS` at that ``beta``, the frames
+    :data:`FRAMES_JS` at the animation's magnification (:data:`FOLLOW_JS`).
+    Arguments (:data:`FOLLOW_MODELS`): ``trace_tab`` (the current criterion's table), ``trace_src``,
+    ``trace_end``, ``end_span``, ``trace_x``, the animation's ``frames``, ``meta``, ``sph``, ``tsph``,
+    ``aslider`` and ``viewport`` (:class:`explorer.onscreen.Viewport`'s source, or ``None``: the
+    energy of frames whose bars are off screen is computed when the animation draws them in sight).
+    ``specs`` maps criterion to :func:`trace_spec`; ``anim`` holds ``pre, post, n`` of the frames,
+    ``points`` of the trace and ``energy_panels`` of :data:`ENERGY_JS`.
     """
-    return (TRACE_JS + trace_axis.JS + FRAMES_JS + ENERGY_JS + f"const TSPECS = {json.dumps(specs)}, ANIM = {json.dumps(anim)};" + """
+    return _follow_prelude(specs, anim) + """
 const B = trace_base.data;
-// each view follows while it is shown (the server sets the flags: 0 while collapsed or off screen)
-const follow_trace = B.trace_on.length && B.trace_on[0], follow_anim = B.anim_on.length && B.anim_on[0];
-if ((follow_trace || follow_anim) && trace_tab.data.scalars.length) {
-  const crit = B.criterion[0], spec = TSPECS[crit];
-  const beta = B.beta[0] * Math.pow(s, -X.ev);
-  if (spec && beta <= spec.hi) {
-    const P = hkk_trace_point(trace_tab.data, spec, beta);
-    const c = hkk_trace_sample(P, trace_src.data.t.length);
-    if (follow_trace) {
-      const td = trace_src.data;
-      for (const k in c) { for (let i = 0; i < c[k].length; i++) { td[k][i] = c[k][i]; } }
-      trace_src.change.emit();
-      const xe = c.delta[c.delta.length - 1];
-      trace_end.data.t[0] = P.tau; trace_end.data.y[0] = xe; trace_end.change.emit();
-      // {sync: false}: what the browser draws for itself is not sent to the server (the release sends
-      // the exact values the other way)
-      end_span.setv({location: P.tau}, {sync: false});
-      // the axis stays while the end of contact moves within a step (a moved axis repaints the plot
-      // whole); setv changes, and repaints, nothing for the values it already holds
-      trace_x.setv({start: 0, end: hkk_trace_axis_end(P.tau)}, {sync: false});
-    }
-    const md = meta.data;
-    if (follow_anim && frames.data.t.length && md.mag) {
-      const v = B.v[0], T = B.T[0] * u * Math.pow(s, 0.2);
-      const F = hkk_frames(c, {te: P.tau, dmax: v * T * P.xm, d: cur.d, target: bp.target, mag: md.mag[0],
-                               unit: md.unit[0], pre: ANIM.pre, post: ANIM.post, n: frames.data.t.length});
-      const fd = frames.data;
-      for (const k of ["t", "x1", "x2", "delta_n", "force_n"]) { for (let i = 0; i < F[k].length; i++) { fd[k][i] = F[k][i]; } }
-      frames._hkk_energy = null;
-      if (md.energy && md.energy[0]) {  // the energy bars follow too (same table trace)
-        const fill = () => {
-          const E = hkk_energy(P, F.t, ANIM.energy_panels);
-          for (let i = 0; i < F.t.length; i++) { fd.kin[i] = E.kin[i]; fd.el[i] = E.el[i]; fd.dis[i] = E.dis[i]; }
-        };
-        // off screen, when they come back in sight (the animation's draw runs it, unless the server's
-        // frames replaced these meanwhile)
-        const i = viewport ? viewport.data.view.indexOf('energy') : -1;
-        if (i < 0 || viewport.data.shown[i] === 1) { fill(); } else { frames._hkk_energy = {data: fd, fill: fill}; }
-      }
-      frames.change.emit();
-      // the radius moves with d only (a repaint each otherwise)
-      if (sph.data.r.length && sph.data.r[0] !== F.r) { sph.data.r[0] = F.r; sph.change.emit(); }
-      if (tsph.data.r.length && tsph.data.r[0] !== F.r) { tsph.data.r[0] = F.r; tsph.change.emit(); }
-      const n = F.t.length;
-      aslider.setv({start: F.t[0], end: F.t[n - 1]}, {sync: false});
-      meta.setv({data: Object.assign({}, md, {r: [F.r], t_end: [P.tau], tmin: [F.t[0]], tmax: [F.t[n - 1]],
-        step: [(F.t[n - 1] - F.t[0]) / 100], ghost_x: [F.ghost_x],
-        box_len: [F.r * (bp.target === "free-cylinder" ? 4.0 / 3.0 : 0.9)],
-        sep_text: ["separation at t/T = " + P.tau.toFixed(3) + ": residual \\u03b4 = " + F.delta_end_rel.toFixed(2)
-                   + " \\u03b4max (hatched), no force"]})}, {sync: false});
-    }
-  }
+if (B.beta.length) { hkk_trace_follow(A, B.beta[0] * Math.pow(s, -X.ev), B.T[0] * u * Math.pow(s, 0.2), cur.d, bp.target, false); }
+"""
+
+
+def trace_release_code(specs: dict, anim: dict) -> str:
+    """``CustomJS`` on a server change of ``trace_base`` or ``trace_tab``: the trace and the frames at
+    the server's ``beta``, ``T``, ``d`` and ``target`` (a lookup needs no arrays from the server).
+
+    It runs once per message, after all of it is applied (a microtask): the animation's ``meta``
+    (magnification, energy flag) and the table may come in the same message, in any order.
+    Arguments as :func:`trace_drag_code`.
+    """
+    return _follow_prelude(specs, anim) + """
+if (!trace_base._hkk_due) {
+  trace_base._hkk_due = true;
+  queueMicrotask(() => {
+    trace_base._hkk_due = false;
+    const B = trace_base.data;
+    if (B.beta.length && B.d && B.d.length) { hkk_trace_follow(A, B.beta[0], B.T[0], B.d[0], B.target[0], true); }
+  });
 }
-""")
+"""

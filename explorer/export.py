@@ -47,14 +47,13 @@ import numpy as np
 
 from physics.cliparse import fail
 
+from .store import TRACE_POINTS
 from .theme import BLUE, CARD, CSS, INK, PAGE_BG
 
 __all__ = ["export_html", "render_html", "build_document", "resolve_parameters", "ExportResult",
            "TRACE_POINTS", "TRACE_DTYPE", "SAMPLE_PER_DECADE", "add_arguments", "run_cli", "screenshot",
            "PAGE_JS", "SUFFIXES", "guide_html", "GUIDE_STEPS", "trace_tables"]
 
-#: Points of the drawn Fig. 1 trace (as on the dashboard).
-TRACE_POINTS = 400
 #: The embedded trace tables' node values are stored as float32 (half the size; the rounding moves a
 #: drawn value by < 2e-7 of its maximum, ``tests/explorer/test_export_cli.py``), their scalars as float64.
 TRACE_DTYPE = "float32"

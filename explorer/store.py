@@ -42,6 +42,8 @@ __all__ = [
 CANONICAL_V = (2.2771729071294e-21, 2.2771729071294e4)
 #: Points per curve (master-table lookups).
 N_TABLE = 400
+#: Points of a drawn Fig. 1 trace.
+TRACE_POINTS = 400
 #: Solver tolerance of the drawn traces: the readout's end time, residual overlap and delta at separation
 #: (4 significant figures at most) change by < 1e-10 against the engine's 1e-13, at half the cost
 #: (``tests/physics/test_api.py::test_trace_display_tolerance_changes_nothing_shown``).
@@ -229,7 +231,7 @@ def trace_from_table(*, criterion: str, beta: float) -> bool:
     return 0.0 <= beta <= trace_table.RANGES[("hkk", criterion)][1] and energy_in_table(beta, "hkk", criterion)
 
 
-def trace(*, E, nu, rho, D, d, target, criterion="force", v, points=400) -> TraceData:
+def trace(*, E, nu, rho, D, d, target, criterion="force", v, points=TRACE_POINTS) -> TraceData:
     """One collision at ``v`` [m/s], normalised as in Fig. 1 (cached).
 
     Without gravity or cohesion the normalised trace depends on ``beta`` alone: it is looked up in
@@ -268,7 +270,7 @@ def energy(*, beta: float, criterion: str = "force", points: int = 400) -> Energ
     return _energy(quantise(beta), criterion, int(points))
 
 
-def trace_with_energy(*, E, nu, rho, D, d, target, criterion="force", v, points=400):
+def trace_with_energy(*, E, nu, rho, D, d, target, criterion="force", v, points=TRACE_POINTS):
     """``(trace, energy)`` of one collision at ``v`` [m/s]: :func:`trace` and :func:`energy` in one
     call, so that a worker-pool job computes both off the server's event loop."""
     beta = float(_collision(quantise(E), quantise(nu), quantise(rho), quantise(D), quantise(d), target)

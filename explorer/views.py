@@ -15,7 +15,7 @@ import math
 import numpy as np
 import panel as pn
 from bokeh.events import Tap
-from bokeh.models import ColumnDataSource, CustomJSTickFormatter, TapTool
+from bokeh.models import ColumnDataSource, CustomJS, CustomJSTickFormatter, TapTool
 
 import physics
 from physics import laws
@@ -252,13 +252,15 @@ class Dashboard:
         self.trace_src = ColumnDataSource(
             data={k: [] for k in ("t", "delta", "ddelta", "F_el", "F_dis", "F_total")}, name="trace")
         self.trace_end = ColumnDataSource(data={"t": [], "y": []}, name="trace_end")
-        # the trace table of the current criterion and the traced collision's beta_0, T_0 at v: the
-        # browser redraws the trace and the animation from them while a slider is dragged
+        # the trace table of the current criterion and the traced collision's beta_0, T_0 at v (sphere
+        # diameter d on target): from them the browser draws the trace and the animation, after each
+        # release and while a slider is dragged
         self.trace_tab = ColumnDataSource(data={"scalars": [], "nodes": []}, name="trace_table")
         # trace_on, anim_on: 1 while the trace is a table lookup and that view is shown (collapsed or
-        # off screen, the drag code leaves it alone)
-        self.trace_base = ColumnDataSource(data={k: [] for k in ("beta", "T", "v", "criterion", "trace_on", "anim_on")},
-                                           name="trace_base")
+        # off screen, the browser leaves it alone)
+        self.trace_base = ColumnDataSource(data={k: [] for k in ("beta", "T", "v", "d", "target", "criterion",
+                                                                 "trace_on", "anim_on")}, name="trace_base")
+        self._arrays_sent: set[str] = set()  # views ("trace", "animation") whose arrays the page has had
         self._tab_criterion = None
         self._jobs: dict[str, pool.Latest] = {}  # another law's curves and point, when they integrate
         self._drawn: dict[str, tuple] = {}  # view -> the state it shows ("trace", "animation")
@@ -365,9 +367,8 @@ class Dashboard:
         from .animation import N_FRAMES, POST, PRE
 
         specs = {c: clientside.trace_spec(laws.DEFAULT, c) for c in physics.CRITERIA}
-        code = (clientside.rescale_code(V_WINDOW)
-                + clientside.trace_drag_code(specs, {"pre": PRE, "post": POST, "n": N_FRAMES,
-                                                             "energy_panels": ENERGY_PANELS}))
+        anim = {"pre": PRE, "post": POST, "n": N_FRAMES, "points": store.TRACE_POINTS, "energy_panels": ENERGY_PANELS}
+        code = clientside.rescale_code(V_WINDOW) + clientside.trace_drag_code(specs, anim)
         c = self.controls
         an = self.animation
         args = {"src": self.src, "base": self.base_src, "arrows_eps": self.arrow_eps, "arrows_tau": self.arrow_tau,
@@ -382,6 +383,12 @@ class Dashboard:
         # widgets themselves: only unwatching them (close) lets a closed session's page be freed
         self._js_callbacks = [w.jscallback(value=code, args=args) for w in (
             c["E"].slider, c["d"].slider, c["rho"].slider, self.nu, *(c[n].slider for n in clientside.LAW_SLIDERS))]
+        # a release's lookup: the server sends trace_base (and the table when the criterion changes),
+        # the page draws the trace and the frames from them
+        release = CustomJS(args={k: args[k] for k in clientside.FOLLOW_MODELS},
+                           code=clientside.trace_release_code(specs, anim))
+        for src in (self.trace_base, self.trace_tab):
+            src.js_on_change("data", release)
 
     def _target_svg(self):
         return "".join(
@@ -766,8 +773,9 @@ class Dashboard:
             self._tab_criterion = st.criterion
         trace_on = self.trace_shown()
         if trace_on:  # a collapsed or off-screen Fig. 1 is sent nothing (the animation may still be shown)
-            self.trace_src.data = {"t": tr.t, "delta": tr.delta, "ddelta": tr.ddelta, "F_el": tr.F_el,
-                                   "F_dis": tr.F_dis, "F_total": tr.F_total}
+            if self._send_arrays("trace", lookup):
+                self.trace_src.data = {"t": tr.t, "delta": tr.delta, "ddelta": tr.ddelta, "F_el": tr.F_el,
+                                       "F_dis": tr.F_dis, "F_total": tr.F_total}
             self.trace_end.data = {"t": [tr.t_end], "y": [tr.delta_end_rel]}
             self.end_span.location = tr.t_end
             end_word = "F = 0" if st.criterion == "force" else "\u03b4 = 0"
@@ -785,14 +793,27 @@ class Dashboard:
             try:
                 if energy is None and pt is not None:
                     energy = store.energy(beta=pt.beta, criterion=st.criterion)
-                self.animation.update(tr, st.target, d=st.d, energy=energy)
+                self.animation.update(tr, st.target, d=st.d, energy=energy,
+                                      send_frames=self._send_arrays("animation", lookup))
                 self._drawn["animation"] = self._trace_key()
             except ValueError as exc:
                 self._error("The animation", exc)
         self.trace_base.data = {"beta": [pt.beta if pt is not None else math.nan], "T": [tr.time_unit],
-                                "v": [st.v], "criterion": [st.criterion], "trace_on": [int(lookup and trace_on)],
+                                "v": [st.v], "d": [st.d], "target": [st.target], "criterion": [st.criterion], "trace_on": [int(lookup and trace_on)],
                                 "anim_on": [int(lookup and anim_on)]}
         self._render_readout(tr)
+
+    def _send_arrays(self, view: str, lookup: bool) -> bool:
+        """Does ``view``'s update carry its arrays? Not for a lookup on a served page that has had them
+        once: from ``trace_base`` the page draws the table's trace and frames itself
+        (:func:`explorer.clientside.trace_release_code`, the same arithmetic as the server's to 1e-12),
+        and a release's message is ~50 KB smaller. Asked of the models' document, not of
+        ``pn.state.curdoc``, which a timeout callback does not set."""
+        doc = self.trace_src.document
+        if lookup and view in self._arrays_sent and doc is not None and doc.session_context is not None:
+            return False
+        self._arrays_sent.add(view)
+        return True
 
     def _render_readout(self, tr):
         pt = getattr(self, "_point", None)

@@ -12,9 +12,10 @@ drives it when a handle is dragged: its view's ``_slide`` for a move, ``_change`
   frame, so this is the frame's whole work: the callbacks, every plot's paint, layout, commit);
 * server recompute: as in a drag, the handle moves to its value first (the browser rescales and
   paints), then it is released, and the clock starts: the server recomputes eps(v),
-  tau(v) (``physics.collide(method="table")``), sends them, then integrates the trace
-  (``physics.trace``) and sends it with the readout and the animation -> next painted frame after
-  each. Every change is a new E, so the store's cache does not answer.
+  tau(v) (a master-table lookup), sends them, then the trace with the readout and the animation
+  (a trace-table lookup: the server sends the collision, ``trace_base``, and the page draws the
+  trace and the frames) -> next painted frame after each. Every change is a new E, so the store's
+  cache does not answer.
 
 Writes ``tests/benchmarks/results/latency.md``. Not part of the test run.
 """
@@ -77,8 +78,9 @@ ROUNDTRIP = """async (i) => { const doc = Bokeh.documents[0];
 
 
 SERVER = """async ([id, x, E]) => { const doc = Bokeh.documents[0]; const m = doc.get_model_by_id(id);
-  const base = doc.get_model_by_name('curve_base'); const tr = doc.get_model_by_name('trace');
-  const oldTrace = tr.data.delta;
+  const base = doc.get_model_by_name('curve_base'); const tb = doc.get_model_by_name('trace_base');
+  const oldTrace = tb.data;  // the trace's message sets it last (and, in a tree that sends no
+  // arrays for a lookup, the page draws the trace and the frames from it in the same task)
   // as in a drag: the handle reaches x (the browser rescales), then the release is sent
   const view = Bokeh.index.query_one(w => w.model === m);
   view._slide([x]); await new Promise(r => requestAnimationFrame(r)); await new Promise(r => setTimeout(r, 20));
@@ -88,7 +90,7 @@ SERVER = """async ([id, x, E]) => { const doc = Bokeh.documents[0]; const m = do
     if (performance.now() - t0 > 20000) return [-1, -1]; }
   await new Promise(r => requestAnimationFrame(r));
   const t1 = performance.now();
-  while (tr.data.delta === oldTrace) {
+  while (tb.data === oldTrace) {
     await new Promise(r => setTimeout(r, 1));
     if (performance.now() - t0 > 20000) return [-1, -1]; }
   await new Promise(r => requestAnimationFrame(r));

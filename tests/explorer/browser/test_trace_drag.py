@@ -111,3 +111,105 @@ def test_D_drag_moves_trace_frames_and_time_axis_to_the_table_values(app_page, s
     assert (start, end) == (0, trace_axis.end(o["t_end"])) and span == pytest.approx(o["t_end"], rel=1e-9)
     assert app_page.errors == []
 
+
+
+#: Record every text frame the page receives from the server (before Bokeh connects).
+RECORD_WS = """(() => { window.__hkk_rx = []; const W = window.WebSocket;
+  window.WebSocket = function(...a) { const ws = new W(...a);
+    ws.addEventListener('message', (e) => { if (typeof e.data === 'string') window.__hkk_rx.push(e.data); });
+    return ws; };
+  window.WebSocket.prototype = W.prototype; Object.assign(window.WebSocket, W); })();"""
+
+#: Release the E slider at x (``value``, then ``value_throttled``); resolves once the curves at the
+#: new E and a new trace_base have arrived, and a frame has been drawn.
+RELEASE_E = """async (x) => { const doc = Bokeh.documents[0];
+  const m = [...doc.all_models].find((m) => m.type === 'Slider' && String(m.title).startsWith('E ['));
+  const tb = doc.get_model_by_name('trace_base'), cb = doc.get_model_by_name('curve_base'), old = tb.data;
+  const E = Number(Math.pow(10, x).toPrecision(3));
+  m.setv({value: x}); m.setv({value_throttled: x});
+  const t0 = performance.now();
+  while (tb.data === old || !(Math.abs(cb.data.E[0] / E - 1) < 1e-12)) {
+    await new Promise((r) => setTimeout(r, 5)); if (performance.now() - t0 > 20000) return null; }
+  await new Promise((r) => requestAnimationFrame(r)); return E; }"""
+
+SET_LAW = """(name) => { for (const m of Bokeh.documents[0].all_models) {
+  if (Array.isArray(m.options) && m.options.some(o => Array.isArray(o) && o[0] === name)) { m.value = name; return true; } }
+  return false; }"""
+
+IDS = """() => { const d = Bokeh.documents[0];
+  return ['trace', 'anim_frames', 'trace_base'].map((n) => d.get_model_by_name(n).id); }"""
+
+
+def _sent(page, model_id: str) -> bool:
+    return any(f'"id":"{model_id}"' in m.replace(" ", "") for m in page.evaluate("() => window.__hkk_rx"))
+
+
+def _table_trace_and_frames(o):
+    """The trace and the frames the server's Python draws at the page's collision (its table lookup)."""
+    par = {k: o["cur_" + k] for k in ("E", "nu", "rho", "d", "D", "target")}
+    tr = store.trace(**par, criterion=o["base_criterion"], v=o["base_v"])
+    fr = animation.animation_frames(tr, par["target"], d=par["d"], magnification=o["mag"])
+    return tr, fr
+
+
+def test_a_release_sends_no_trace_arrays_and_the_page_draws_the_tables_trace(app_page, server_url):
+    """A release within the trace table: the server sends the collision (trace_base), not the ~50 KB of
+    trace and frames; the page draws them itself, equal to the server's Python lookup to 1e-12. After
+    another law's trace (integrated, sent whole) the page again draws the table's."""
+    app_page.set_viewport_size({"width": 1280, "height": 2400})  # Fig. 1 and the animation on screen
+    app_page.add_init_script(RECORD_WS)
+    app_page.goto(server_url)
+    wait_for_curves(app_page)
+    app_page.wait_for_function("() => { const b = Bokeh.documents[0].get_model_by_name('trace_base');"
+                               " return b && b.data.trace_on.length && b.data.trace_on[0] === 1"
+                               " && b.data.anim_on[0] === 1; }")
+    trace_id, frames_id, base_id = app_page.evaluate(IDS)
+    x0 = app_page.evaluate("""() => [...Bokeh.documents[0].all_models].find((m) => m.type === 'Slider'
+      && String(m.title).startsWith('E [')).value""")
+
+    def check_page_is_the_table(o):
+        tr, fr = _table_trace_and_frames(o)
+        assert len(o["t"]) == store.TRACE_POINTS and len(o["frame_t"]) == animation.N_FRAMES
+        for js_key, py in (("t", tr.t), ("delta", tr.delta), ("ddelta", tr.ddelta), ("F_el", tr.F_el),
+                           ("F_dis", tr.F_dis), ("F_total", tr.F_total)):
+            assert np.max(np.abs(np.asarray(o[js_key], float) - py)) < 1e-12 * max(1.0, np.max(np.abs(py))), js_key
+        for k in ("t", "x1", "x2", "force_n"):
+            np.testing.assert_allclose(np.asarray(o["frame_" + k], float), getattr(fr, k), rtol=1e-12,
+                                       atol=1e-12 * fr.radius)
+        assert o["t_end"] == pytest.approx(tr.t_end, rel=1e-14)  # the server's meta: the same collision
+        # the energy bars' columns: physics.energy.quadrature_energy_at of the same table trace
+        assert app_page.evaluate("() => Bokeh.documents[0].get_model_by_name('anim_meta').data.energy[0]") == 1
+        pt = TT.table().point(float(o["base_beta"]), "hkk", o["base_criterion"])
+        tf = np.asarray(o["frame_t"], float)
+        k_, u_, q_ = quadrature_energy_at(pt, np.clip(tf, 0.0, pt.tau))
+        for key, want in (("kin", np.where(tf < 0, 1.0, k_)), ("el", np.where(tf < 0, 0.0, u_)),
+                          ("dis", np.where(tf < 0, 0.0, q_))):
+            np.testing.assert_allclose(np.asarray(o["frame_" + key], float), want, rtol=0, atol=1e-12)
+
+    for i, dx in enumerate((0.05, -0.11)):
+        app_page.evaluate("() => { window.__hkk_rx = []; }")
+        E = app_page.evaluate(RELEASE_E, x0 + dx)
+        assert E is not None
+        app_page.wait_for_timeout(300)  # anything else the release sends has arrived
+        assert _sent(app_page, base_id)  # the release was answered with the collision ...
+        assert not _sent(app_page, trace_id) and not _sent(app_page, frames_id)  # ... and no arrays
+        o = app_page.evaluate(READ)
+        assert o["cur_E"] == pytest.approx(E, rel=1e-12)
+        check_page_is_the_table(o)
+    # another law: its trace integrates in the server's pool and comes whole
+    app_page.evaluate("() => { window.__hkk_rx = []; }")
+    assert app_page.evaluate(SET_LAW, "velocity")
+    app_page.wait_for_function("() => Bokeh.documents[0].get_model_by_name('trace_base').data.trace_on[0] === 0")
+    app_page.wait_for_timeout(300)
+    assert _sent(app_page, trace_id) and _sent(app_page, frames_id)
+    other = app_page.evaluate(READ)
+    # back to HKK: the page draws the table's trace again, not the other law's it was last sent
+    app_page.evaluate("() => { window.__hkk_rx = []; }")
+    assert app_page.evaluate(SET_LAW, "hkk")
+    app_page.wait_for_function("() => Bokeh.documents[0].get_model_by_name('trace_base').data.trace_on[0] === 1")
+    app_page.wait_for_timeout(300)
+    assert not _sent(app_page, trace_id) and not _sent(app_page, frames_id)
+    o = app_page.evaluate(READ)
+    assert not np.allclose(np.asarray(o["delta"], float)[: len(other["delta"])], other["delta"][: len(o["delta"])])
+    check_page_is_the_table(o)
+    assert app_page.errors == []
