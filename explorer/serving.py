@@ -16,7 +16,8 @@ import urllib.request
 from pathlib import Path
 
 __all__ = ["free_port", "served", "CHROMIUM", "CHROMIUM_ARGS", "launch_chromium", "wait_for_curves",
-           "BokehClient", "rss_mb", "OPEN_TIMEOUT_S", "wait_to_open_as_a_browser", "E_HANDLE_JS"]
+           "BokehClient", "rss_mb", "OPEN_TIMEOUT_S", "wait_to_open_as_a_browser", "E_HANDLE_JS",
+           "RECORD_WS_JS", "SET_LAW_JS"]
 
 CHROMIUM = "/usr/bin/chromium"
 CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
@@ -121,6 +122,19 @@ E_HANDLE_JS = """() => { for (const m of Bokeh.documents[0].all_models) { if (m.
     const bar = v.shadow_el.querySelector('.noUi-target').getBoundingClientRect();
     return {id: m.id, x: h.x + h.width / 2, y: h.y + h.height / 2, w: bar.width, value: m.value}; } } return null; }"""
 
+
+#: JS for ``page.add_init_script``: record every text frame the page receives from the server in
+#: ``window.__hkk_rx`` (installed before Bokeh connects).
+RECORD_WS_JS = """(() => { window.__hkk_rx = []; const W = window.WebSocket;
+  window.WebSocket = function(...a) { const ws = new W(...a);
+    ws.addEventListener('message', (e) => { if (typeof e.data === 'string') window.__hkk_rx.push(e.data); });
+    return ws; };
+  window.WebSocket.prototype = W.prototype; Object.assign(window.WebSocket, W); })();"""
+
+#: JS ``(name) => bool``: choose damping law ``name`` in the law selector (false if there is none).
+SET_LAW_JS = """(name) => { for (const m of Bokeh.documents[0].all_models) {
+  if (Array.isArray(m.options) && m.options.some(o => Array.isArray(o) && o[0] === name)) { m.value = name; return true; } }
+  return false; }"""
 
 def rss_mb(pid: int) -> float:
     """Resident memory [MB] of process ``pid`` (Linux ``/proc``)."""

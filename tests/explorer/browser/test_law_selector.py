@@ -12,13 +12,10 @@ import pytest
 import physics
 from physics import calibration, laws
 from physics.geometry import target_geometry
-from explorer.serving import CURVE_JS, wait_for_curves
+from explorer.serving import CURVE_JS, SET_LAW_JS, wait_for_curves
 
 pytestmark = pytest.mark.ui
 
-SET_LAW = """(name) => { for (const m of Bokeh.documents[0].all_models) {
-  if (Array.isArray(m.options) && m.options.some(o => Array.isArray(o) && o[0] === name)) { m.value = name; return true; } }
-  return false; }"""
 SET_OVERLAY = """() => { for (const m of Bokeh.documents[0].all_models) {
   if (m.type === 'Checkbox' && String(m.label).startsWith('overlay the other laws')) { m.active = true; return true; } }
   return false; }"""
@@ -36,7 +33,7 @@ def _query(page) -> dict:
 def test_choosing_a_law_draws_its_curves_and_the_overlay_shows_the_others(app_page, server_url):
     app_page.goto(server_url)
     before = wait_for_curves(app_page)
-    assert app_page.evaluate(SET_LAW, "velocity")
+    assert app_page.evaluate(SET_LAW_JS, "velocity")
     app_page.wait_for_function(f"() => ({BASE_LAW})() === 'velocity'")
     app_page.get_by_text("Table II for LAMMPS velocity").wait_for()
     app_page.wait_for_function("() => new URLSearchParams(location.search).get('damping') === 'velocity'")

@@ -6,16 +6,10 @@ import numpy as np
 import pytest
 
 from explorer import store
-from explorer.serving import wait_for_curves
+from explorer.serving import RECORD_WS_JS, wait_for_curves
 
 pytestmark = pytest.mark.ui
 
-#: Record every text frame the page receives from the server (before Bokeh connects).
-RECORD_WS = """(() => { window.__hkk_rx = []; const W = window.WebSocket;
-  window.WebSocket = function(...a) { const ws = new W(...a);
-    ws.addEventListener('message', (e) => { if (typeof e.data === 'string') window.__hkk_rx.push(e.data); });
-    return ws; };
-  window.WebSocket.prototype = W.prototype; Object.assign(window.WebSocket, W); })();"""
 
 STATE = """() => { const d = Bokeh.documents[0]; const v = d.get_model_by_name('viewport').data;
   const b = d.get_model_by_name('trace_base').data;
@@ -43,7 +37,7 @@ SCROLL_TO_ANIMATION = """() => { const d = Bokeh.documents[0];
 
 def test_offscreen_animation_gets_no_patch_then_updates_when_scrolled_in(app_page, server_url):
     app_page.set_viewport_size({"width": 1280, "height": 720})  # the animation starts below the fold
-    app_page.add_init_script(RECORD_WS)
+    app_page.add_init_script(RECORD_WS_JS)
     app_page.goto(server_url)
     wait_for_curves(app_page)
     app_page.wait_for_function(f"() => {{ const s = ({STATE})(); return s.shown.animation === 0 && s.anim_on === 0; }}")

@@ -13,7 +13,7 @@ from physics import scaling, trace_table as TT
 from physics.api import Collision, Material
 from physics.reduced import time_scale
 from explorer import animation, store, trace_axis
-from explorer.serving import wait_for_curves
+from explorer.serving import RECORD_WS_JS, SET_LAW_JS, wait_for_curves
 from physics.energy import quadrature_energy_at
 
 pytestmark = pytest.mark.ui
@@ -112,14 +112,6 @@ def test_D_drag_moves_trace_frames_and_time_axis_to_the_table_values(app_page, s
     assert app_page.errors == []
 
 
-
-#: Record every text frame the page receives from the server (before Bokeh connects).
-RECORD_WS = """(() => { window.__hkk_rx = []; const W = window.WebSocket;
-  window.WebSocket = function(...a) { const ws = new W(...a);
-    ws.addEventListener('message', (e) => { if (typeof e.data === 'string') window.__hkk_rx.push(e.data); });
-    return ws; };
-  window.WebSocket.prototype = W.prototype; Object.assign(window.WebSocket, W); })();"""
-
 #: Release the E slider at x (``value``, then ``value_throttled``); resolves once the curves at the
 #: new E and a new trace_base have arrived, and a frame has been drawn.
 RELEASE_E = """async (x) => { const doc = Bokeh.documents[0];
@@ -132,16 +124,14 @@ RELEASE_E = """async (x) => { const doc = Bokeh.documents[0];
     await new Promise((r) => setTimeout(r, 5)); if (performance.now() - t0 > 20000) return null; }
   await new Promise((r) => requestAnimationFrame(r)); return E; }"""
 
-SET_LAW = """(name) => { for (const m of Bokeh.documents[0].all_models) {
-  if (Array.isArray(m.options) && m.options.some(o => Array.isArray(o) && o[0] === name)) { m.value = name; return true; } }
-  return false; }"""
 
 IDS = """() => { const d = Bokeh.documents[0];
   return ['trace', 'anim_frames', 'trace_base'].map((n) => d.get_model_by_name(n).id); }"""
 
 
 def _sent(page, model_id: str) -> bool:
-    return any(f'"id":"{model_id}"' in m.replace(" ", "") for m in page.evaluate("() => window.__hkk_rx"))
+    """Has the page received a change of that model since ``window.__hkk_rx`` was last emptied?"""
+    return any(f'"model":{{"id":"{model_id}"}}' in m.replace(" ", "") for m in page.evaluate("() => window.__hkk_rx"))
 
 
 def _table_trace_and_frames(o):
@@ -157,7 +147,7 @@ def test_a_release_sends_no_trace_arrays_and_the_page_draws_the_tables_trace(app
     trace and frames; the page draws them itself, equal to the server's Python lookup to 1e-12. After
     another law's trace (integrated, sent whole) the page again draws the table's."""
     app_page.set_viewport_size({"width": 1280, "height": 2400})  # Fig. 1 and the animation on screen
-    app_page.add_init_script(RECORD_WS)
+    app_page.add_init_script(RECORD_WS_JS)
     app_page.goto(server_url)
     wait_for_curves(app_page)
     app_page.wait_for_function("() => { const b = Bokeh.documents[0].get_model_by_name('trace_base');"
@@ -198,14 +188,14 @@ def test_a_release_sends_no_trace_arrays_and_the_page_draws_the_tables_trace(app
         check_page_is_the_table(o)
     # another law: its trace integrates in the server's pool and comes whole
     app_page.evaluate("() => { window.__hkk_rx = []; }")
-    assert app_page.evaluate(SET_LAW, "velocity")
+    assert app_page.evaluate(SET_LAW_JS, "velocity")
     app_page.wait_for_function("() => Bokeh.documents[0].get_model_by_name('trace_base').data.trace_on[0] === 0")
     app_page.wait_for_timeout(300)
     assert _sent(app_page, trace_id) and _sent(app_page, frames_id)
     other = app_page.evaluate(READ)
     # back to HKK: the page draws the table's trace again, not the other law's it was last sent
     app_page.evaluate("() => { window.__hkk_rx = []; }")
-    assert app_page.evaluate(SET_LAW, "hkk")
+    assert app_page.evaluate(SET_LAW_JS, "hkk")
     app_page.wait_for_function("() => Bokeh.documents[0].get_model_by_name('trace_base').data.trace_on[0] === 1")
     app_page.wait_for_timeout(300)
     assert not _sent(app_page, trace_id) and not _sent(app_page, frames_id)
