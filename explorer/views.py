@@ -624,31 +624,36 @@ class Dashboard:
             self.update_point()
 
     def _schedule_trace(self):
-        """Trace, animation and readout follow the curves.
+        """Trace, animation and readout follow in their own message, after the curves have gone.
 
-        A trace-table lookup (~1 ms here) goes in the curves' own message: the server sends the
-        collision (``trace_base``), the page draws the trace and the frames from it (:meth:`_send_arrays`)
-        and paints them in the curves' frame. An integration (another law, beyond the table) follows in a
-        message of its own, from the worker pool; outside a server session (tests, notebooks) the
-        trace is computed at once. Several requests before the next tick give one trace.
+        In a server session the curves (a table lookup) reach the browser first and are drawn while
+        the trace is looked up (or integrates); outside one (tests, notebooks) the trace is computed
+        at once. Several requests before the next tick give one trace.
         """
         doc = served_doc()
         if doc is None:
             self.update_trace()
             return
-        pt = getattr(self, "_point", None)
-        if pt is not None and self._trace_lookup(pt):
-            self._deferred_trace()
-            return
         if self._trace_pending:
             return
         self._trace_pending = True
-        # Panel writes a callback's messages when the event loop is free again: a next-tick
-        # callback would integrate before the curves leave. TRACE_DELAY_MS later they have
-        # gone and the browser is painting them; on 2 shared cores, integrating the trace while
-        # the browser paints delayed the curves (their p95: 142 ms at 16 ms delay, 121 ms at 40 ms,
-        # 98 ms at 60 ms; the trace's own p95 stayed ~190-200 ms).
-        doc.add_timeout_callback(self._deferred_trace, TRACE_DELAY_MS)
+        pt = getattr(self, "_point", None)
+        if pt is not None and self._trace_lookup(pt):
+            # a table lookup, with the animation a few ms: in a message of its own, written once the
+            # curves' message is. The browser applies and draws the curves meanwhile, instead of
+            # receiving, applying and drawing five figures before any of them shows.
+            doc.add_next_tick_callback(self._next_tick_trace)
+        else:
+            # Panel writes a callback's messages when the event loop is free again: a next-tick
+            # callback would integrate before the curves leave. TRACE_DELAY_MS later they have
+            # gone and the browser is painting them; on 2 shared cores, integrating the trace while
+            # the browser paints delayed the curves (their p95: 142 ms at 16 ms delay, 121 ms at 40 ms,
+            # 98 ms at 60 ms; the trace's own p95 stayed ~190-200 ms).
+            doc.add_timeout_callback(self._deferred_trace, TRACE_DELAY_MS)
+
+    async def _next_tick_trace(self):
+        await transport.wait_writable(pn.state.curdoc)
+        self._deferred_trace()
 
     def _deferred_trace(self):
         """The trace of a server session: a table lookup here, else an integration in the worker pool
