@@ -14,8 +14,9 @@ drives it when a handle is dragged: its view's ``_slide`` for a move, ``_change`
   paints), then it is released, and the clock starts: the server recomputes eps(v),
   tau(v) (a master-table lookup), sends them, then the trace with the readout and the animation
   (a trace-table lookup: the server sends the collision, ``trace_base``, and the page draws the
-  trace and the frames) -> next painted frame after each. Every change is a new E, so the store's
-  cache does not answer.
+  trace and the frames) -> the frame that paints each, both watched at once (a trace that arrives
+  before the curves' frame is painted in it). Every change is a new E, so the store's cache does
+  not answer.
 
 Writes ``tests/benchmarks/results/latency.md``. Not part of the test run.
 """
@@ -77,6 +78,9 @@ ROUNDTRIP = """async (i) => { const doc = Bokeh.documents[0];
   return performance.now() - t0; }"""
 
 
+#: A release, timed to the frame that paints the exact curves and to the frame that paints the trace,
+#: readout and animation (each: its data arrived, then the next animation frame; the two are watched
+#: at once, so a trace that lands before the curves' frame is painted in that frame).
 SERVER = """async ([id, x, E]) => { const doc = Bokeh.documents[0]; const m = doc.get_model_by_id(id);
   const base = doc.get_model_by_name('curve_base'); const tb = doc.get_model_by_name('trace_base');
   const oldTrace = tb.data;  // the trace's message sets it last (and, in a tree that sends no
@@ -85,16 +89,14 @@ SERVER = """async ([id, x, E]) => { const doc = Bokeh.documents[0]; const m = do
   const view = Bokeh.index.query_one(w => w.model === m);
   view._slide([x]); await new Promise(r => requestAnimationFrame(r)); await new Promise(r => setTimeout(r, 20));
   const t0 = performance.now(); view._change([x]);
-  while (!(Math.abs(base.data.E[0] / E - 1) < 1e-12)) {
-    await new Promise(r => setTimeout(r, 1));
-    if (performance.now() - t0 > 20000) return [-1, -1]; }
-  await new Promise(r => requestAnimationFrame(r));
-  const t1 = performance.now();
-  while (tb.data === oldTrace) {
-    await new Promise(r => setTimeout(r, 1));
-    if (performance.now() - t0 > 20000) return [-1, -1]; }
-  await new Promise(r => requestAnimationFrame(r));
-  return [t1 - t0, performance.now() - t0]; }"""
+  const painted = async (arrived) => {
+    while (!arrived()) {
+      await new Promise(r => setTimeout(r, 1));
+      if (performance.now() - t0 > 20000) return -1; }
+    await new Promise(r => requestAnimationFrame(r));
+    return performance.now() - t0; };
+  return await Promise.all([painted(() => Math.abs(base.data.E[0] / E - 1) < 1e-12),
+                            painted(() => tb.data !== oldTrace)]); }"""
 
 
 #: The same, waiting only for the exact eps(v), tau(v) curves (the Fig. 1 card collapsed: no trace).
