@@ -317,9 +317,10 @@ def main() -> int:
         "(pooled below); time from the "
         "change to the next animation frame after the new data arrived (headless Chromium's frame clock).",
         "The curves (a master-table lookup) are sent first; the trace with the readout and the animation "
-        "(a trace-table lookup, an integration in the worker pool beyond the table) follows in its own "
-        "message (`Dashboard._schedule_trace`). The baseline is a small round trip: a refused typed entry "
-        "and the message under its widget.",
+        "follows in its own message (`Dashboard._schedule_trace`): for a trace-table lookup the collision, "
+        "from which the page draws the trace and the frames; beyond the table, an integration in the "
+        "worker pool. The release's two rows are watched at once, each to the frame that paints it. The "
+        "baseline is a small round trip: a refused typed entry and the message under its widget.",
         "",
         "| path | p50 [ms] | p95 [ms] | max [ms] | p95 of each run [ms] |",
         "|---|---|---|---|---|",
