@@ -40,23 +40,28 @@ N = 50
 FIND = """() => { for (const m of Bokeh.documents[0].all_models) { if (m.type === 'Slider'
   && String(m.title).startsWith('E [')) return m.id; } return null; }"""
 
-CLIENT = """async ([id, x]) => { const m = Bokeh.documents[0].get_model_by_id(id);
-  const view = Bokeh.index.query_one(w => w.model === m);  // driven as noUiSlider drives it in a drag
+#: The slider's view, looked up once per page: a lookup walks every view of the page, and its garbage
+#: (~0.3 MB a call) would add collections to the frames measured, which a real drag does not make.
+VIEW = """(m) => { const c = window.__hkk_views || (window.__hkk_views = new Map());
+  if (!c.has(m.id)) c.set(m.id, Bokeh.index.query_one(w => w.model === m)); return c.get(m.id); }"""
+
+CLIENT = f"""async ([id, x]) => {{ const m = Bokeh.documents[0].get_model_by_id(id);
+  const view = ({VIEW})(m);  // driven as noUiSlider drives it in a drag
   await new Promise(r => requestAnimationFrame(r));
   const t0 = performance.now(); view._slide([x]); const t1 = performance.now();
   await new Promise(r => requestAnimationFrame(r));
-  return [t1 - t0, performance.now() - t0]; }"""
+  return [t1 - t0, performance.now() - t0]; }}"""
 
 #: The same change, until the frame that shows it is painted: BokehJS paints the plots in animation
 #: frame callbacks queued after the value change, so in the frame after the one ``CLIENT`` waits for;
 #: a task queued from that frame's first callback runs once the frame (every plot's paint, the
 #: page's layout, paint and commit) is done.
-CLIENT_PAINTED = """async ([id, x]) => { const m = Bokeh.documents[0].get_model_by_id(id);
-  const view = Bokeh.index.query_one(w => w.model === m);
+CLIENT_PAINTED = f"""async ([id, x]) => {{ const m = Bokeh.documents[0].get_model_by_id(id);
+  const view = ({VIEW})(m);
   await new Promise(r => requestAnimationFrame(r));
   const t0 = performance.now(); view._slide([x]);
   await new Promise(r => requestAnimationFrame(r)); await new Promise(r => setTimeout(r, 0));
-  return performance.now() - t0; }"""
+  return performance.now() - t0; }}"""
 
 #: A real mouse drag (Playwright's mouse, as a user's): for each pointer move, the time from its
 #: handler (the start of the frame that draws it: input is handled before the frame's animation
