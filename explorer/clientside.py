@@ -422,19 +422,17 @@ function hkk_trace_follow(A, beta, T, d, target, fresh) {
   } else {
     for (const k of ["t", "x1", "x2", "delta_n", "force_n"]) { for (let i = 0; i < n; i++) { fd[k][i] = F[k][i]; } }
   }
-  let fill = null;
-  if (md.energy && md.energy[0]) {  // the energy bars follow too (same table trace)
-    fill = () => {
-      const E = hkk_energy(P, F.t, ANIM.energy_panels);
-      for (let i = 0; i < n; i++) { fd.kin[i] = E.kin[i]; fd.el[i] = E.el[i]; fd.dis[i] = E.dis[i]; }
-    };
-    // off screen, when they come back in sight (the animation's draw runs it, unless newer frames
-    // replaced these meanwhile)
-    const i = A.viewport ? A.viewport.data.view.indexOf('energy') : -1;
-    if (i < 0 || A.viewport.data.shown[i] === 1) { fill(); fill = null; }
-  }
+  // the energy bars follow too (same table trace); while they are off screen, when they come back in
+  // sight (the animation's draw runs the fill, unless newer frames replaced these meanwhile)
+  const energy = md.energy && md.energy[0], iv = A.viewport ? A.viewport.data.view.indexOf('energy') : -1;
+  const now = energy && (iv < 0 || A.viewport.data.shown[iv] === 1);
+  const fill = (D) => {
+    const E = hkk_energy(P, F.t, ANIM.energy_panels);
+    for (let i = 0; i < n; i++) { D.kin[i] = E.kin[i]; D.el[i] = E.el[i]; D.dis[i] = E.dis[i]; }
+  };
+  if (now) { fill(fd); }
   if (fresh) { frames.setv({data: fd}, {sync: false}); } else { frames.change.emit(); }
-  frames._hkk_energy = fill === null ? null : {data: frames.data, fill: fill};
+  frames._hkk_energy = energy && !now ? {data: frames.data, fill: () => fill(frames.data)} : null;
   if (fresh) { return; }
   // the radius moves with d only (a repaint each otherwise)
   if (A.sph.data.r.length && A.sph.data.r[0] !== F.r) { A.sph.data.r[0] = F.r; A.sph.change.emit(); }

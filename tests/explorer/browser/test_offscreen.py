@@ -6,6 +6,8 @@ import numpy as np
 import pytest
 
 from explorer import store
+from physics import trace_table as TT
+from physics.energy import quadrature_energy_at
 from explorer.serving import RECORD_WS_JS, wait_for_curves
 
 pytestmark = pytest.mark.ui
@@ -106,4 +108,36 @@ def test_offscreen_energy_bars_are_neither_computed_nor_redrawn_while_the_animat
     app_page.evaluate(DRAG_E, x)
     again = app_page.evaluate(ENERGY)
     assert again["ft"] == shown["ft"] and again["kin"] == shown["kin"]
+    assert app_page.errors == []
+
+
+def test_a_release_leaves_off_screen_energy_to_the_bars_coming_into_sight(app_page, server_url):
+    """A release whose trace the page draws (a lookup): with the energy bars below the fold their
+    columns wait, and are the table's energy once the bars come into sight."""
+    app_page.set_viewport_size({"width": 1500, "height": 700})
+    app_page.goto(server_url)
+    wait_for_curves(app_page)
+    app_page.evaluate(SCROLL_TO_ANIMATION.replace("'center'", "'start'"))
+    app_page.wait_for_function(f"() => {{ const s = ({ENERGY})(); return s.shown.animation === 1"
+                               " && s.shown.energy === 0 && s.anim_on === 1 && s.kin.length > 0; }")
+    before = app_page.evaluate(ENERGY)
+    E = float(f"{app_page.evaluate(RELEASE, app_page.evaluate(SLIDER) + 0.3):.3g}")
+    app_page.wait_for_function(f"() => Math.abs(({STATE})().base.E / {E!r} - 1) < 1e-9"
+                               f" && ({ENERGY})().ft[{len(before['ft']) - 1}] !== {before['ft'][-1]!r}")
+    released = app_page.evaluate(ENERGY)
+    assert np.isnan(np.asarray(released["kin"], float)).all()  # not computed while out of sight
+    assert released["value"] == before["value"]  # and the bars were left alone
+    app_page.evaluate("""() => { const d = Bokeh.documents[0];
+      const fig = [...d.all_models].find((m) => String(m.type).endsWith('Figure')
+        && m.renderers.some((r) => r.name === 'anim_energy_bars'));
+      Bokeh.index.find_one(fig).el.scrollIntoView({block: 'center'}); }""")
+    app_page.wait_for_function(f"() => ({ENERGY})().shown.energy === 1")
+    shown = app_page.evaluate(ENERGY)
+    beta, criterion = app_page.evaluate("() => { const b = Bokeh.documents[0].get_model_by_name('trace_base').data;"
+                                        " return [b.beta[0], b.criterion[0]]; }")
+    pt = TT.table().point(float(beta), "hkk", criterion)
+    tf = np.asarray(shown["ft"], float)
+    k_, _, _ = quadrature_energy_at(pt, np.clip(tf, 0.0, pt.tau))
+    np.testing.assert_allclose(np.asarray(shown["kin"], float), np.where(tf < 0, 1.0, k_), rtol=0, atol=1e-12)
+    assert shown["value"][0] == pytest.approx(float(np.interp(shown["t"], tf, shown["kin"])), abs=1e-9)
     assert app_page.errors == []
