@@ -474,7 +474,9 @@ def trace_drag_code(specs: dict, anim: dict) -> str:
     """
     return _follow_prelude(specs, anim) + """
 const B = trace_base.data;
-if (B.beta.length) { hkk_trace_follow(A, B.beta[0] * Math.pow(s, -X.ev), B.T[0] * u * Math.pow(s, 0.2), cur.d, bp.target, false); }
+if (B.beta.length) {
+  hkk_trace_follow(A, B.beta[0] * Math.pow(s, -X.ev), B.T[0] * u * Math.pow(s, 0.2), cur.d, bp.target, false);
+}
 """
 
 

@@ -799,8 +799,8 @@ class Dashboard:
             except ValueError as exc:
                 self._error("The animation", exc)
         self.trace_base.data = {"beta": [pt.beta if pt is not None else math.nan], "T": [tr.time_unit],
-                                "v": [st.v], "d": [st.d], "target": [st.target], "criterion": [st.criterion], "trace_on": [int(lookup and trace_on)],
-                                "anim_on": [int(lookup and anim_on)]}
+                                "v": [st.v], "d": [st.d], "target": [st.target], "criterion": [st.criterion],
+                                "trace_on": [int(lookup and trace_on)], "anim_on": [int(lookup and anim_on)]}
         self._render_readout(tr)
 
     def _send_arrays(self, view: str, lookup: bool) -> bool:
