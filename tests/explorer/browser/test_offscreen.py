@@ -79,26 +79,33 @@ DRAG_E = """(x) => { const m = [...Bokeh.documents[0].all_models].find((m) => m.
   && String(m.title).startsWith('E [')); m.setv({value: x}); }"""
 
 
+SCROLL_TO_ENERGY = """() => { const d = Bokeh.documents[0];
+  const fig = [...d.all_models].find((m) => String(m.type).endsWith('Figure')
+    && m.renderers.some((r) => r.name === 'anim_energy_bars'));
+  Bokeh.index.find_one(fig).el.scrollIntoView({block: 'center'}); }"""
+
+
+def _energy_below_the_fold(page, url) -> dict:
+    """The page at 1500 x 700 with the animation at the top of the screen and its energy bars below
+    the fold; returns :data:`ENERGY` then."""
+    page.set_viewport_size({"width": 1500, "height": 700})
+    page.goto(url)
+    wait_for_curves(page)
+    page.evaluate(SCROLL_TO_ANIMATION.replace("'center'", "'start'"))
+    page.wait_for_function(f"() => {{ const s = ({ENERGY})(); return s.shown.animation === 1"
+                           " && s.shown.energy === 0 && s.anim_on === 1 && s.kin.length > 0; }")
+    return page.evaluate(ENERGY)
+
 def test_offscreen_energy_bars_are_neither_computed_nor_redrawn_while_the_animation_follows_a_drag(
         app_page, server_url):
-    app_page.set_viewport_size({"width": 1500, "height": 700})
-    app_page.goto(server_url)
-    wait_for_curves(app_page)
-    # the animation at the top of the screen, its energy bars below the fold
-    app_page.evaluate(SCROLL_TO_ANIMATION.replace("'center'", "'start'"))
-    app_page.wait_for_function(f"() => {{ const s = ({ENERGY})(); return s.shown.animation === 1"
-                               " && s.shown.energy === 0 && s.anim_on === 1 && s.kin.length > 0; }")
-    before = app_page.evaluate(ENERGY)
+    before = _energy_below_the_fold(app_page, server_url)
     x = app_page.evaluate(SLIDER) + 0.3
     app_page.evaluate(DRAG_E, x)  # a drag: the frames follow
     dragged = app_page.evaluate(ENERGY)
     assert dragged["ft"] != before["ft"]  # the frames followed the drag
     assert dragged["kin"] == before["kin"]  # their energy, for bars off screen, waits until they are in sight
     assert dragged["value"] == before["value"]  # and the bars were left alone
-    app_page.evaluate("""() => { const d = Bokeh.documents[0];
-      const fig = [...d.all_models].find((m) => String(m.type).endsWith('Figure')
-        && m.renderers.some((r) => r.name === 'anim_energy_bars'));
-      Bokeh.index.find_one(fig).el.scrollIntoView({block: 'center'}); }""")
+    app_page.evaluate(SCROLL_TO_ENERGY)
     app_page.wait_for_function(f"() => ({ENERGY})().shown.energy === 1")
     shown = app_page.evaluate(ENERGY)  # drawn at once: the kinetic share at the clock's time
     assert shown["kin"] != before["kin"]  # of the dragged collision
@@ -114,23 +121,14 @@ def test_offscreen_energy_bars_are_neither_computed_nor_redrawn_while_the_animat
 def test_a_release_leaves_off_screen_energy_to_the_bars_coming_into_sight(app_page, server_url):
     """A release whose trace the page draws (a lookup): with the energy bars below the fold their
     columns wait, and are the table's energy once the bars come into sight."""
-    app_page.set_viewport_size({"width": 1500, "height": 700})
-    app_page.goto(server_url)
-    wait_for_curves(app_page)
-    app_page.evaluate(SCROLL_TO_ANIMATION.replace("'center'", "'start'"))
-    app_page.wait_for_function(f"() => {{ const s = ({ENERGY})(); return s.shown.animation === 1"
-                               " && s.shown.energy === 0 && s.anim_on === 1 && s.kin.length > 0; }")
-    before = app_page.evaluate(ENERGY)
+    before = _energy_below_the_fold(app_page, server_url)
     E = float(f"{app_page.evaluate(RELEASE, app_page.evaluate(SLIDER) + 0.3):.3g}")
     app_page.wait_for_function(f"() => Math.abs(({STATE})().base.E / {E!r} - 1) < 1e-9"
                                f" && ({ENERGY})().ft[{len(before['ft']) - 1}] !== {before['ft'][-1]!r}")
     released = app_page.evaluate(ENERGY)
     assert np.isnan(np.asarray(released["kin"], float)).all()  # not computed while out of sight
     assert released["value"] == before["value"]  # and the bars were left alone
-    app_page.evaluate("""() => { const d = Bokeh.documents[0];
-      const fig = [...d.all_models].find((m) => String(m.type).endsWith('Figure')
-        && m.renderers.some((r) => r.name === 'anim_energy_bars'));
-      Bokeh.index.find_one(fig).el.scrollIntoView({block: 'center'}); }""")
+    app_page.evaluate(SCROLL_TO_ENERGY)
     app_page.wait_for_function(f"() => ({ENERGY})().shown.energy === 1")
     shown = app_page.evaluate(ENERGY)
     beta, criterion = app_page.evaluate("() => { const b = Bokeh.documents[0].get_model_by_name('trace_base').data;"
