@@ -136,6 +136,7 @@ SET_LAW_JS = """(name) => { for (const m of Bokeh.documents[0].all_models) {
   if (Array.isArray(m.options) && m.options.some(o => Array.isArray(o) && o[0] === name)) { m.value = name; return true; } }
   return false; }"""
 
+
 def rss_mb(pid: int) -> float:
     """Resident memory [MB] of process ``pid`` (Linux ``/proc``)."""
     for line in Path(f"/proc/{pid}/status").read_text().splitlines():

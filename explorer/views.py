@@ -260,7 +260,6 @@ class Dashboard:
         # off screen, the browser leaves it alone)
         self.trace_base = ColumnDataSource(data={k: [] for k in ("beta", "T", "v", "d", "target", "criterion",
                                                                  "trace_on", "anim_on")}, name="trace_base")
-        self._arrays_sent: set[str] = set()  # views ("trace", "animation") whose arrays the page has had
         self._tab_criterion = None
         self._jobs: dict[str, pool.Latest] = {}  # another law's curves and point, when they integrate
         self._drawn: dict[str, tuple] = {}  # view -> the state it shows ("trace", "animation")
@@ -773,7 +772,7 @@ class Dashboard:
             self._tab_criterion = st.criterion
         trace_on = self.trace_shown()
         if trace_on:  # a collapsed or off-screen Fig. 1 is sent nothing (the animation may still be shown)
-            if self._send_arrays("trace", lookup):
+            if self._send_arrays(self.trace_src, lookup):
                 self.trace_src.data = {"t": tr.t, "delta": tr.delta, "ddelta": tr.ddelta, "F_el": tr.F_el,
                                        "F_dis": tr.F_dis, "F_total": tr.F_total}
             self.trace_end.data = {"t": [tr.t_end], "y": [tr.delta_end_rel]}
@@ -794,7 +793,7 @@ class Dashboard:
                 if energy is None and pt is not None:
                     energy = store.energy(beta=pt.beta, criterion=st.criterion)
                 self.animation.update(tr, st.target, d=st.d, energy=energy,
-                                      send_frames=self._send_arrays("animation", lookup))
+                                      send_frames=self._send_arrays(self.animation.frames, lookup))
                 self._drawn["animation"] = self._trace_key()
             except ValueError as exc:
                 self._error("The animation", exc)
@@ -803,17 +802,15 @@ class Dashboard:
                                 "trace_on": [int(lookup and trace_on)], "anim_on": [int(lookup and anim_on)]}
         self._render_readout(tr)
 
-    def _send_arrays(self, view: str, lookup: bool) -> bool:
-        """Does ``view``'s update carry its arrays? Not for a lookup on a served page that has had them
-        once: from ``trace_base`` the page draws the table's trace and frames itself
-        (:func:`explorer.clientside.trace_release_code`, the same arithmetic as the server's to 1e-12),
-        and a release's message is ~50 KB smaller. Asked of the models' document, not of
-        ``pn.state.curdoc``, which a timeout callback does not set."""
-        doc = self.trace_src.document
-        if lookup and view in self._arrays_sent and doc is not None and doc.session_context is not None:
-            return False
-        self._arrays_sent.add(view)
-        return True
+    @staticmethod
+    def _send_arrays(source, lookup: bool) -> bool:
+        """Does an update of ``source`` (the trace's, the frames') carry its arrays? Not for a lookup on
+        a served page that has had them once: from ``trace_base`` the page draws the table's trace and
+        frames itself (:func:`explorer.clientside.trace_release_code`, the same arithmetic as the
+        server's to 1e-12), and a release's message is ~50 KB smaller. The first ones go with the page.
+        Asked of the source's document, not of ``pn.state.curdoc``, which a timeout callback does not set."""
+        doc = source.document
+        return not (lookup and len(source.data["t"]) and doc is not None and doc.session_context is not None)
 
     def _render_readout(self, tr):
         pt = getattr(self, "_point", None)
