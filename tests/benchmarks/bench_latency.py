@@ -23,6 +23,7 @@ Writes ``tests/benchmarks/results/latency.md``. Not part of the test run.
 
 from __future__ import annotations
 
+import contextlib
 import datetime
 import os
 import platform
@@ -86,35 +87,35 @@ ROUNDTRIP = """async (i) => { const doc = Bokeh.documents[0];
 #: A release, timed to the frame that paints the exact curves and to the frame that paints the trace,
 #: readout and animation (each: its data arrived, then the next animation frame; the two are watched
 #: at once, so a trace that lands before the curves' frame is painted in that frame).
-SERVER = """async ([id, x, E]) => { const doc = Bokeh.documents[0]; const m = doc.get_model_by_id(id);
+SERVER = f"""async ([id, x, E]) => {{ const doc = Bokeh.documents[0]; const m = doc.get_model_by_id(id);
   const base = doc.get_model_by_name('curve_base'); const tb = doc.get_model_by_name('trace_base');
   const oldTrace = tb.data;  // the trace's message sets it last (and, in a tree that sends no
   // arrays for a lookup, the page draws the trace and the frames from it in the same task)
   // as in a drag: the handle reaches x (the browser rescales), then the release is sent
-  const view = Bokeh.index.query_one(w => w.model === m);
+  const view = ({VIEW})(m);
   view._slide([x]); await new Promise(r => requestAnimationFrame(r)); await new Promise(r => setTimeout(r, 20));
   const t0 = performance.now(); view._change([x]);
-  const painted = async (arrived) => {
-    while (!arrived()) {
+  const painted = async (arrived) => {{
+    while (!arrived()) {{
       await new Promise(r => setTimeout(r, 1));
-      if (performance.now() - t0 > 20000) return -1; }
+      if (performance.now() - t0 > 20000) return -1; }}
     await new Promise(r => requestAnimationFrame(r));
-    return performance.now() - t0; };
+    return performance.now() - t0; }};
   return await Promise.all([painted(() => Math.abs(base.data.E[0] / E - 1) < 1e-12),
-                            painted(() => tb.data !== oldTrace)]); }"""
+                            painted(() => tb.data !== oldTrace)]); }}"""
 
 
 #: The same, waiting only for the exact eps(v), tau(v) curves (the Fig. 1 card collapsed: no trace).
-SERVER_CURVES = """async ([id, x, E]) => { const doc = Bokeh.documents[0]; const m = doc.get_model_by_id(id);
+SERVER_CURVES = f"""async ([id, x, E]) => {{ const doc = Bokeh.documents[0]; const m = doc.get_model_by_id(id);
   const base = doc.get_model_by_name('curve_base');
-  const view = Bokeh.index.query_one(w => w.model === m);
+  const view = ({VIEW})(m);
   view._slide([x]); await new Promise(r => requestAnimationFrame(r)); await new Promise(r => setTimeout(r, 20));
   const t0 = performance.now(); view._change([x]);
-  while (!(Math.abs(base.data.E[0] / E - 1) < 1e-12)) {
+  while (!(Math.abs(base.data.E[0] / E - 1) < 1e-12)) {{
     await new Promise(r => setTimeout(r, 1));
-    if (performance.now() - t0 > 20000) return -1; }
+    if (performance.now() - t0 > 20000) return -1; }}
   await new Promise(r => requestAnimationFrame(r));
-  return performance.now() - t0; }"""
+  return performance.now() - t0; }}"""
 
 #: Collapse (or open) the Fig. 1 card, whose trace is computed only while it is open.
 FIG1_CARD = """(collapsed) => { const doc = Bokeh.documents[0];
@@ -144,20 +145,30 @@ def _serve_tree(tree: Path):
                          str(port), "--liveness", "--allow-websocket-origin", f"127.0.0.1:{port}"]
 
 
+@contextlib.contextmanager
+def dashboard_page(p, tree: Path | None = None, size: tuple[int, int] = (1500, 1100), settle_ms: int = 1000):
+    """A fresh server and a Chromium page on the dashboard, settled: yields ``(page, sid, x0)``, the E
+    slider's model id and value. ``tree``: serve that checkout's ``explorer/app.py`` with ``panel
+    serve`` instead of ``explorer serve``."""
+    with served(command=_serve_tree(tree) if tree else None, timeout=180) as url:
+        browser = launch_chromium(p)
+        try:
+            page = browser.new_page(viewport={"width": size[0], "height": size[1]})
+            page.goto(url + "app" if tree else url)
+            wait_for_curves(page)
+            page.wait_for_timeout(settle_ms)
+            sid = page.evaluate(FIND)
+            yield page, sid, page.evaluate("(id) => Bokeh.documents[0].get_model_by_id(id).value", sid)
+        finally:
+            browser.close()
+
+
 def measure(p, tree: Path | None = None) -> dict[str, list[float]]:
     """One run: a fresh server and page, N changes per path. Returns name -> latencies [ms].
 
     ``tree``: serve that checkout's ``explorer/app.py`` with ``panel serve`` instead of ``explorer serve``.
     """
-    with served(command=_serve_tree(tree) if tree else None, timeout=180) as url:
-        url = url + "app" if tree else url
-        browser = launch_chromium(p)
-        page = browser.new_page(viewport={"width": 1500, "height": 1100})
-        page.goto(url)
-        wait_for_curves(page)
-        page.wait_for_timeout(1000)
-        sid = page.evaluate(FIND)
-        x0 = page.evaluate("(id) => Bokeh.documents[0].get_model_by_id(id).value", sid)
+    with dashboard_page(p, tree) as (page, sid, x0):
 
         def follow(x):
             """N drag frames around ``x``: (callback times, -> next frame, -> that frame painted)."""
@@ -198,7 +209,6 @@ def measure(p, tree: Path | None = None) -> dict[str, list[float]]:
                 page.wait_for_timeout(1000)
                 _, client_curves, painted_curves = follow(
                     page.evaluate("(id) => Bokeh.documents[0].get_model_by_id(id).value", sid))
-        browser.close()
     return dict([
         ("client-side follow: CustomJS rescale alone (synchronous)", callback),
         ("client-side follow: slider value -> next frame", client),

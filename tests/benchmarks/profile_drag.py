@@ -27,8 +27,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
-from bench_latency import FIND, _serve_tree  # noqa: E402
-from explorer.serving import launch_chromium, served, wait_for_curves  # noqa: E402
+from bench_latency import dashboard_page  # noqa: E402
 
 #: Time each plot's paint (by the plot's name, else its title) into window.__hkk_prof.
 INSTRUMENT = """() => {
@@ -116,15 +115,7 @@ def _main_thread_summary(events: list[dict], frames: list[tuple[float, float]]) 
 
 
 def profile(p, tree: Path | None, size: tuple[int, int], n: int, dump: Path | None = None, exp=None) -> list[str]:
-    with served(command=_serve_tree(tree) if tree else None, timeout=180) as url:
-        url = url + "app" if tree else url
-        browser = launch_chromium(p)
-        page = browser.new_page(viewport={"width": size[0], "height": size[1]})
-        page.goto(url)
-        wait_for_curves(page)
-        page.wait_for_timeout(1500)
-        sid = page.evaluate(FIND)
-        x0 = page.evaluate("(id) => Bokeh.documents[0].get_model_by_id(id).value", sid)
+    with dashboard_page(p, tree, size, settle_ms=1500) as (page, sid, x0):
         if exp:
             page.evaluate(exp)
         page.evaluate(INSTRUMENT)
@@ -144,7 +135,6 @@ def profile(p, tree: Path | None, size: tuple[int, int], n: int, dump: Path | No
         while not done:
             page.wait_for_timeout(50)
         prof = page.evaluate("() => window.__hkk_prof")
-        browser.close()
     if dump is not None:
         dump.write_text(json.dumps({"traceEvents": events, "prof": prof}))
     starts = sorted(e["ts"] for e in events if e.get("name") == "hkk-frame-start")

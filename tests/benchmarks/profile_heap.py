@@ -18,8 +18,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
-from bench_latency import CLIENT_PAINTED, FIND  # noqa: E402
-from explorer.serving import launch_chromium, served, wait_for_curves  # noqa: E402
+from bench_latency import CLIENT_PAINTED, dashboard_page  # noqa: E402
 
 
 def _frame_name(cf: dict) -> str:
@@ -34,14 +33,7 @@ def main() -> int:
     ap.add_argument("--frames", type=int, default=60)
     ap.add_argument("--top", type=int, default=15)
     a = ap.parse_args()
-    with sync_playwright() as p, served(timeout=180) as url:
-        browser = launch_chromium(p)
-        page = browser.new_page(viewport={"width": 1500, "height": 1100})
-        page.goto(url)
-        wait_for_curves(page)
-        page.wait_for_timeout(1500)
-        sid = page.evaluate(FIND)
-        x0 = page.evaluate("(id) => Bokeh.documents[0].get_model_by_id(id).value", sid)
+    with sync_playwright() as p, dashboard_page(p, settle_ms=1500) as (page, sid, x0):
         xs = [x0 + 0.02 * ((i % 10) - 5) for i in range(a.frames)]
         for x in xs[:10]:  # warm: the first frames build what later ones reuse
             page.evaluate(CLIENT_PAINTED, [sid, x])
@@ -53,7 +45,6 @@ def main() -> int:
         for x in xs:
             page.evaluate(CLIENT_PAINTED, [sid, x])
         head = cdp.send("HeapProfiler.stopSampling")["profile"]["head"]
-        browser.close()
     by, total, todo = collections.Counter(), 0, [(head, ())]
     while todo:
         node, stack = todo.pop()
