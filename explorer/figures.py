@@ -20,7 +20,7 @@ from bokeh.plotting import figure
 
 from physics.closed_forms import TAU_ELASTIC
 
-from . import local_drag, overlay_layer, steady_styles, trace_axis
+from . import local_drag, overlay_layer, steady_glyphs, steady_styles, trace_axis
 from .layout import PLOT_BASIS, dodge_legend, flex_item
 from .theme import COLORS, GRID, GRID_PROJECTOR, INK, PLOT_BG, PLOT_OUTLINE, TEXT_SIZES
 
@@ -66,6 +66,7 @@ def plot_frame(**kw):
     f.title.text_color = INK
     dress(f)
     steady_styles.install(f)  # its paints rewrite no unchanged stylesheet (the page's style stays clean)
+    steady_glyphs.install(f)  # a data change updates the glyph views a paint draws; legend icons stay
     local_drag.install(f)  # the page's slider drags reach the server at their release only
     return f
 
