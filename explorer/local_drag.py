@@ -13,6 +13,13 @@ that ends it (release, key press, click on the bar: noUiSlider ends each of them
 last frame and its release made two). The server's record of the slider is
 therefore the browser's after every release. ``window.__hkk_local_slides`` counts the slides kept in
 the browser, for the tests.
+
+On every change of its ``value`` BokehJS's slider view rebuilds its noUiSlider from all of its options
+(range, steps, format, pips, tooltips) and puts the handle at the value: ~0.5 ms of the frame in
+which a dragged handle moves, for a handle that is there already. A value that comes from the handle
+(a slide, its release) leaves the noUiSlider as it is; any other change of the value (the server's,
+a preset's, a typed entry's) rebuilds it as before. Each slider view counts its rebuilds in
+``__hkk_rebuilds``, for the tests.
 """
 
 from __future__ import annotations
@@ -29,18 +36,26 @@ if (!view.__hkk_local) {
   view._slide = function (values) {
     window.__hkk_local_slides += 1;
     this.__hkk_slid = true;
-    this.model.setv({value: this._calc_from(values)}, {sync: false});
+    this.__hkk_from_handle = true;  // the handle is at this value: nothing to rebuild
+    try { this.model.setv({value: this._calc_from(values)}, {sync: false}); } finally { this.__hkk_from_handle = false; }
   };
   const change = view._change;
   view._change = function (values) {
     if (!this.__hkk_slid) { change.call(this, values); return; }
     this.__hkk_slid = false;
     const value = this._calc_from(values);
-    this.model.setv({value, value_throttled: value}, {sync: false});
+    this.__hkk_from_handle = true;
+    try { this.model.setv({value, value_throttled: value}, {sync: false}); } finally { this.__hkk_from_handle = false; }
     // the server has seen none of the drag: the value it ends on and the release, in one message
     const {properties} = this.model;
     this.model._push_changes([[properties.value, undefined, value],
                               [properties.value_throttled, undefined, value]], true);
+  };
+  const rebuild = view._update_slider;
+  view._update_slider = function () {
+    if (this.__hkk_from_handle) { return; }
+    this.__hkk_rebuilds = (this.__hkk_rebuilds || 0) + 1;
+    rebuild.call(this);
   };
   view.__hkk_local = true;
 }

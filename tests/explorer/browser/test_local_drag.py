@@ -133,3 +133,39 @@ def test_each_move_of_a_mouse_drag_is_drawn_in_the_frame_it_arrives_in(app_page,
     for name in plots:
         late = [f for f in moves if f not in painted[name]]
         assert not late, (name, late, sorted(painted[name]))
+
+
+#: The E slider's handle: its value by noUiSlider, its position [% of the bar], the view's rebuilds.
+HANDLE = """() => { const m = [...Bokeh.documents[0].all_models].find((m) => m.type === 'Slider'
+    && String(m.title).startsWith('E ['));
+  const v = Bokeh.index.query_one((w) => w.model === m);
+  const origin = v.slider_el.querySelector('.noUi-origin');
+  const shift = Number(/translate\\(([-0-9.e]+)%/.exec(origin.style.transform)[1]);
+  return {id: m.id, value: m.value, start: m.start, end: m.end, get: Number(v._noUiSlider.get()),
+          position: 100 + shift, rebuilds: v.__hkk_rebuilds || 0}; }"""
+
+
+def test_a_drag_moves_the_handle_without_rebuilding_the_slider_and_other_values_rebuild_it(app_page, server_url):
+    app_page.goto(server_url)
+    wait_for_curves(app_page)
+    h0 = app_page.evaluate(HANDLE)
+    x = h0["start"] + 0.6 * (h0["end"] - h0["start"])  # a value from elsewhere (the server, a preset)
+    app_page.evaluate("([id, x]) => Bokeh.documents[0].get_model_by_id(id).setv({value: x}, {sync: false})",
+                      [h0["id"], x])
+    h1 = app_page.evaluate(HANDLE)
+    assert h1["rebuilds"] == h0["rebuilds"] + 1  # rebuilt, as BokehJS does, and the handle drawn at the value
+    assert h1["get"] == pytest.approx(x, abs=1e-9) and h1["position"] == pytest.approx(60, abs=1e-3)
+    e = app_page.evaluate(E_HANDLE_JS)
+    app_page.mouse.move(e["x"], e["y"])
+    app_page.mouse.down()
+    for k in range(1, 9):
+        app_page.mouse.move(e["x"] - 0.02 * e["w"] * k, e["y"])
+        app_page.wait_for_timeout(30)
+    app_page.mouse.up()
+    app_page.wait_for_timeout(300)
+    h2 = app_page.evaluate(HANDLE)
+    assert h2["value"] < x - 0.1 * (h0["end"] - h0["start"])  # dragged, slide by slide and released
+    assert h2["rebuilds"] == h1["rebuilds"]  # a value from the handle: the handle stays where it was put
+    assert h2["position"] == pytest.approx(100 * (h2["value"] - h2["start"]) / (h2["end"] - h2["start"]), abs=1e-3)  # % of the bar
+    assert h2["get"] == pytest.approx(h2["value"], abs=1e-9)
+    assert not app_page.errors
