@@ -19,7 +19,8 @@ On every change of its ``value`` BokehJS's slider view rebuilds its noUiSlider f
 which a dragged handle moves, for a handle that is there already. A value that comes from the handle
 (a slide, its release) leaves the noUiSlider as it is; any other change of the value (the server's,
 a preset's, a typed entry's) rebuilds it as before. Each slider view counts its rebuilds in
-``__hkk_rebuilds``, for the tests.
+``__hkk_rebuilds``, for the tests. In the same way a value from the handle rewrites the text of
+the value in the slider's title, where BokehJS empties the title and builds it again.
 """
 
 from __future__ import annotations
@@ -56,6 +57,12 @@ if (!view.__hkk_local) {
     if (this.__hkk_from_handle) { return; }
     this.__hkk_rebuilds = (this.__hkk_rebuilds || 0) + 1;
     rebuild.call(this);
+  };
+  const title = view._update_title;
+  view._update_title = function () {
+    const shown = this.__hkk_from_handle && this.title_el ? this.title_el.querySelector('.bk-slider-value') : null;
+    if (shown === null) { title.call(this); return; }
+    shown.textContent = this._calc_to().start.map((v) => this.pretty(v)).join(' .. ');
   };
   view.__hkk_local = true;
 }

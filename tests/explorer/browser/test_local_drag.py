@@ -142,7 +142,8 @@ HANDLE = """() => { const m = [...Bokeh.documents[0].all_models].find((m) => m.t
   const origin = v.slider_el.querySelector('.noUi-origin');
   const shift = Number(/translate\\(([-0-9.e]+)%/.exec(origin.style.transform)[1]);
   return {id: m.id, value: m.value, start: m.start, end: m.end, get: Number(v._noUiSlider.get()),
-          position: 100 + shift, rebuilds: v.__hkk_rebuilds || 0}; }"""
+          position: 100 + shift, rebuilds: v.__hkk_rebuilds || 0, title: v.title_el.textContent,
+          pretty: v.pretty(m.value)}; }"""
 
 
 def test_a_drag_moves_the_handle_without_rebuilding_the_slider_and_other_values_rebuild_it(app_page, server_url):
@@ -168,4 +169,5 @@ def test_a_drag_moves_the_handle_without_rebuilding_the_slider_and_other_values_
     assert h2["rebuilds"] == h1["rebuilds"]  # a value from the handle: the handle stays where it was put
     assert h2["position"] == pytest.approx(100 * (h2["value"] - h2["start"]) / (h2["end"] - h2["start"]), abs=1e-3)  # % of the bar
     assert h2["get"] == pytest.approx(h2["value"], abs=1e-9)
+    assert h2["title"] == h1["title"].split(": ")[0] + ": " + h2["pretty"] != h1["title"]  # the title shows it
     assert not app_page.errors
