@@ -18,6 +18,10 @@ drives it when a handle is dragged: its view's ``_slide`` for a move, ``_change`
   before the curves' frame is painted in it). Every change is a new E, so the store's cache does
   not answer.
 
+``--load N``: N busy processes (one Python loop each, at the benchmark's priority) compete for the
+machine's cores while it runs, a load of its own on top of whatever the machine already carries: the
+same stress for both trees of an ``--against`` run.
+
 Writes ``tests/benchmarks/results/latency.md``. Not part of the test run.
 """
 
@@ -28,6 +32,7 @@ import datetime
 import os
 import platform
 import statistics
+import subprocess
 import sys
 from pathlib import Path
 
@@ -270,21 +275,35 @@ def floor(p) -> int:
     return 0
 
 
-def against(p, checkout: Path, repeat: int, out: str = "latency-layout.md") -> int:
+@contextlib.contextmanager
+def busy(n: int):
+    """``n`` processes that spin until the block ends (the benchmark's ``--load``)."""
+    procs = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(n)]
+    try:
+        yield
+    finally:
+        for q in procs:
+            q.kill()
+            q.wait()
+
+
+def against(p, checkout: Path, repeat: int, out: str = "latency-layout.md", load: int = 0) -> int:
     """This tree and another checkout (e.g. the previous layout), runs alternating, in one run.
 
     Writes ``results/<out>``: the same paths as the main table, side by side.
     """
     runs = {"this tree": [], str(checkout): []}
-    for _ in range(repeat):  # both served the same way: panel serve TREE/explorer/app.py
-        runs["this tree"].append(measure(p, ROOT))
-        runs[str(checkout)].append(measure(p, checkout))
-    names = list(runs["this tree"][0])
-    load = os.getloadavg()
+    with busy(load):
+        for _ in range(repeat):  # both served the same way: panel serve TREE/explorer/app.py
+            runs["this tree"].append(measure(p, ROOT))
+            runs[str(checkout)].append(measure(p, checkout))
+        names = list(runs["this tree"][0])
+        avg = os.getloadavg()
     lines = ["# Dashboard latency, two layouts in one run", "",
              f"Measured {datetime.datetime.now().isoformat(timespec='minutes')}, {os.cpu_count()} cores shared "
-             f"(load average {load[0]:.2f} at the end), by `python3 tests/benchmarks/bench_latency.py --against "
-             f"OTHER --repeat {repeat}{'' if out == 'latency-layout.md' else ' --out ' + out}`: runs alternate "
+             f"(load average {avg[0]:.2f} at the end), by `python3 tests/benchmarks/bench_latency.py --against "
+             f"OTHER --repeat {repeat}{'' if out == 'latency-layout.md' else ' --out ' + out}"
+             f"{f' --load {load}' if load else ''}`{f' ({load} busy processes competing)' if load else ''}: runs alternate "
              "between this tree and OTHER (a checkout of the previous revision), each a fresh server and page at "
              "1500 x 1100, 50 changes per path and run, pooled.", "",
              "| path | this tree p50 / p95 [ms] | p95 of each run | other p50 / p95 [ms] | p95 of each run |",
@@ -309,25 +328,27 @@ def main() -> int:
         with sync_playwright() as p:
             return floor(p)
     repeat = int(sys.argv[sys.argv.index("--repeat") + 1]) if "--repeat" in sys.argv else 1
+    load = int(sys.argv[sys.argv.index("--load") + 1]) if "--load" in sys.argv else 0
     if "--against" in sys.argv:
         with sync_playwright() as p:
             out = sys.argv[sys.argv.index("--out") + 1] if "--out" in sys.argv else "latency-layout.md"
-            return against(p, Path(sys.argv[sys.argv.index("--against") + 1]).resolve(), repeat, out)
-    with sync_playwright() as p:
+            return against(p, Path(sys.argv[sys.argv.index("--against") + 1]).resolve(), repeat, out, load)
+    with sync_playwright() as p, busy(load):
         runs = [measure(p) for _ in range(repeat)]
     if any(t < 0 for r in runs for xs in r.values() for t in xs):
         print("server recompute timed out", file=sys.stderr)
         return 1
     rows = [(name, [t for r in runs for t in r[name]], [pct(r[name], 0.95) for r in runs if r[name]])
             for name in runs[0]]
-    load = os.getloadavg()
+    avg = os.getloadavg()
     lines = [
         "# Dashboard latency (Chromium, headless)",
         "",
         f"Measured {datetime.datetime.now().isoformat(timespec='minutes')} on {platform.machine()}, "
-        f"{os.cpu_count()} cores shared with other jobs (load average {load[0]:.2f} at the end), "
+        f"{os.cpu_count()} cores shared with other jobs (load average {avg[0]:.2f} at the end), "
         f"Python {platform.python_version()}, by "
-        f"`python3 tests/benchmarks/bench_latency.py{f' --repeat {repeat}' if repeat > 1 else ''}`: "
+        f"`python3 tests/benchmarks/bench_latency.py{f' --repeat {repeat}' if repeat > 1 else ''}"
+        f"{f' --load {load}' if load else ''}`{f' ({load} busy processes competing)' if load else ''}: "
         f"{repeat} run(s), each a fresh server and page, 50 changes of the E slider per path and run "
         "(pooled below); time from the "
         "change to the next animation frame after the new data arrived (headless Chromium's frame clock).",
