@@ -6,9 +6,7 @@ when set). A change of the renderer's data sets data and visuals on all of them 
 them to the screen at the next paint, although without a selection, mute, hover glyph or
 decimation a paint draws the first alone. A slider drag changes the data of 15 renderers per
 frame: 75 glyph views updated, 60 of them for nothing (a Chromium trace puts them at ~1 ms of the
-frame in which the slider moves, and ~0.3 MB of its garbage). Each renderer's view of its source
-(``CDSView``) also computes its indices anew, twice per change, although a source without a filter
-that keeps its length keeps them all: they are computed when the length or the filter changes.
+frame in which the slider moves, and ~0.3 MB of its garbage).
 
 :data:`STEADY_GLYPHS_JS` updates the drawn glyph view alone after a data change; the others are
 brought up to date, with BokehJS's own ``set_data`` and ``set_visuals``, in the first paint that
@@ -35,9 +33,8 @@ from bokeh.models import CustomJS
 __all__ = ["STEADY_GLYPHS_JS", "install"]
 
 #: JS (CustomJS body), once per page: wrap ``GlyphRendererView``'s ``set_data``, ``map_data`` and
-#: ``_paint`` (``models/renderers/glyph_renderer``), ``CDSViewView.compute_indices``
-#: (``models/sources/cds_view``) and ``LegendView``'s ``_render_items`` and ``_paint_glyphs``
-#: (``models/annotations/legend``) as the module says.
+#: ``_paint`` (``models/renderers/glyph_renderer``) and ``LegendView``'s ``_render_items`` and
+#: ``_paint_glyphs`` (``models/annotations/legend``) as the module says.
 STEADY_GLYPHS_JS = """
 const GV = Bokeh.require('models/glyphs/glyph').GlyphView.prototype;
 const GR = Bokeh.require('models/renderers/glyph_renderer').GlyphRendererView.prototype;
@@ -91,18 +88,6 @@ if (!GR.__hkk_steady_glyphs) {
     return paint.call(this, ctx);
   };
   GR.__hkk_steady_glyphs = true;
-}
-const CV = Bokeh.require('models/sources/cds_view').CDSViewView.prototype;
-if (!CV.__hkk_steady_glyphs) {
-  const compute = CV.compute_indices, AllIndices = Bokeh.require('models/filters/all_indices').AllIndices;
-  CV.compute_indices = function () {
-    // unfiltered, and the source as long as before: the indices (all of them) and their map stay
-    const { indices } = this.model, n = this.parent.data_source.get_value().get_length() ?? 1;
-    if (this.model.filter instanceof AllIndices && indices != null && indices.size === n && indices.count === n
-        && this.model.indices_map != null) { return; }
-    compute.call(this);
-  };
-  CV.__hkk_steady_glyphs = true;
 }
 const LV = Bokeh.require('models/annotations/legend').LegendView.prototype;
 if (!LV.__hkk_steady_glyphs) {

@@ -24,15 +24,12 @@ FIND_E = """() => { for (const m of Bokeh.documents[0].all_models) { if (m.type 
   && String(m.title).startsWith('E [')) return m.id; } return null; }"""
 
 #: N drag frames of slider ``id`` around ``x``, counting by glyph type the renderers given data and the
-#: glyph views given data, the legend icons drawn (a renderer's ``draw_legend``) and the indices of a
-#: renderer's view of its source computed.
+#: glyph views given data and the legend icons drawn (a renderer's ``draw_legend``).
 DRAG_COUNTED = """async ([id, x, n]) => { const m = Bokeh.documents[0].get_model_by_id(id);
   const GV = Bokeh.require('models/glyphs/glyph').GlyphView.prototype;
   const GR = Bokeh.require('models/renderers/glyph_renderer').GlyphRendererView.prototype;
-  const CV = Bokeh.require('models/sources/cds_view').CDSView.prototype;
-  const c = {renderers: {}, glyph_views: {}, icons: 0, indices: 0};
-  const f = GV.set_data, g = GR.set_data, h = GR.draw_legend, k = CV._indices_map_to_subset;
-  CV._indices_map_to_subset = function (...a) { c.indices += 1; return k.apply(this, a); };
+  const c = {renderers: {}, glyph_views: {}, icons: 0};
+  const f = GV.set_data, g = GR.set_data, h = GR.draw_legend;
   const tally = (o, k) => { o[k] = (o[k] || 0) + 1; };
   GV.set_data = function (...a) { tally(c.glyph_views, this.parent.model.glyph.type); return f.apply(this, a); };
   GR.set_data = function (...a) { tally(c.renderers, this.model.glyph.type); return g.apply(this, a); };
@@ -43,11 +40,11 @@ DRAG_COUNTED = """async ([id, x, n]) => { const m = Bokeh.documents[0].get_model
       await new Promise(r => requestAnimationFrame(r)); await new Promise(r => requestAnimationFrame(r));
     }
     await new Promise(r => setTimeout(r, 50));
-  } finally { GV.set_data = f; GR.set_data = g; GR.draw_legend = h; CV._indices_map_to_subset = k; }
+  } finally { GV.set_data = f; GR.set_data = g; GR.draw_legend = h; }
   return c; }"""
 
 
-def test_a_drag_frame_updates_one_glyph_view_per_changed_renderer_and_no_legend_icon_or_indices(app_page, server_url):
+def test_a_drag_frame_updates_one_glyph_view_per_changed_renderer_and_draws_no_legend_icon(app_page, server_url):
     app_page.set_viewport_size({"width": 1500, "height": 2400})  # the curves, Fig. 1 and the animation in sight
     app_page.goto(server_url)
     wait_for_curves(app_page)
@@ -63,7 +60,6 @@ def test_a_drag_frame_updates_one_glyph_view_per_changed_renderer_and_no_legend_
         # BokehJS alone sets five glyph views per renderer; a text's (lazy, for math) keeps that update
         assert c["glyph_views"][kind] == (5 * n if kind == "Text" else n), (kind, c)
     assert c["icons"] == 0, c  # 14 legend icons per frame otherwise
-    assert c["indices"] == 0, c  # two per renderer and frame otherwise: the sources keep their length
     assert not app_page.errors
 
 
