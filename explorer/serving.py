@@ -114,6 +114,16 @@ def wait_for_curves(page, timeout: float = 30_000):
     return page.evaluate(CURVE_JS)
 
 
+def open_all_following(page, url: str) -> None:
+    """Open the dashboard at ``url`` on a 1500 x 2400 viewport, which shows the curves, Fig. 1 and the
+    animation, and wait until the animation follows (its view is on screen for the server)."""
+    page.set_viewport_size({"width": 1500, "height": 2400})
+    page.goto(url)
+    wait_for_curves(page)
+    page.wait_for_function("() => { const b = Bokeh.documents[0].get_model_by_name('trace_base');"
+                           " return b && b.data.anim_on.length && b.data.anim_on[0] === 1; }")
+
+
 #: JS: where the E slider's handle is, for a mouse to drag it: ``{id, x, y, w, value}`` (the slider
 #: model's id, the handle's centre and the bar's width in CSS pixels, the slider's value), or null.
 E_HANDLE_JS = """() => { for (const m of Bokeh.documents[0].all_models) { if (m.type === 'Slider'

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import pytest
 
-from explorer.serving import wait_for_curves
+from explorer.serving import open_all_following
 
 pytestmark = pytest.mark.ui
 
@@ -87,11 +87,7 @@ N = 8
 def dragged(app_page, server_url):
     """The page at a size that shows the curves, Fig. 1 and the animation; a function dragging E by N frames,
     returning the counts and the Chromium trace events of those frames."""
-    app_page.set_viewport_size({"width": 1500, "height": 2400})
-    app_page.goto(server_url)
-    wait_for_curves(app_page)
-    app_page.wait_for_function("() => { const b = Bokeh.documents[0].get_model_by_name('trace_base');"
-                               " return b && b.data.anim_on.length && b.data.anim_on[0] === 1; }")
+    open_all_following(app_page, server_url)
     app_page.wait_for_timeout(500)
     sid = app_page.evaluate(FIND_E)
     x0 = app_page.evaluate("(id) => Bokeh.documents[0].get_model_by_id(id).value", sid)

@@ -13,7 +13,7 @@ import math
 
 import pytest
 
-from explorer.serving import E_HANDLE_JS, wait_for_curves
+from explorer.serving import E_HANDLE_JS, open_all_following, wait_for_curves
 
 pytestmark = pytest.mark.ui
 
@@ -109,11 +109,7 @@ FRAMES = """() => { const P = window.__hkk_frames = {frame: 0, moves: [], paints
 
 
 def test_each_move_of_a_mouse_drag_is_drawn_in_the_frame_it_arrives_in(app_page, server_url):
-    app_page.set_viewport_size({"width": 1500, "height": 2400})  # the curves, Fig. 1 and the animation on screen
-    app_page.goto(server_url)
-    wait_for_curves(app_page)
-    app_page.wait_for_function("() => { const b = Bokeh.documents[0].get_model_by_name('trace_base');"
-                               " return b && b.data.anim_on.length && b.data.anim_on[0] === 1; }")
+    open_all_following(app_page, server_url)
     app_page.wait_for_timeout(500)
     h = app_page.evaluate(E_HANDLE_JS)
     app_page.mouse.move(h["x"], h["y"])

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from explorer.serving import wait_for_curves
+from explorer.serving import open_all_following
 
 pytestmark = pytest.mark.ui
 
@@ -45,11 +45,7 @@ DRAG_COUNTED = """async ([id, x, n]) => { const m = Bokeh.documents[0].get_model
 
 
 def test_a_drag_frame_updates_one_glyph_view_per_changed_renderer_and_draws_no_legend_icon(app_page, server_url):
-    app_page.set_viewport_size({"width": 1500, "height": 2400})  # the curves, Fig. 1 and the animation in sight
-    app_page.goto(server_url)
-    wait_for_curves(app_page)
-    app_page.wait_for_function("() => { const b = Bokeh.documents[0].get_model_by_name('trace_base');"
-                               " return b && b.data.anim_on.length && b.data.anim_on[0] === 1; }")
+    open_all_following(app_page, server_url)
     sid = app_page.evaluate(FIND_E)
     x0 = app_page.evaluate("(id) => Bokeh.documents[0].get_model_by_id(id).value", sid)
     app_page.evaluate(DRAG_COUNTED, [sid, x0, 1])  # the first frame of each renderer takes BokehJS's full update
