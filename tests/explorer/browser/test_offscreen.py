@@ -122,8 +122,11 @@ def test_a_release_leaves_off_screen_energy_to_the_bars_coming_into_sight(app_pa
     """A release whose trace the page draws (a lookup): with the energy bars below the fold their
     columns wait, and are the table's energy once the bars come into sight."""
     before = _energy_below_the_fold(app_page, server_url)
+    # the release's own trace message, not the drag's follow of the value (which moves the frames too)
+    app_page.evaluate("() => { window.__hkk_tb0 = Bokeh.documents[0].get_model_by_name('trace_base').data; }")
     E = float(f"{app_page.evaluate(RELEASE, app_page.evaluate(SLIDER) + 0.3):.3g}")
     app_page.wait_for_function(f"() => Math.abs(({STATE})().base.E / {E!r} - 1) < 1e-9"
+                               " && Bokeh.documents[0].get_model_by_name('trace_base').data !== window.__hkk_tb0"
                                f" && ({ENERGY})().ft[{len(before['ft']) - 1}] !== {before['ft'][-1]!r}")
     released = app_page.evaluate(ENERGY)
     assert np.isnan(np.asarray(released["kin"], float)).all()  # not computed while out of sight
