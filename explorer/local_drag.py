@@ -34,19 +34,22 @@ LOCAL_DRAG_JS = """
 const view = Bokeh.require('models/widgets/sliders/abstract_slider').AbstractSliderView.prototype;
 if (!view.__hkk_local) {
   window.__hkk_local_slides = 0;
+  // a value the handle sits at already: set in the browser only, with nothing of the slider rebuilt
+  const from_handle = (v, attrs) => {
+    v.__hkk_from_handle = true;
+    try { v.model.setv(attrs, {sync: false}); } finally { v.__hkk_from_handle = false; }
+  };
   view._slide = function (values) {
     window.__hkk_local_slides += 1;
     this.__hkk_slid = true;
-    this.__hkk_from_handle = true;  // the handle is at this value: nothing to rebuild
-    try { this.model.setv({value: this._calc_from(values)}, {sync: false}); } finally { this.__hkk_from_handle = false; }
+    from_handle(this, {value: this._calc_from(values)});
   };
   const change = view._change;
   view._change = function (values) {
     if (!this.__hkk_slid) { change.call(this, values); return; }
     this.__hkk_slid = false;
     const value = this._calc_from(values);
-    this.__hkk_from_handle = true;
-    try { this.model.setv({value, value_throttled: value}, {sync: false}); } finally { this.__hkk_from_handle = false; }
+    from_handle(this, {value, value_throttled: value});
     // the server has seen none of the drag: the value it ends on and the release, in one message
     const {properties} = this.model;
     this.model._push_changes([[properties.value, undefined, value],

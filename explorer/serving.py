@@ -17,7 +17,7 @@ from pathlib import Path
 
 __all__ = ["free_port", "served", "CHROMIUM", "CHROMIUM_ARGS", "launch_chromium", "wait_for_curves",
            "BokehClient", "rss_mb", "OPEN_TIMEOUT_S", "wait_to_open_as_a_browser", "E_HANDLE_JS",
-           "RECORD_WS_JS", "SET_LAW_JS"]
+           "RECORD_WS_JS", "SET_LAW_JS", "open_all_following"]
 
 CHROMIUM = "/usr/bin/chromium"
 CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",

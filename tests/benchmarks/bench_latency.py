@@ -287,6 +287,11 @@ def busy(n: int):
             q.wait()
 
 
+def _load_words(load: int) -> str:
+    """The end of a results header's command line: the ``--load`` flag, the closing backtick and what it means."""
+    return f" --load {load}` ({load} busy processes competing)" if load else "`"
+
+
 def against(p, checkout: Path, repeat: int, out: str = "latency-layout.md", load: int = 0) -> int:
     """This tree and another checkout (e.g. the previous layout), runs alternating, in one run.
 
@@ -303,7 +308,7 @@ def against(p, checkout: Path, repeat: int, out: str = "latency-layout.md", load
              f"Measured {datetime.datetime.now().isoformat(timespec='minutes')}, {os.cpu_count()} cores shared "
              f"(load average {avg[0]:.2f} at the end), by `python3 tests/benchmarks/bench_latency.py --against "
              f"OTHER --repeat {repeat}{'' if out == 'latency-layout.md' else ' --out ' + out}"
-             f"{f' --load {load}' if load else ''}`{f' ({load} busy processes competing)' if load else ''}: runs alternate "
+             f"{_load_words(load)}: runs alternate "
              "between this tree and OTHER (a checkout of the previous revision), each a fresh server and page at "
              "1500 x 1100, 50 changes per path and run, pooled.", "",
              "| path | this tree p50 / p95 [ms] | p95 of each run | other p50 / p95 [ms] | p95 of each run |",
@@ -348,7 +353,7 @@ def main() -> int:
         f"{os.cpu_count()} cores shared with other jobs (load average {avg[0]:.2f} at the end), "
         f"Python {platform.python_version()}, by "
         f"`python3 tests/benchmarks/bench_latency.py{f' --repeat {repeat}' if repeat > 1 else ''}"
-        f"{f' --load {load}' if load else ''}`{f' ({load} busy processes competing)' if load else ''}: "
+        f"{_load_words(load)}: "
         f"{repeat} run(s), each a fresh server and page, 50 changes of the E slider per path and run "
         "(pooled below); time from the "
         "change to the next animation frame after the new data arrived (headless Chromium's frame clock).",
