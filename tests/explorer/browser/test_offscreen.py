@@ -91,10 +91,18 @@ def _energy_below_the_fold(page, url) -> dict:
     page.set_viewport_size({"width": 1500, "height": 700})
     page.goto(url)
     wait_for_curves(page)
+    # the server has heard that the animation is below the fold: the flag it sets next is the
+    # scroll's answer, not the page's first one (all views count as shown until the page reports)
+    page.wait_for_function(f"() => {{ const s = ({ENERGY})(); return s.shown.animation === 0 && s.anim_on === 0; }}")
     page.evaluate(SCROLL_TO_ANIMATION.replace("'center'", "'start'"))
     page.wait_for_function(f"() => {{ const s = ({ENERGY})(); return s.shown.animation === 1"
                            " && s.shown.energy === 0 && s.anim_on === 1 && s.kin.length > 0; }")
     return page.evaluate(ENERGY)
+
+def _same(a, b) -> bool:
+    """Equal columns, NaN equal to NaN (a column whose energy waits is NaN)."""
+    return np.array_equal(np.asarray(a, float), np.asarray(b, float), equal_nan=True)
+
 
 def test_offscreen_energy_bars_are_neither_computed_nor_redrawn_while_the_animation_follows_a_drag(
         app_page, server_url):
@@ -103,12 +111,14 @@ def test_offscreen_energy_bars_are_neither_computed_nor_redrawn_while_the_animat
     app_page.evaluate(DRAG_E, x)  # a drag: the frames follow
     dragged = app_page.evaluate(ENERGY)
     assert dragged["ft"] != before["ft"]  # the frames followed the drag
-    assert dragged["kin"] == before["kin"]  # their energy, for bars off screen, waits until they are in sight
+    assert _same(dragged["kin"], before["kin"])  # their energy, for bars off screen, waits until they are in sight
     assert dragged["value"] == before["value"]  # and the bars were left alone
     app_page.evaluate(SCROLL_TO_ENERGY)
     app_page.wait_for_function(f"() => ({ENERGY})().shown.energy === 1")
     shown = app_page.evaluate(ENERGY)  # drawn at once: the kinetic share at the clock's time
-    assert shown["kin"] != before["kin"]  # of the dragged collision
+    assert shown["ft"] == dragged["ft"]  # of the dragged collision
+    kin = np.asarray(shown["kin"], float)
+    assert np.isfinite(kin).all() and not _same(kin, before["kin"])
     assert shown["value"][0] == pytest.approx(float(np.interp(shown["t"], shown["ft"], shown["kin"])), abs=1e-9)
     # the same as computed with the bars in sight: away from x and back, on screen now
     app_page.evaluate(DRAG_E, x + 0.05)
