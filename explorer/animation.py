@@ -66,6 +66,15 @@ PRE, POST = 1.5, 1.5
 N_FRAMES = 400
 #: Frame of the drawing [px]; the data ranges keep one length unit per pixel in x and y.
 FRAME_W, FRAME_H = 600, 340
+#: The label of the centre of mass (free targets), on two lines: a phone's drawing is ~350 px wide.
+COM_TEXT = "centre of mass\n(frame at rest)"
+#: Right end of an energy bar's percentage, where a full bar puts it (fraction of the axis): "100.0 %"
+#: stays inside the plot on a phone's ~270 px wide axis.
+ENERGY_TEXT_AT_MAX = 0.79
+#: Height of the velocity arrows above the centre line, over the radius.
+ARROW_Y = 1.35
+#: Rows of text above the arrows: the clock, and the end of contact's note (two lines).
+LABEL_ROWS = 3
 
 #: The energy panel's bars (top to bottom) and their colours.
 ENERGY_NAMES = ("kinetic", "stored elastic", "dissipated")
@@ -247,9 +256,28 @@ function hkk_aspect() {
   // one length unit per pixel in x and y, whatever width the frame has on this screen
   const xr = fig.x_range, yr = fig.y_range, w = fig.inner_width, h = fig.inner_height;
   if (!(w > 0 && h > 0)) { return; }
+  const upx = (xr.end - xr.start) / w;  // length per pixel
+  // the text rows (the clock, the end of contact's two lines) above the velocity arrows: a narrow
+  // frame (a phone) is made taller for them, instead of drawing them over the arrows and the title
+  const row = 1.35 * hkk_px(clock_text.glyph.text_font_size), top = LABEL_ROWS * row + 8;
+  const need = 2 * (ARROW_Y * meta.data.r[0] / upx + 8 + top);
+  const ow = fig.outer_width, oh = fig.outer_height;
+  if (fig.sizing_mode === 'scale_width' && ow > 0 && oh > 0) {
+    const want = Math.max(ow * (FRAME_H + 70) / FRAME_W, oh - h + need);
+    if (Math.abs(want - oh) > 1.5) { fig.setv({aspect_ratio: ow / want}, {sync: false}); return; }
+  }
   const half = 0.5 * (xr.end - xr.start) * h / w;
   // drawn for this screen only: not sent to the server (which never reads it back)
   if (Math.abs(yr.end - half) > 1e-9 * Math.abs(half)) { yr.setv({start: -half, end: half}, {sync: false}); }
+  // the rows from the frame's top, the values in the top right corner
+  const y0 = half - 6 * upx, x0 = xr.start + 8 * upx;
+  hkk_put(clock, {x: [x0, x0], y: [y0, y0 - row * upx]});
+  if (values.x !== xr.end - 6 * upx || values.y !== y0) { values.setv({x: xr.end - 6 * upx, y: y0}, {sync: false}); }
+  if (com.data.y.length) { hkk_put(com, {y: [-half + 28 * upx]}); }
+}
+function hkk_px(size) {  // a font size ('11pt', '14px', or a value of one) in pixels
+  const v = typeof size === 'object' && size !== null ? size.value : size, n = parseFloat(v);
+  return String(v).endsWith('pt') ? n * 4 / 3 : (String(v).endsWith('em') ? 16 * n : n);
 }
 function hkk_onscreen(name) {  // is the figure of view `name` on screen (always, without a viewport)?
   if (!viewport) { return true; }
@@ -298,7 +326,7 @@ function hkk_draw(t) {
   }
   const after = t >= tend;
   // velocity arrows above each moving body, length proportional to its speed (the impact speed = r)
-  const ay = 1.35 * r, xc2 = flat ? x2 + 0.5 * m.box_len[0] : x2;
+  const ay = ARROW_Y * r, xc2 = flat ? x2 + 0.5 * m.box_len[0] : x2;
   // speeds from the frames themselves (also frames computed in the browser), over the relative impact speed
   const j = Math.min(i, n - 2), dt = F.t[j + 1] - F.t[j];
   const v0 = ((F.x1[1] - F.x2[1]) - (F.x1[0] - F.x2[0])) / (F.t[1] - F.t[0]);
@@ -311,7 +339,7 @@ function hkk_draw(t) {
     if (later) { frames._hkk_energy = null; if (later.data === F) { later.fill(); } }
     const e = [L(F.kin), L(F.el), L(F.dis)];
     hkk_put(energy, {value: e, text: e.map((x) => (100 * x).toFixed(1) + ' %'),
-                     at: e.map((x) => Math.min(x, 0.86) + 0.01)});
+                     at: e.map((x) => Math.min(x, ENERGY_TEXT_AT_MAX) + 0.01)});
   }
   hkk_put(lens, {x: after ? [] : xs, y: after ? [] : ys});
   hkk_put(resid, {x: after ? xs : [], y: after ? ys : []});
@@ -481,6 +509,9 @@ class Animation:
                    background_fill_color="#ffffff", border_fill_color="#ffffff", outline_line_color=PLOT_OUTLINE)
         f.grid.visible = False
         f.yaxis.visible = False
+        # the frame is not aligned with the energy bars' below it: their names would take ~75 px of
+        # the drawing's width (a fifth on a phone)
+        f.frame_align = False
         f.xaxis.axis_label_text_font_size = "10pt"
         f.quad(left="left", right="right", bottom="bottom", top="top", source=self.support, fill_color="white",
                hatch_pattern="/", hatch_color="#52606d", hatch_scale=10, line_color=None, name="anim_support_glyph")
@@ -567,11 +598,13 @@ class Animation:
         overlay_layer.lift(fig, [line, marker, *(a for a in fig.center if isinstance(a, Annotation))])
 
     def _install_js(self):
-        args = dict(fig=self.fig, arrows=self.arrows, energy=self.energy, frames=self.frames, meta=self.meta, sph=self.sph, tsph=self.tsph, box=self.box, lens=self.lens,
+        args = dict(fig=self.fig, values=self.values_label, com=self.com, clock_text=self.clock_text, arrows=self.arrows, energy=self.energy, frames=self.frames, meta=self.meta, sph=self.sph, tsph=self.tsph, box=self.box, lens=self.lens,
                     resid=self.resid, ghost=self.ghost, clock=self.clock, cursor=self.cursor, play=self.play,
                     slider=self.slider, speedw=self.speed, loopw=self.loop, back=self.back, fwd=self.fwd,
                     viewport=None)  # a page's explorer.onscreen source, if attached (attach_viewport)
-        code = f"const SPEEDS = {list(SPEEDS)};\n" + _CONTROL_JS
+        code = (f"const SPEEDS = {list(SPEEDS)}, ENERGY_TEXT_AT_MAX = {ENERGY_TEXT_AT_MAX!r}, "
+                f"FRAME_W = {FRAME_W}, FRAME_H = {FRAME_H}, ARROW_Y = {ARROW_Y!r}, LABEL_ROWS = {LABEL_ROWS};\n"
+                + _CONTROL_JS)
 
         self._callbacks = []
 
@@ -586,6 +619,8 @@ class Animation:
         self.slider.js_on_change("value", cb("scrub"))
         self.frames.js_on_change("data", cb("redraw"))
         self.meta.js_on_change("data", cb("redraw"))
+        # the server's clock (a new trace) comes without the rows' places on this screen
+        self.clock.js_on_change("data", cb("redraw"))
         # runs once the drawing is laid out (static page, server, notebook alike): first frame + keyboard
         self.fig.js_on_change("inner_width", cb("install"))
         self.fig.js_on_change("inner_height", cb("redraw"))
@@ -622,8 +657,8 @@ class Animation:
                 "tmin": [float(fr.t[0])], "tmax": [float(fr.t[-1])], "step": [float((fr.t[-1] - fr.t[0]) / 100)],
                 "box_len": [fr.radius * (4.0 / 3.0 if fr.target == "free-cylinder" else 0.9)],
                 "ghost_x": [float(np.interp(fr.t_end, fr.t, fr.x1))],
-                "sep_text": [f"separation at t/T = {fr.t_end:.3f}: residual \u03b4 = {fr.delta_end_rel:.2f} \u03b4max "
-                             f"(hatched), no force"],
+                "sep_text": [f"separated at t/T = {fr.t_end:.3f}, no force\nresidual \u03b4 = "
+                             f"{fr.delta_end_rel:.2f} \u03b4max (hatched)"],
                 "energy": [int(fr.kinetic is not None)]}  # the frames' kin, el, dis hold an energy trace
 
     # -------------------------------------------------------------------- update
@@ -666,7 +701,7 @@ class Animation:
         replace_data(self.support, support)
         if fr.target in FREE_TARGETS:
             xc = float(0.5 * (fr.x1[0] + fr.x2[0] + (2 * r / 3 if fr.target == "free-cylinder" else 0.0)))
-            replace_data(self.com, {"x": [xc], "y": [-0.86 * half_y], "text": ["centre of mass (frame at rest)"]})
+            replace_data(self.com, {"x": [xc], "y": [-0.86 * half_y], "text": [COM_TEXT]})
         else:
             replace_data(self.com, {"x": [], "y": [], "text": []})
         # every column as long as the others (NaN without an energy trace: meta's energy flag is 0)
@@ -677,8 +712,8 @@ class Animation:
                                    (("kin", fr.kinetic), ("el", fr.elastic), ("dis", fr.dissipated))}}
         self.energy_fig.visible = fr.kinetic is not None
         if fr.kinetic is not None and fr.eps is not None:
-            self._energy_text = (fr.eps**2, f"Energy / initial kinetic energy: at separation \u03b5\u00b2 = "
-                                            f"{fr.eps ** 2:.3f} is left as kinetic (dashed)")
+            self._energy_text = (fr.eps**2, f"Energy / initial kinetic energy\nkinetic at separation: \u03b5\u00b2 = "
+                                            f"{fr.eps ** 2:.3f} (dashed)")
             if self._energy_shown:
                 self._show_energy_text()
         self.meta.data = self._meta_data(fr)
@@ -695,10 +730,9 @@ class Animation:
 
         tt = TARGETS[fr.target]
         who = "both bodies move in the centre-of-mass frame" if fr.target in FREE_TARGETS else "only the sphere moves"
-        self.fig.title.text = (f"{tt.letter} \u00b7 {tt.label.split(' (')[0]}: sizes to scale (d = "
-                               f"{2 * r:.3g} {fr.unit_name}), overlap \u00d7 {fr.magnification:g}")
-        self.fig.xaxis.axis_label = (f"position [{fr.unit_name}]  (sizes to scale; overlap and gap "
-                                     f"\u00d7 {fr.magnification:g})")
+        self.fig.title.text = (f"{tt.letter} \u00b7 {tt.label.split(' (')[0]}, d = {2 * r:.3g} {fr.unit_name}\n"
+                               f"overlap and gap drawn \u00d7 {fr.magnification:g}")
+        self.fig.xaxis.axis_label = f"position [{fr.unit_name}], sizes to scale"
         values = [f"T = {fr.time_unit:.3g} s" if fr.time_unit else "",
                   f"\u03b5 = {fr.eps:.3f}" if fr.eps is not None else ""]
         self.values_label.text = "   ".join(v for v in values if v)

@@ -441,8 +441,8 @@ function hkk_trace_follow(A, beta, T, d, target, fresh) {
   A.meta.setv({data: Object.assign({}, md, {r: [F.r], t_end: [P.tau], tmin: [F.t[0]], tmax: [F.t[n - 1]],
     step: [(F.t[n - 1] - F.t[0]) / 100], ghost_x: [F.ghost_x],
     box_len: [F.r * (target === "free-cylinder" ? 4.0 / 3.0 : 0.9)],
-    sep_text: ["separation at t/T = " + P.tau.toFixed(3) + ": residual \\u03b4 = " + F.delta_end_rel.toFixed(2)
-               + " \\u03b4max (hatched), no force"]})}, {sync: false});
+    sep_text: ["separated at t/T = " + P.tau.toFixed(3) + ", no force\\nresidual \\u03b4 = "
+               + F.delta_end_rel.toFixed(2) + " \\u03b4max (hatched)"]})}, {sync: false});
 }
 """
 

@@ -256,13 +256,13 @@ function hkk_anim_update(an, tr, g) {
   else if (g.target === "fixed-sphere") an.support.data = {left: [1.85 * r], right: [x_hi], bottom: [-0.45 * r], top: [0.45 * r]};
   else an.support.data = {left: [], right: [], bottom: [], top: []};
   an.com.data = free ? {x: [0.5 * (F.x1[0] + F.x2[0] + (g.target === "free-cylinder" ? 2 * r / 3 : 0.0))],
-                        y: [-0.86 * half_y], text: ["centre of mass (frame at rest)"]} : {x: [], y: [], text: []};
+                        y: [-0.86 * half_y], text: [ANIM.com_text]} : {x: [], y: [], text: []};
   // the energy bars: physics.energy.table_energy_at of the same table trace, at the frames' times
   const E = hkk_energy(g.P, F.t, ANIM.energy_panels);
   an.frames.data = {t: F.t, x1: F.x1, x2: F.x2, delta_n: F.delta_n, force_n: F.force_n, kin: E.kin, el: E.el, dis: E.dis};
   an.eps2.location = g.eps * g.eps;
-  an.energy_fig.title.text = "Energy / initial kinetic energy: at separation \u03b5\u00b2 = " + (g.eps * g.eps).toFixed(3)
-    + " is left as kinetic (dashed)";
+  an.energy_fig.title.text = "Energy / initial kinetic energy\nkinetic at separation: \u03b5\u00b2 = "
+    + (g.eps * g.eps).toFixed(3) + " (dashed)";
   const t0 = an.clock.data.t[0], t_now = Math.min(Math.max(t0, F.t[0]), F.t[n - 1]);
   an.clock.data = {t: [t_now, t_now], playing: [0, 0], x: [x_lo + 0.03 * span, x_lo + 0.03 * span],
                    y: [0.97 * half_y, 0.86 * half_y], text: ["", ""]};
@@ -271,11 +271,11 @@ function hkk_anim_update(an, tr, g) {
   an.meta.data = {mag: [M], unit: [unit], r: [r], flat: [flat ? 1 : 0], t_end: [g.te], tmin: [F.t[0]],
                   tmax: [F.t[n - 1]], step: [(F.t[n - 1] - F.t[0]) / 100],
                   box_len: [r * (g.target === "free-cylinder" ? 4.0 / 3.0 : 0.9)], ghost_x: [F.ghost_x],
-                  sep_text: ["separation at t/T = " + g.te.toFixed(3) + ": residual δ = "
-                             + F.delta_end_rel.toFixed(2) + " δmax (hatched), no force"], energy: [1]};
-  an.fig.title.text = ANIM.titles[g.target] + ": sizes to scale (d = " + fmt_g(2 * r, 3) + " " + uname
-    + "), overlap × " + fmt_g(M, 12);
-  an.xaxis.axis_label = "position [" + uname + "]  (sizes to scale; overlap and gap × " + fmt_g(M, 12) + ")";
+                  sep_text: ["separated at t/T = " + g.te.toFixed(3) + ", no force\nresidual δ = "
+                             + F.delta_end_rel.toFixed(2) + " δmax (hatched)"], energy: [1]};
+  an.fig.title.text = ANIM.titles[g.target] + ", d = " + fmt_g(2 * r, 3) + " " + uname
+    + "\noverlap and gap drawn × " + fmt_g(M, 12);
+  an.xaxis.axis_label = "position [" + uname + "], sizes to scale";
   an.values.text = "T = " + fmt_g(g.T, 3) + " s   ε = " + g.eps.toFixed(3);
 }
 """
@@ -505,7 +505,7 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
                         name="eps_shift_label")
     eps_fig.add_layout(shift_label)
     tau_fig = figures.tau_figure(src, src, marker, arrow_tau, x_range=eps_fig.x_range, ref_x="v0", ref_y="tau0").fig
-    tf = figures.trace_figure(trace_src, trace_end, title="Fig. 1 \u2014 overlap, rate and forces (each / its max)")
+    tf = figures.trace_figure(trace_src, trace_end, title="Fig. 1 \u2014 overlap, rate and forces\n(each over its maximum)")
     trace_fig, end_span, end_label = tf.fig, tf.end_span, tf.end_label
     trace_fig.styles = flex_item(PLOT_BASIS, 2)
 
@@ -552,7 +552,7 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
         "ANIM": {"pre": animation.PRE, "post": animation.POST, "n": animation.N_FRAMES, "w": animation.FRAME_W,
                  "h": animation.FRAME_H, "overlap_drawn": animation.OVERLAP_DRAWN, "energy_panels": energy.PANELS,
                  "flat": list(animation.FLAT_TARGETS), "free": list(animation.FREE_TARGETS),
-                 "titles": {k: f"{t.letter} \u00b7 {t.label.split(' (')[0]}" for k, t in physics.TARGETS.items()}},
+                 "com_text": animation.COM_TEXT, "titles": {k: f"{t.letter} \u00b7 {t.label.split(' (')[0]}" for k, t in physics.TARGETS.items()}},
     }
     tr0, e0 = store.trace_with_energy(E=p["E"], nu=p["nu"], rho=p["rho"], D=p["D"], d=p["d"], target=p["target"],
                                       criterion=p["criterion"], v=p["v"], points=TRACE_POINTS)

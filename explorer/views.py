@@ -358,7 +358,7 @@ class Dashboard:
         return f
 
     def _trace_figure(self):
-        tf = figures.trace_figure(self.trace_src, self.trace_end, title="Overlap, rate and forces (each / its max)")
+        tf = figures.trace_figure(self.trace_src, self.trace_end, title="Overlap, rate and forces\n(each over its maximum)")
         self._trace_legend, self.end_span, self.end_label = tf.legend, tf.end_span, tf.end_label
         return tf.fig
 

@@ -127,8 +127,8 @@ def test_the_energy_bars_off_screen_keep_their_title_until_they_are_back():
 
 
 def test_a_new_magnification_changes_the_canvas_texts_only():
-    """The overlap's drawing factor changes with the collision: the title and the axis label (drawn on the
-    canvas) say it; no HTML text of the animation changes with it (a Div whose text changes is rendered
+    """The overlap's drawing factor changes with the collision: the title (drawn on the canvas) says it;
+    no HTML text of the animation changes with it (a Div whose text changes is rendered
     again and lays out the page again)."""
     an = animation.Animation(_trace("plane", v=0.1), "plane", d=1e-3)
     m0 = an.data.magnification
@@ -136,7 +136,7 @@ def test_a_new_magnification_changes_the_canvas_texts_only():
     an.update(_trace("plane", v=3.0), "plane", d=1e-3)  # a larger overlap: a smaller factor
     assert an.data.magnification != m0
     assert f"\u00d7 {an.data.magnification:g}" in an.fig.title.text
-    assert f"\u00d7 {an.data.magnification:g}" in an.fig.xaxis[0].axis_label
+    assert an.fig.xaxis[0].axis_label == "position [mm], sizes to scale"
     divs = {m for m in an.layout.select({"type": Div})}
     assert divs, "the animation has its caption"
     assert not [(m.name, attr) for m, attr in seen if m in divs], seen

@@ -6,7 +6,8 @@ projector mode at 1024 x 768 both curve plots on the first screen.
 
 Text is collected where it is drawn: every visible DOM text node (one box per line fragment, through
 the shadow roots Panel and Bokeh render into) and, inside each Bokeh canvas, the boxes of plot
-titles, legends and labels from the plot's own views. One page per size keeps the run short.
+titles, legends, labels, axis labels, text glyphs and arrows from the plot's own views; text in a
+canvas must also lie inside that canvas. One page per size keeps the run short.
 """
 
 from __future__ import annotations
@@ -39,7 +40,7 @@ BOXES_JS = r"""() => {
     }
     return null;
   };
-  const clipped = [], controls = [];
+  const clipped = [], controls = [], cut_by_canvas = [];
   const walk = (root) => {
     const it = document.createTreeWalker(root, NodeFilter.SHOW_ELEMENT | NodeFilter.SHOW_TEXT);
     for (let n = it.currentNode; n; n = it.nextNode()) {
@@ -68,7 +69,7 @@ BOXES_JS = r"""() => {
     }
   };
   walk(document.body);
-  // text drawn inside Bokeh canvases: titles, legends, labels (their views know their boxes)
+  // what is drawn inside Bokeh canvases (their views know their boxes)
   const doc = window.Bokeh && Bokeh.documents[0];
   if (doc) {
     for (const m of doc.all_models) {
@@ -77,17 +78,51 @@ BOXES_JS = r"""() => {
       if (!v || !v.el.isConnected || !visible(v.el)) continue;
       const o = v.el.getBoundingClientRect();
       if (o.width === 0) continue;
+      // in the canvas's pixels; text reaching past the canvas is cut by it
+      const put = (x0, y0, x1, y1, label) => {
+        boxes.push([o.left + x0, o.top + y0, o.left + x1, o.top + y1, label]);
+        if (x0 < -0.5 || x1 > o.width + 0.5 || y0 < -0.5 || y1 > o.height + 0.5) cut_by_canvas.push(label);
+      };
       for (const rv of v.renderer_views.values()) {
         const t = rv.model.type;
-        const text = t === 'Title' || t === 'Label' ? rv.model.text : (t === 'Legend' ? 'legend' : null);
-        if (!text || !rv.bbox || !(rv.bbox.width > 0) || (t === 'Legend' && !rv.model.visible)) continue;
-        if (t === 'Legend' && !rv.model.items.length) continue;
-        const b = rv.bbox;
-        boxes.push([o.left + b.x, o.top + b.y, o.left + b.x + b.width, o.top + b.y + b.height, t + ': ' + String(text).slice(0, 30)]);
+        if (!rv.model.visible) continue;
+        if ((t === 'Title' || t === 'Label') && rv.model.text && rv._rect && rv._rect.width > 0) {
+          const {sx, sy, width, height, anchor} = rv._rect;  // the text's own box, not its panel's
+          const x0 = sx - anchor.x * width, y0 = sy - anchor.y * height;
+          put(x0, y0, x0 + width, y0 + height, t + ': ' + String(rv.model.text).slice(0, 30));
+        } else if (t === 'Legend' && rv.bbox && rv.bbox.width > 0 && rv.model.items.length) {
+          const b = rv.bbox;
+          put(b.x, b.y, b.x + b.width, b.y + b.height, 'Legend');
+        } else if (t === 'GlyphRenderer' && rv.glyph && rv.glyph.labels && rv.glyph.swidth) {
+          const g = rv.glyph;  // a text glyph: one box per drawn text
+          for (let i = 0; i < g.labels.length; i++) {
+            const text = rv.model.data_source.data.text ? rv.model.data_source.data.text[i] : '';
+            if (g.labels[i] == null || !text || !isFinite(g.sx[i] + g.sy[i])) continue;
+            const a = g.anchor_.get(i), x0 = g.sx[i] + g.x_offset.get(i) - a.x * g.swidth[i];
+            const y0 = g.sy[i] + g.y_offset.get(i) - a.y * g.sheight[i];
+            put(x0, y0, x0 + g.swidth[i], y0 + g.sheight[i], 'Text: ' + String(text).slice(0, 30));
+          }
+        } else if (t === 'Arrow' && rv._sx_start) {
+          for (let i = 0; i < rv._sx_start.length; i++) {  // a drawn arrow, with its head
+            const xs = [rv._sx_start[i], rv._sx_end[i]], ys = [rv._sy_start[i], rv._sy_end[i]];
+            if (!isFinite(xs[0] + xs[1] + ys[0] + ys[1])) continue;
+            put(Math.min(...xs) - 1, Math.min(...ys) - 6, Math.max(...xs) + 1, Math.max(...ys) + 6, 'Arrow ' + i);
+          }
+        } else if (t.endsWith('Axis') && rv.model.axis_label && rv._axis_label_view && rv.layout) {
+          const gr = rv._axis_label_view.graphics();  // an axis label, centred on its axis
+          gr.visuals = rv.visuals.axis_label_text.values();
+          gr.base_font_size = rv.plot_view.base_font_size;
+          gr.angle = rv.panel.get_label_angle_heuristic(rv.panel.side);
+          const size = gr.size(), b = rv.layout.bbox;
+          if (rv.panel.side === 'below' || rv.panel.side === 'above') {
+            put(b.hcenter - size.width / 2, b.bottom - size.height, b.hcenter + size.width / 2, b.bottom,
+                'Axis label: ' + String(rv.model.axis_label).slice(0, 30));
+          }
+        }
       }
     }
   }
-  return {boxes, clipped, controls};
+  return {boxes, clipped, controls, cut_by_canvas};
 }"""
 
 #: JS: the eps(v) and tau(v) plots' boxes (the plots that hold the named curves).
@@ -136,6 +171,7 @@ def _check(page, where):
     found = page.evaluate(BOXES_JS)
     boxes = found["boxes"]
     assert not found["clipped"], f"{where}: text cut by its own box: {found['clipped'][:8]}"
+    assert not found["cut_by_canvas"], f"{where}: text cut by its plot's canvas: {found['cut_by_canvas'][:8]}"
     assert len(boxes) > 30, f"{where}: too few text boxes found ({len(boxes)})"
     cut = [(b[4], round(b[2])) for b in boxes if b[2] > iw + 0.5 or b[0] < -0.5]
     assert not cut, f"{where}: cut by the viewport's edge (width {iw}): {cut[:8]}"
@@ -183,6 +219,10 @@ def test_dashboard_fits_the_screen(sized, server_url, size, projector):
     page.goto(server_url + ("?projector=true" if projector else ""))
     wait_for_curves(page)
     _check(page, f"dashboard {size}{' projector' if projector else ''}")
+    if size == "390x844":  # after separation the animation writes its end of contact under the clock
+        page.evaluate("() => { const s = Bokeh.documents[0].get_model_by_name('anim_time'); s.value = s.end; }")
+        page.wait_for_function("() => Bokeh.documents[0].get_model_by_name('anim_clock').data.text[1] !== ''")
+        _check(page, f"dashboard {size} after separation")
     if projector and size == "1024x768":
         plots = page.evaluate(CURVE_PLOTS_JS)
         for name, (left, top, right, bottom) in plots.items():
