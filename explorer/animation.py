@@ -187,6 +187,21 @@ def _normalised(trace, delta_max, t_end):
                      f"explorer.store.TraceData or a mapping with columns t, delta")
 
 
+def scene_extent(target: str, r: float, gap: float) -> tuple[float, float]:
+    """The drawing's x range [display unit] for bodies of radius ``r`` and a largest drawn gap ``gap``."""
+    if target in FREE_TARGETS:
+        half_x = 2.25 * r + 0.5 * gap
+        return -half_x, half_x
+    return -2.25 * r - gap, (1.6 if target == "plane" else 2.7) * r
+
+
+def radius_over_width(target: str) -> float:
+    """The largest radius over the drawing's width, for ``target`` (no gap): the velocity arrows'
+    height as a fraction of the width is at most :data:`ARROW_Y` times this, whatever the collision."""
+    x_lo, x_hi = scene_extent(target, 1.0, 0.0)
+    return 1.0 / (x_hi - x_lo)
+
+
 def animation_frames(trace, target: str, *, d: float, delta_max: float | None = None, t_end: float | None = None,
                      magnification: float | None = None, n_frames: int = N_FRAMES,
                      energy=None) -> AnimationFrames:
@@ -260,7 +275,9 @@ function hkk_aspect() {
   // the text rows (the clock, the end of contact's two lines) above the velocity arrows: a narrow
   // frame (a phone) is made taller for them, instead of drawing them over the arrows and the title
   const row = 1.35 * hkk_px(clock_text.glyph.text_font_size), top = LABEL_ROWS * row + 8;
-  const need = 2 * (ARROW_Y * meta.data.r[0] / upx + 8 + top);
+  // the arrows' highest place for this target (not this collision's: a release or a drag frame that
+  // changed the height would lay the whole page out again, ~150 ms)
+  const rmax = meta.data.rmax ? meta.data.rmax[0] : 0, need = 2 * (ARROW_Y * rmax * w + 8 + top);
   const ow = fig.outer_width, oh = fig.outer_height;
   if (fig.sizing_mode === 'scale_width' && ow > 0 && oh > 0) {
     const want = Math.max(ow * (FRAME_H + 70) / FRAME_W, oh - h + need);
@@ -651,7 +668,7 @@ class Animation:
     def _meta_data(fr: AnimationFrames | None) -> dict:
         if fr is None:
             return {"mag": [1.0], "unit": [1.0], "r": [1.0], "flat": [0], "t_end": [0.0], "tmin": [-PRE], "tmax": [PRE], "step": [0.05],
-                    "box_len": [1.0], "ghost_x": [0.0], "sep_text": [""], "energy": [0]}
+                    "box_len": [1.0], "ghost_x": [0.0], "sep_text": [""], "energy": [0], "rmax": [0.0]}
         return {"mag": [fr.magnification], "unit": [fr.unit],
                 "r": [fr.radius], "flat": [int(fr.target in FLAT_TARGETS)], "t_end": [fr.t_end],
                 "tmin": [float(fr.t[0])], "tmax": [float(fr.t[-1])], "step": [float((fr.t[-1] - fr.t[0]) / 100)],
@@ -659,7 +676,8 @@ class Animation:
                 "ghost_x": [float(np.interp(fr.t_end, fr.t, fr.x1))],
                 "sep_text": [f"separated at t/T = {fr.t_end:.3f}, no force\nresidual \u03b4 = "
                              f"{fr.delta_end_rel:.2f} \u03b4max (hatched)"],
-                "energy": [int(fr.kinetic is not None)]}  # the frames' kin, el, dis hold an energy trace
+                "energy": [int(fr.kinetic is not None)],  # the frames' kin, el, dis hold an energy trace
+                "rmax": [radius_over_width(fr.target)]}
 
     # -------------------------------------------------------------------- update
     def update(self, trace, target: str, *, d: float, send_frames: bool = True, **kw) -> AnimationFrames:
@@ -670,11 +688,7 @@ class Animation:
         fr = animation_frames(trace, target, d=d, **kw)
         self.data = fr
         r = fr.radius
-        gap = float(np.max(np.abs(fr.rel)))
-        half_x = 2 * r + 0.5 * gap + 0.25 * r if fr.target in FREE_TARGETS else 2 * r + gap + 0.25 * r
-        x_lo, x_hi = (-half_x, half_x) if fr.target in FREE_TARGETS else (-2 * r - gap - 0.25 * r, 2 * r + 0.7 * r)
-        if fr.target == "plane":
-            x_hi = 1.6 * r
+        x_lo, x_hi = scene_extent(fr.target, r, float(np.max(np.abs(fr.rel))))
         span = x_hi - x_lo
         half_y = 0.5 * span * FRAME_H / FRAME_W
         self.fig.x_range.start, self.fig.x_range.end = x_lo, x_hi

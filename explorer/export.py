@@ -272,7 +272,7 @@ function hkk_anim_update(an, tr, g) {
                   tmax: [F.t[n - 1]], step: [(F.t[n - 1] - F.t[0]) / 100],
                   box_len: [r * (g.target === "free-cylinder" ? 4.0 / 3.0 : 0.9)], ghost_x: [F.ghost_x],
                   sep_text: ["separated at t/T = " + g.te.toFixed(3) + ", no force\nresidual δ = "
-                             + F.delta_end_rel.toFixed(2) + " δmax (hatched)"], energy: [1]};
+                             + F.delta_end_rel.toFixed(2) + " δmax (hatched)"], energy: [1], rmax: [ANIM.rmax[g.target]]};
   an.fig.title.text = ANIM.titles[g.target] + ", d = " + fmt_g(2 * r, 3) + " " + uname
     + "\noverlap and gap drawn × " + fmt_g(M, 12);
   an.xaxis.axis_label = "position [" + uname + "], sizes to scale";
@@ -552,7 +552,7 @@ def build_document(*, now: _dt.datetime | None = None, preset: str | None = None
         "ANIM": {"pre": animation.PRE, "post": animation.POST, "n": animation.N_FRAMES, "w": animation.FRAME_W,
                  "h": animation.FRAME_H, "overlap_drawn": animation.OVERLAP_DRAWN, "energy_panels": energy.PANELS,
                  "flat": list(animation.FLAT_TARGETS), "free": list(animation.FREE_TARGETS),
-                 "com_text": animation.COM_TEXT, "titles": {k: f"{t.letter} \u00b7 {t.label.split(' (')[0]}" for k, t in physics.TARGETS.items()}},
+                 "com_text": animation.COM_TEXT, "rmax": {k: animation.radius_over_width(k) for k in physics.TARGETS}, "titles": {k: f"{t.letter} \u00b7 {t.label.split(' (')[0]}" for k, t in physics.TARGETS.items()}},
     }
     tr0, e0 = store.trace_with_energy(E=p["E"], nu=p["nu"], rho=p["rho"], D=p["D"], d=p["d"], target=p["target"],
                                       criterion=p["criterion"], v=p["v"], points=TRACE_POINTS)
