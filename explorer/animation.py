@@ -491,7 +491,7 @@ class Animation:
         self.play = Toggle(label="\u25b6 Play", active=False, button_type="primary", width=96, name="anim_play")
         self.back = Button(label="\u25c0 step", width=70, name="anim_back")
         self.fwd = Button(label="step \u25b6", width=70, name="anim_fwd")
-        self.speed = RadioButtonGroup(labels=[f"{s:g}\u00d7" for s in SPEEDS], active=DEFAULT_SPEED, width=250,
+        self.speed = RadioButtonGroup(labels=[f"{s:g}\u00d7" for s in SPEEDS], active=DEFAULT_SPEED, width=285,
                                       name="anim_speed")
         self.loop = CheckboxGroup(labels=["loop"], active=[0], width=60, name="anim_loop")
         # the title shows the time; a tooltip repeating it would be rebuilt whenever the range or the

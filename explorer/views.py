@@ -859,9 +859,10 @@ class Dashboard:
         an.fig.xaxis.major_label_text_font_size = "13pt" if big else "9.5pt"
         an.clock_text.glyph.text_font_size = "16pt" if big else "11pt"
         an.values_label.text_font_size = "14pt" if big else "10pt"
-        # fixed-width buttons: wide enough for the projector's larger type
+        # fixed-width buttons: wide enough for their labels (the speed group's 5 need ~275 px) and for
+        # the projector's larger type
         for w, (small_w, big_w) in ((an.play, (96, 130)), (an.back, (70, 100)), (an.fwd, (70, 100)),
-                                    (an.speed, (250, 360)), (an.loop, (60, 90))):
+                                    (an.speed, (285, 360)), (an.loop, (60, 90))):
             w.width = big_w if big else small_w
         for name in ("anim_sphere", "anim_target_sphere", "anim_target_box", "anim_ghost", "anim_residual"):
             name += "_glyph"

@@ -181,6 +181,12 @@ def _check(page, where):
     over = [(t[4], c[4]) for c in found["controls"] for t in boxes
             if not _inside(t, c) and _overlaps([t, c])]
     assert not over, f"{where}: a control covers text: {over[:8]}"
+    # two controls drawn over each other (a button group wider than its box, over the next widget);
+    # the buttons of one group share a border (1 px)
+    cs = found["controls"]
+    crowded = [(a[4], b[4]) for i, a in enumerate(cs) for b in cs[i + 1:]
+               if min(a[2], b[2]) - max(a[0], b[0]) > 2 and min(a[3], b[3]) - max(a[1], b[1]) > 2]
+    assert not crowded, f"{where}: controls drawn over each other: {crowded[:8]}"
 
 
 @pytest.fixture
@@ -281,7 +287,7 @@ RELEASE_E = """(k) => { const m = [...Bokeh.documents[0].all_models].find((m) =>
   return Math.pow(10, x); }"""
 
 
-@pytest.mark.parametrize("size", ["390x844", "1500x1100"])
+@pytest.mark.parametrize("size", [pytest.param("390x844", marks=pytest.mark.exhaustive), "1500x1100"])
 def test_a_release_keeps_the_animation_height(sized, server_url, size):
     """The drawing is as tall as its target's highest arrows need, whatever the collision: a release
     that moved its height would lay the whole page out again (~150 ms a release)."""
