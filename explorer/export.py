@@ -274,7 +274,7 @@ function hkk_anim_update(an, tr, g) {
                   sep_text: ["separated at t/T = " + g.te.toFixed(3) + ", no force\nresidual δ = "
                              + F.delta_end_rel.toFixed(2) + " δmax (hatched)"], energy: [1], rmax: [ANIM.rmax[g.target]]};
   an.fig.title.text = ANIM.titles[g.target] + ", d = " + fmt_g(2 * r, 3) + " " + uname
-    + "\noverlap and gap drawn × " + fmt_g(M, 12);
+    + "\noverlap and gap drawn × " + fmt_g(M, 6);  // as the served page writes it (f"{M:g}")
   an.xaxis.axis_label = "position [" + uname + "], sizes to scale";
   an.values.text = "T = " + fmt_g(g.T, 3) + " s   ε = " + g.eps.toFixed(3);
 }

@@ -164,6 +164,7 @@ TRACE_JS_READ = """() => { const doc = Bokeh.documents[0]; const o = {};
   const f = doc.get_model_by_name('anim_frames').data;
   for (const k in f) o['frame_' + k] = Array.from(f[k], (x) => isNaN(x) ? null : x);
   o.magnification = doc.get_model_by_name('anim_meta').data.mag[0];
+  o.anim_title = doc.get_model_by_name('anim_figure').title.text;
   o.readout = doc.get_model_by_name('readout').text;
   const ef = doc.get_model_by_name('anim_energy_fig');
   o.energy_title = ef.title.text; o.energy_visible = ef.visible;
@@ -207,6 +208,7 @@ def _check_trace_against_table(page):
                          time_unit=1.0, F_max=1.0, eps=pt.eps)
     fr = animation.animation_frames(tr, st["target"], d=st["d"])
     assert got["magnification"] == fr.magnification
+    assert got["anim_title"].endswith(f"\u00d7 {fr.magnification:g}")  # written as the served page writes it
     for k in ("t", "x1", "x2", "force_n"):
         np.testing.assert_allclose(np.asarray(got["frame_" + k], float), getattr(fr, k), rtol=1e-9, atol=1e-9 * fr.radius)
     # the energy bars: physics.energy.quadrature_energy_at of the same table trace at the frames' times
