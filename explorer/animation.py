@@ -281,7 +281,8 @@ function hkk_aspect() {
   const ow = fig.outer_width, oh = fig.outer_height;
   if (fig.sizing_mode === 'scale_width' && ow > 0 && oh > 0) {
     const want = Math.max(ow * (FRAME_H + 70) / FRAME_W, oh - h + need);
-    if (Math.abs(want - oh) > 1.5) { fig.setv({aspect_ratio: ow / want}, {sync: false}); return; }
+    // drawn at the new height once it is laid out (the frame's size changes: a redraw)
+    if (Math.abs(want - oh) > 1.5) { fig.setv({aspect_ratio: ow / want}, {sync: false}); }
   }
   const half = 0.5 * (xr.end - xr.start) * h / w;
   // drawn for this screen only: not sent to the server (which never reads it back)
