@@ -616,9 +616,11 @@ class Animation:
         overlay_layer.lift(fig, [line, marker, *(a for a in fig.center if isinstance(a, Annotation))])
 
     def _install_js(self):
-        args = dict(fig=self.fig, values=self.values_label, com=self.com, clock_text=self.clock_text, arrows=self.arrows, energy=self.energy, frames=self.frames, meta=self.meta, sph=self.sph, tsph=self.tsph, box=self.box, lens=self.lens,
-                    resid=self.resid, ghost=self.ghost, clock=self.clock, cursor=self.cursor, play=self.play,
-                    slider=self.slider, speedw=self.speed, loopw=self.loop, back=self.back, fwd=self.fwd,
+        args = dict(fig=self.fig, values=self.values_label, com=self.com, clock_text=self.clock_text,
+                    arrows=self.arrows, energy=self.energy, frames=self.frames, meta=self.meta, sph=self.sph,
+                    tsph=self.tsph, box=self.box, lens=self.lens, resid=self.resid, ghost=self.ghost,
+                    clock=self.clock, cursor=self.cursor, play=self.play, slider=self.slider, speedw=self.speed,
+                    loopw=self.loop, back=self.back, fwd=self.fwd,
                     viewport=None)  # a page's explorer.onscreen source, if attached (attach_viewport)
         code = (f"const SPEEDS = {list(SPEEDS)}, ENERGY_TEXT_AT_MAX = {ENERGY_TEXT_AT_MAX!r}, "
                 f"FRAME_W = {FRAME_W}, FRAME_H = {FRAME_H}, ARROW_Y = {ARROW_Y!r}, LABEL_ROWS = {LABEL_ROWS};\n"
