@@ -276,29 +276,3 @@ def test_legends_keep_off_the_traced_point(sized, server_url, query):
     if query:
         assert page.evaluate(LEGEND_JS)["eps_curve"]["location"] != "bottom_left"  # it had to move
 
-
-#: JS: the animation drawing's canvas height [px] and its frame's (inner) height.
-ANIM_HEIGHT = """() => { const f = Bokeh.documents[0].get_model_by_name('anim_figure');
-  return [f.outer_height, f.inner_height]; }"""
-
-#: JS ``(k)``: release the E slider k/20 of a decade above where it is (a new collision: a new gap drawn).
-RELEASE_E = """(k) => { const m = [...Bokeh.documents[0].all_models].find((m) => m.type === 'Slider'
-  && String(m.title).startsWith('E [')); const x = m.value + k / 20; m.setv({value: x}); m.setv({value_throttled: x});
-  return Math.pow(10, x); }"""
-
-
-@pytest.mark.parametrize("size", [pytest.param("390x844", marks=pytest.mark.exhaustive), "1500x1100"])
-def test_a_release_keeps_the_animation_height(sized, server_url, size):
-    """The drawing is as tall as its target's highest arrows need, whatever the collision: a release
-    that moved its height would lay the whole page out again (~150 ms a release)."""
-    page = sized(*(int(n) for n in size.split("x")))
-    page.goto(server_url)
-    wait_for_curves(page)
-    page.wait_for_timeout(500)
-    before = page.evaluate(ANIM_HEIGHT)
-    for k in (4, -9, 6):
-        E = float(f"{page.evaluate(RELEASE_E, k):.3g}")  # the value the server keeps
-        page.wait_for_function(f"""() => {{ const b = Bokeh.documents[0].get_model_by_name('curve_base').data;
-          return Math.abs(b.E[0] / {E!r} - 1) < 1e-9; }}""")
-        page.wait_for_timeout(400)
-        assert page.evaluate(ANIM_HEIGHT) == before, (k, before)

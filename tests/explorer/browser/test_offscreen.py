@@ -75,6 +75,11 @@ ENERGY = """() => { const d = Bokeh.documents[0]; const v = d.get_model_by_name(
   return {shown, anim_on: d.get_model_by_name('trace_base').data.anim_on[0], value: Array.from(e.data.value), t: c.t[0], ft: Array.from(f.t), kin: Array.from(f.kin)}; }"""
 
 
+#: The animation drawing's canvas height [px] and its frame's (inner) height.
+ANIM_HEIGHT = """() => { const f = Bokeh.documents[0].get_model_by_name('anim_figure');
+  return [f.outer_height, f.inner_height]; }"""
+
+
 DRAG_E = """(x) => { const m = [...Bokeh.documents[0].all_models].find((m) => m.type === 'Slider'
   && String(m.title).startsWith('E [')); m.setv({value: x}); }"""
 
@@ -134,11 +139,15 @@ def test_a_release_leaves_off_screen_energy_to_the_bars_coming_into_sight(app_pa
     before = _energy_below_the_fold(app_page, server_url)
     # the release's own trace message, not the drag's follow of the value (which moves the frames too)
     app_page.evaluate("() => { window.__hkk_tb0 = Bokeh.documents[0].get_model_by_name('trace_base').data; }")
+    height = app_page.evaluate(ANIM_HEIGHT)
     E = float(f"{app_page.evaluate(RELEASE, app_page.evaluate(SLIDER) + 0.3):.3g}")
     app_page.wait_for_function(f"() => Math.abs(({STATE})().base.E / {E!r} - 1) < 1e-9"
                                " && Bokeh.documents[0].get_model_by_name('trace_base').data !== window.__hkk_tb0"
                                f" && ({ENERGY})().ft[{len(before['ft']) - 1}] !== {before['ft'][-1]!r}")
     released = app_page.evaluate(ENERGY)
+    # the drawing is as tall as its target's highest arrows need, whatever the collision: a release
+    # that moved its height (the new gap drawn) would lay the whole page out again (~150 ms)
+    assert app_page.evaluate(ANIM_HEIGHT) == height
     assert np.isnan(np.asarray(released["kin"], float)).all()  # not computed while out of sight
     assert released["value"] == before["value"]  # and the bars were left alone
     app_page.evaluate(SCROLL_TO_ENERGY)
