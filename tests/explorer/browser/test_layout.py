@@ -263,7 +263,9 @@ LEGEND_JS = r"""() => {
 }"""
 
 
-@pytest.mark.parametrize("query", ["", "?d=1e-6&v=1e-5", "?d=1e-6&v=1e-5&projector=true"])
+# projector mode with the moved legend combines the two above (projector layout: test_dashboard_fits_the_screen)
+@pytest.mark.parametrize("query", ["", "?d=1e-6&v=1e-5", pytest.param("?d=1e-6&v=1e-5&projector=true",
+                                                                     marks=pytest.mark.exhaustive)])
 def test_legends_keep_off_the_traced_point(sized, server_url, query):
     """At v = 10 um/s a 1 um sphere's point sits in the lower left corner, where the legends start."""
     page = sized(1366, 768)
