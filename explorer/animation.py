@@ -468,7 +468,9 @@ class Animation:
         self.frames = ColumnDataSource(data={k: [] for k in ("t", "x1", "x2", "delta_n", "force_n", "kin", "el",
                                                               "dis")},
                                        name="anim_frames")
-        self.meta = ColumnDataSource(data=self._meta_data(None), name="anim_meta")
+        # the target's arrows' height from the start: the page is laid out at its final height before
+        # the first trace comes (which would otherwise move what lies below the drawing)
+        self.meta = ColumnDataSource(data=self._meta_data(None, target), name="anim_meta")
         self.sph = ColumnDataSource(data={"x": [0.0], "y": [0.0], "r": [1.0]}, name="anim_sphere")
         self.tsph = ColumnDataSource(data={"x": [], "y": [], "r": []}, name="anim_target_sphere")
         self.box = ColumnDataSource(data={"left": [], "right": [], "bottom": [], "top": []}, name="anim_target_box")
@@ -668,10 +670,10 @@ class Animation:
             self.eps2_span.location, self.energy_fig.title.text = self._energy_text
 
     @staticmethod
-    def _meta_data(fr: AnimationFrames | None) -> dict:
+    def _meta_data(fr: AnimationFrames | None, target: str = "free-sphere") -> dict:
         if fr is None:
             return {"mag": [1.0], "unit": [1.0], "r": [1.0], "flat": [0], "t_end": [0.0], "tmin": [-PRE], "tmax": [PRE], "step": [0.05],
-                    "box_len": [1.0], "ghost_x": [0.0], "sep_text": [""], "energy": [0], "rmax": [0.0]}
+                    "box_len": [1.0], "ghost_x": [0.0], "sep_text": [""], "energy": [0], "rmax": [radius_over_width(target)]}
         return {"mag": [fr.magnification], "unit": [fr.unit],
                 "r": [fr.radius], "flat": [int(fr.target in FLAT_TARGETS)], "t_end": [fr.t_end],
                 "tmin": [float(fr.t[0])], "tmax": [float(fr.t[-1])], "step": [float((fr.t[-1] - fr.t[0]) / 100)],
