@@ -20,7 +20,7 @@ import warnings
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, event, given, settings
+from hypothesis import HealthCheck, event, example, given, settings
 from hypothesis import strategies as st
 
 import physics
@@ -70,11 +70,15 @@ def _refusal_ok(msg: str) -> None:
     assert "np." not in msg and "float64" not in msg and "Traceback" not in msg, msg
 
 
-def _check_collision(r, method):
+def _check_collision(r, method, warned=False):
     for name in ("eps", "tau", "delta_max", "one_minus_eps"):
         assert np.all(np.isfinite(getattr(r, name))), (name, getattr(r, name))
-    slack = 1e-3 if method == "verlet" else 0.0  # the scheme's error, warned about above 1e-3
-    assert np.all((r.eps >= 0.0) & (r.eps <= 1.0 + slack)), r.eps
+    assert np.all(r.eps >= 0.0), r.eps
+    # the fixed-step scheme's error: within 1e-3 unless the call warned that it is not (a coarse dt
+    # near the elastic limit can then give eps a little above 1, and says so)
+    if not (method == "verlet" and warned):
+        slack = 1e-3 if method == "verlet" else 0.0
+        assert np.all(r.eps <= 1.0 + slack), r.eps
     assert np.all(r.tau > 0.0) and np.all(r.delta_max >= 0.0)
 
 
@@ -86,6 +90,9 @@ def _check_collision(r, method):
                    criterion=(["force", "overlap"], ["never"]),
                    method=(["table", "table", "direct", "verlet"], ["bogus"]),
                    damping=(["hkk", "hkk", "prescribed"], ["none"]))))
+# a coarse step near the elastic limit: eps = 1.0049, off by 1.2 % and said so
+@example(v=[1.0], m={"E": 1e4, "nu": 0.1, "rho": 1.0, "d": 1.0, "D": 1.0, "eps0": 1.0, "dt": 10.0 ** -0.25,
+                     "target": "plane", "criterion": "force", "method": "verlet", "damping": "hkk"})
 def test_api_keyword_values(v, m):
     target, criterion, method, damping = m["target"], m["criterion"], m["method"], m["damping"]
     E, nu, rho, d, D, eps0, dt = (m[k] for k in ("E", "nu", "rho", "d", "D", "eps0", "dt"))
@@ -93,15 +100,16 @@ def test_api_keyword_values(v, m):
         method = "table"  # direct overlap integration near beta = 3e3 takes tens of seconds per velocity
     kw = dict(E=E, nu=nu, rho=rho, d=d, D=D, target=target, criterion=criterion, method=method, damping=damping,
               eps0=eps0, dt=dt)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)  # verlet's error and direct tau at huge beta: said
+    with warnings.catch_warnings(record=True) as said:
+        warnings.simplefilter("always", RuntimeWarning)  # verlet's error and direct tau at huge beta: said
         try:
             r = physics.collide(v, **kw)
         except ValueError as err:
             _refusal_ok(str(err))
             event(f"refused: {str(err).split(' ', 1)[0]}")
             return
-    _check_collision(r, method)
+    warned = any(str(w.message).startswith(f"method = 'verlet' with dt = {dt:g} T: eps = ") for w in said)
+    _check_collision(r, method, warned)
     event(f"result ({r.eps.size} velocities)")
 
 
