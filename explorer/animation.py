@@ -698,7 +698,8 @@ class Animation:
         half_y = 0.5 * span * FRAME_H / FRAME_W
         self.fig.x_range.start, self.fig.x_range.end = x_lo, x_hi
         self.fig.y_range.start, self.fig.y_range.end = -half_y, half_y
-        self.values_label.update(x=x_hi - 0.015 * span, y=0.97 * half_y)
+        # the values label, the clock's rows and the centre of mass's label are placed in the browser,
+        # from the frame's top on this screen (hkk_aspect)
         flat = fr.target in FLAT_TARGETS
         # what the browser shows already is not sent again (each change rebuilds a glyph there)
         replace_data(self.sph, {"x": [float(fr.x1[0])], "y": [0.0], "r": [r]})
