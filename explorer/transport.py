@@ -21,6 +21,12 @@ serializer look a model up in the document when the message meets it instead (th
 the same message). Measured: 20 Bokeh client sessions, 800 E-slider releases against one server
 process: server CPU 56 -> 47 s, release p50 1.19 -> 0.66 s (side by side, load average 4).
 
+One more cost is each new session's: Bokeh checks the integrity of every document it serves (each of
+the page's ~700 models and their references) before the first answer, ~0.2 s of the ~1 s a page
+takes to build. The dashboard's pages are the same models for every pupil, so :func:`configure`
+turns the per-session check off; ``tests/explorer/test_transport.py`` runs it on the pages the
+dashboard builds. Measured: the page's GET, median of 12 in each of two runs, 1.25 and 1.16 s -> 1.03 and 0.93 s.
+
 :func:`configure` applies these, process-wide, so only the commands that serve the dashboard call
 it: ``explorer serve`` and ``panel serve explorer/app.py`` (the app module, when a Bokeh server runs
 it). Importing the package or calling ``create_app()`` (in a notebook, say) changes nothing. It is
@@ -81,7 +87,8 @@ def check() -> None:
 
 
 def configure() -> None:
-    """Enable ``TCP_NODELAY`` on every Bokeh websocket and process browser changes without delay.
+    """Enable ``TCP_NODELAY`` on every Bokeh websocket, process browser changes without delay and skip
+    the integrity check of each new session's document.
 
     Process-wide: call it only in a process that serves the dashboard.
     """
@@ -89,6 +96,7 @@ def configure() -> None:
         return
     check()
     from bokeh.server.views.ws import WSHandler
+    from bokeh.settings import settings
     from panel.reactive import Syncable
 
     original_open = WSHandler.open
@@ -102,6 +110,7 @@ def configure() -> None:
     open._hkk_nodelay = True
     WSHandler.open = open
     Syncable._debounce = 0
+    settings.perform_document_validation.set_value(False)
     _install_patch_serializer()
     _STATE["done"] = True
 

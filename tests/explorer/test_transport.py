@@ -19,8 +19,9 @@ def probe():
     import panel as pn
     from explorer import transport
     w = pn.widgets.FloatSlider(start=0, end=1)
+    from bokeh.settings import settings
     return {"debounce": Syncable._debounce, "widget": w._debounce, "open_patched": hasattr(WSHandler.open, "_hkk_nodelay"),
-            "configured": transport.configured()}
+            "configured": transport.configured(), "validates": settings.perform_document_validation()}
 """
 
 
@@ -39,7 +40,8 @@ create_app()
 r = probe(); r["same_open"] = WSHandler.open is original
 print(json.dumps(r))
 """)
-    assert out == {"debounce": 50, "widget": 50, "open_patched": False, "configured": False, "same_open": True}
+    assert out == {"debounce": 50, "widget": 50, "open_patched": False, "configured": False, "same_open": True,
+                   "validates": True}
 
 
 def test_explorer_serve_applies_the_tuning():
@@ -57,7 +59,7 @@ from explorer import cli
 assert cli.main(["serve", "--port", "0"]) == 0
 print(json.dumps(probe()))
 """)
-    assert out == {"debounce": 0, "widget": 0, "open_patched": True, "configured": True}
+    assert out == {"debounce": 0, "widget": 0, "open_patched": True, "configured": True, "validates": False}
 
 
 def test_the_served_app_module_applies_the_tuning():
@@ -66,7 +68,7 @@ import runpy
 runpy.run_path({str(ROOT / "explorer" / "app.py")!r}, run_name="bokeh_app_probe")  # as `panel serve` runs it
 print(json.dumps(probe()))
 """)
-    assert out["configured"] and out["debounce"] == 0 and out["open_patched"]
+    assert out["configured"] and out["debounce"] == 0 and out["open_patched"] and not out["validates"]
 
 
 def test_configure_sets_nodelay_before_bokeh_opens_the_socket():
@@ -145,3 +147,30 @@ print(json.dumps({"same": ta == tb, "same_left": same_left, "n_new": len(new), "
 """)
     assert out["same"] and out["same_left"]
     assert out["n_new"] >= 1 and out["whole"] >= 1  # the new range went whole, in both
+
+
+@pytest.mark.parametrize("query", ["", "?gravity=true&gamma=0.01&d=0.001&overlay=true&damping=velocity"])
+def test_the_pages_a_server_builds_pass_bokehs_integrity_check(query):
+    """A serving process skips Bokeh's integrity check of each session's document (:func:`configure`),
+    so it is run here on the pages the dashboard builds: the default, and one with every optional view
+    on. No error; the only warnings are the empty columns that hold a view until it is shown."""
+    from bokeh.core.validation.check import check_integrity
+    from bokeh.document import Document
+
+    from explorer.app import close_page, create_app
+    from explorer.state import DashboardState, read_link
+
+    reading = read_link(query)
+    assert not reading.refused
+    root = create_app(DashboardState(**reading.values))
+    try:
+        doc = Document()
+        doc.add_root(root.get_root(doc))
+        refs = set()
+        for r in doc.roots:
+            refs |= r.references()
+        issues = check_integrity(refs)
+        assert issues.error == []
+        assert {w.name for w in issues.warning} <= {"EMPTY_LAYOUT"}, issues.warning
+    finally:
+        close_page(root)

@@ -13,9 +13,8 @@ def browser_type_launch_args(browser_type_launch_args):
     return {**browser_type_launch_args, "executable_path": CHROMIUM, "args": CHROMIUM_ARGS, "headless": True}
 
 
-@pytest.fixture
-def app_page(page, server_url):
-    """A page with console errors, page errors and non-local requests recorded (the latter aborted)."""
+def watched(page, server_url):
+    """``page`` with console errors, page errors and non-local requests recorded (the latter aborted)."""
     page.errors = []
     page.foreign = []
     page.on("console", lambda m: page.errors.append(m.text) if m.type == "error" else None)
@@ -32,6 +31,23 @@ def app_page(page, server_url):
     page.route("**/*", route)
     page.set_default_timeout(60_000)  # a bound on each wait, generous for a busy machine (two test workers)
     return page
+
+
+@pytest.fixture
+def app_page(page, server_url):
+    """A fresh page (its own browser context), watched."""
+    return watched(page, server_url)
+
+
+@pytest.fixture(scope="module")
+def module_page(browser, browser_context_args, server_url):
+    """One watched page for the tests of a module that only look at what one shared action did (a page
+    load costs a few seconds: the server builds a session for it)."""
+    context = browser.new_context(**browser_context_args)
+    try:
+        yield watched(context.new_page(), server_url)
+    finally:
+        context.close()
 
 
 @pytest.fixture(scope="session")

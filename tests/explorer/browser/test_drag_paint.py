@@ -82,40 +82,53 @@ FRAME = """async ([id, x]) => { const m = Bokeh.documents[0].get_model_by_id(id)
 
 N = 8
 
+#: Count every CSS-variable lookup BokehJS's visuals make from now on (window.__hkk_css_calls), on top of
+#: the page's own wrapper (which counts the computed-style reads it lets through: window.__hkk_css_reads).
+COUNT_CSS = """() => { const visual = Bokeh.require('core/visuals/visual').VisualProperties.prototype;
+  if (!visual.__hkk_calls_counted) {
+    const f = visual._get_css_value;
+    visual._get_css_value = function (name) { window.__hkk_css_calls += 1; return f.call(this, name); };
+    visual.__hkk_calls_counted = true;
+  }
+  window.__hkk_css_calls = 0; return window.__hkk_css_reads === undefined ? NaN : window.__hkk_css_reads; }"""
 
-@pytest.fixture
-def dragged(app_page, server_url):
-    """The page at a size that shows the curves, Fig. 1 and the animation; a function dragging E by N frames,
-    returning the counts and the Chromium trace events of those frames."""
-    open_all_following(app_page, server_url)
-    app_page.wait_for_timeout(500)
-    sid = app_page.evaluate(FIND_E)
-    x0 = app_page.evaluate("(id) => Bokeh.documents[0].get_model_by_id(id).value", sid)
-    app_page.evaluate(FRAME, [sid, x0 + 0.01])  # the first frame builds what later ones reuse
 
-    def drag():
-        cdp = app_page.context.new_cdp_session(app_page)
-        events, done = [], []
-        cdp.on("Tracing.dataCollected", lambda e: events.extend(e["value"]))
-        cdp.on("Tracing.tracingComplete", lambda e: done.append(1))
-        app_page.evaluate(COUNT)
-        writes = "() => window.__hkk_style_writes === undefined ? NaN : window.__hkk_style_writes"
-        writes0 = app_page.evaluate(writes)
-        cdp.send("Tracing.start", {"categories": "devtools.timeline", "transferMode": "ReportEvents"})
-        for i in range(N):
-            app_page.evaluate(FRAME, [sid, x0 + 0.02 * (i + 1)])
-        cdp.send("Tracing.end")
-        while not done:
-            app_page.wait_for_timeout(50)
-        counts = app_page.evaluate("() => window.__hkk_count")
-        counts["style_writes"] = app_page.evaluate(writes) - writes0  # NaN: the writes are not counted
-        return counts, events
-
-    return drag
+@pytest.fixture(scope="module")
+def dragged(module_page, server_url):
+    """The page at a size that shows the curves, Fig. 1 and the animation, after a drag of E by N frames
+    (every test below looks at the same drag): its counts, the Chromium trace events of those frames and
+    the CSS-variable lookups and reads (``calls``, ``reads``) the frames made."""
+    page = module_page
+    open_all_following(page, server_url)
+    page.wait_for_timeout(500)
+    sid = page.evaluate(FIND_E)
+    x0 = page.evaluate("(id) => Bokeh.documents[0].get_model_by_id(id).value", sid)
+    page.evaluate(FRAME, [sid, x0 + 0.01])  # the first frame builds what later ones reuse
+    cdp = page.context.new_cdp_session(page)
+    events, done = [], []
+    cdp.on("Tracing.dataCollected", lambda e: events.extend(e["value"]))
+    cdp.on("Tracing.tracingComplete", lambda e: done.append(1))
+    page.evaluate(COUNT)
+    reads0 = page.evaluate(COUNT_CSS)
+    writes = "() => window.__hkk_style_writes === undefined ? NaN : window.__hkk_style_writes"
+    writes0 = page.evaluate(writes)
+    cdp.send("Tracing.start", {"categories": "devtools.timeline", "transferMode": "ReportEvents"})
+    for i in range(N):
+        page.evaluate(FRAME, [sid, x0 + 0.02 * (i + 1)])
+    cdp.send("Tracing.end")
+    while not done:
+        page.wait_for_timeout(50)
+    counts = page.evaluate("() => window.__hkk_count")
+    counts["style_writes"] = page.evaluate(writes) - writes0  # NaN: the writes are not counted
+    css = {"calls": page.evaluate("() => window.__hkk_css_calls"),
+           # NaN: reads are not remembered
+           "reads": page.evaluate("() => window.__hkk_css_reads") - reads0}
+    cdp.detach()
+    return counts, events, css
 
 
 def test_a_drag_frame_rebuilds_no_legend_and_emits_only_what_moved(dragged):
-    counts, _ = dragged()
+    counts, _, _ = dragged
     assert counts["legend"] == 0, counts
     # at the clock's time (first touch) there is no overlap, no residual, no ghost: nothing to re-emit
     for name in ("anim_overlap", "anim_residual", "anim_ghost", "anim_com", "anim_support", "anim_target_box",
@@ -125,7 +138,7 @@ def test_a_drag_frame_rebuilds_no_legend_and_emits_only_what_moved(dragged):
 
 
 def test_a_drag_frame_recomputes_the_page_style_a_few_times_only(dragged):
-    counts, events = dragged()
+    counts, events, _ = dragged
     recalcs = sum(1 for e in events if e.get("name") == "UpdateLayoutTree" and e.get("ph") == "X")
     # Rewriting every renderer's position stylesheet on each paint gave ~34 recalculations per frame;
     # rewriting the glyphs' own (empty) elements with the moving curves' extents ~12, each forced
@@ -153,8 +166,8 @@ OUTSIDE_FRAME = """() => { const out = {};
   return out; }"""
 
 
-def test_a_drag_frame_repaints_only_the_overlay_canvas_of_plots_whose_axes_stay(dragged, app_page):
-    counts, _ = dragged()
+def test_a_drag_frame_repaints_only_the_overlay_canvas_of_plots_whose_axes_stay(dragged, module_page):
+    counts, _, _ = dragged
     # eps(v), tau(v) (their axes are fixed; tau's is kept while the curves stay inside it), the
     # animation, Fig. 1 (its time axis ends at a step past the end of contact: it stays while the end
     # moves within the step): what moves is on the overlay canvas, so the primary one (axes, grid,
@@ -170,28 +183,17 @@ def test_a_drag_frame_repaints_only_the_overlay_canvas_of_plots_whose_axes_stay(
     assert counts["measures"] <= 8 * counts["trace_axis"], (counts["measures"], counts["trace_axis"])
     # the curves extend past the velocity window (for panning): clipped to the frame as on the primary
     # canvas, they are not drawn over the axes
-    for name, (level, outside) in app_page.evaluate(OUTSIDE_FRAME).items():
+    for name, (level, outside) in module_page.evaluate(OUTSIDE_FRAME).items():
         assert level == "overlay" and outside == 0, (name, level, outside)
 
 
 def test_a_drag_frame_changes_no_text_but_the_dragged_sliders(dragged):
-    counts, _ = dragged()
+    counts, _, _ = dragged
     # the slider's title shows its value; the animation's caption, the readout, every Div, the
     # animation's time slider stay as they are (a changed text re-lays out the page around it)
     where = {w.split(" in ")[-1] if " in " in w else w for w in counts["texts"]}
     assert where <= {"E [Pa]"}, sorted(set(counts["texts"]))
     assert counts["texts"].count("bk-slider-title in E [Pa]") >= N, counts["texts"]
-
-
-#: Count every CSS-variable lookup BokehJS's visuals make from now on (window.__hkk_css_calls), on top of
-#: the page's own wrapper (which counts the computed-style reads it lets through: window.__hkk_css_reads).
-COUNT_CSS = """() => { const visual = Bokeh.require('core/visuals/visual').VisualProperties.prototype;
-  if (!visual.__hkk_calls_counted) {
-    const f = visual._get_css_value;
-    visual._get_css_value = function (name) { window.__hkk_css_calls += 1; return f.call(this, name); };
-    visual.__hkk_calls_counted = true;
-  }
-  window.__hkk_css_calls = 0; return window.__hkk_css_reads === undefined ? NaN : window.__hkk_css_reads; }"""
 
 
 #: An axis's line colour from CSS, read twice: the page's style sets the variable in between.
@@ -208,18 +210,15 @@ CSS_FRESH = """async () => { const axis = Bokeh.index.query_one(v => v.visuals &
   return [first, same_task, later, read()]; }"""
 
 
-def test_a_drag_frame_reads_each_css_variable_once_per_paint(dragged, app_page):
-    reads0 = app_page.evaluate(COUNT_CSS)
-    dragged()
-    calls = app_page.evaluate("() => window.__hkk_css_calls")
-    reads = app_page.evaluate("() => window.__hkk_css_reads") - reads0  # NaN: reads are not remembered
+def test_a_drag_frame_reads_each_css_variable_once_per_paint(dragged, module_page):
+    calls, reads = dragged[2]["calls"], dragged[2]["reads"]
     # each glyph's colour, alpha and width: ~115 lookups per frame on the overlay canvases that follow
     # (~460 while Fig. 1's axes and their tick labels were drawn again in every frame)
     assert calls >= 80 * N, calls / N
     assert 0 < reads <= 0.7 * calls, (reads / N, calls / N)
     # what is remembered ends with the synchronous run that read it: a CSS variable the page sets
     # takes effect from the next paint on
-    first, same_task, later, back = app_page.evaluate(CSS_FRESH)
+    first, same_task, later, back = module_page.evaluate(CSS_FRESH)
     assert first == "" and same_task == ""  # one paint sees one style
     assert later.strip() == "rgb(255, 0, 0)"
     assert back == ""
