@@ -210,7 +210,7 @@ def sized(browser):
 
 #: Every run checks the narrowest screens (a phone; a 1024 x 768 projector, also in projector mode) and
 #: one laptop; the other sizes are exhaustive cases (``--exhaustive``, their own CI step).
-EVERY_RUN = {("390x844", False), ("1024x768", True), ("1024x768", False), ("1366x768", False)}
+EVERY_RUN = {("390x844", False), ("1024x768", True), ("1366x768", False)}
 CASES = [(k, False) for k in SIZES] + [("1024x768", True)]
 DASHBOARD_CASES = [pytest.param(k, p, marks=() if (k, p) in EVERY_RUN else pytest.mark.exhaustive,
                                 id=k + ("-projector" if p else "")) for k, p in CASES]

@@ -1,6 +1,6 @@
 """No script from a link or a typed entry, in a real browser; the served page's Content-Security-Policy.
 
-One page load per payload carries it in every link parameter at once (and as a key); one page takes
+One page load carries payloads in every link parameter at once (and as keys); one page takes
 every payload in a typed entry. Each time: no dialog opens, no element of the payload is in
 the DOM (shadow roots included), no inline script was even attempted (the policy reports none: the
 text was escaped, not merely blocked), and the banner or the message under the entry shows the
@@ -23,10 +23,12 @@ from tests.explorer.test_links import PAYLOADS
 
 pytestmark = pytest.mark.ui
 
-#: The payloads every test run loads: the reported one, a script tag and an attribute breakout; the
-#: others are exhaustive cases (every payload is still refused by name in tests/explorer/test_links.py).
+#: The payloads every test run loads: the reported one, a script tag and an attribute breakout, in one
+#: page load, spread over the link parameters; each payload alone in every parameter is an exhaustive case
+#: (every payload is still refused by name in every parameter in tests/explorer/test_links.py).
 REPRESENTATIVE = (PAYLOADS[0], PAYLOADS[2], PAYLOADS[4])
-LINK_CASES = [p if p in REPRESENTATIVE else pytest.param(p, marks=pytest.mark.exhaustive) for p in PAYLOADS]
+LINK_CASES = [pytest.param(REPRESENTATIVE, id="representative")] + [
+    pytest.param((p,), marks=pytest.mark.exhaustive, id=p) for p in PAYLOADS]
 
 #: Elements or attributes a payload could leave behind, searched through every shadow root.
 INJECTED_JS = """() => { const found = [];
@@ -71,15 +73,18 @@ def _assert_clean(page):
     assert not [e for e in page.errors if "Content Security Policy" in e]
 
 
-@pytest.mark.parametrize("payload", LINK_CASES)
-def test_payload_in_every_link_parameter_runs_nothing_and_is_shown_as_text(guarded, server_url, payload):
-    query = urlencode({**{k: payload for k in URL_PARAMETERS}, "teaching": payload, payload: "1"})
+@pytest.mark.parametrize("payloads", LINK_CASES)
+def test_payloads_in_the_link_parameters_run_nothing_and_are_shown_as_text(guarded, server_url, payloads):
+    """One page load: the payloads in turn in every link parameter, each also as a key."""
+    given = {k: payloads[i % len(payloads)] for i, k in enumerate(URL_PARAMETERS)}
+    query = urlencode({**given, "teaching": payloads[0], **{p: "1" for p in payloads}})
     guarded.goto(server_url + "?" + query)
     data = wait_for_curves(guarded)
     text = _banner_text(guarded, "Some link parameters were refused")
-    for key in URL_PARAMETERS:  # each parameter named, its value shown as the text it is
+    for key, payload in given.items():  # each parameter named, its value shown as the text it is
         assert f"{key} = {shown(payload)}" in text or f"{key} = {shown(payload.strip(), quote=False)}" in text
-    assert f"{shown(payload)} is not a link parameter" in text
+    for payload in payloads:
+        assert f"{shown(payload)} is not a link parameter" in text
     assert all(math.isfinite(x) for x in data["eps"])  # the page keeps working on its defaults
     _assert_clean(guarded)
 
