@@ -23,6 +23,17 @@ glyphs (and, for a legend by field, their data) at the legend's glyph size, and 
 entries anew whenever an item, a renderer, its glyph or its data changes: an icon is redrawn after
 that, or when its size or the screen's pixel ratio changes, and otherwise left as it is.
 
+A glyph view also builds a spatial index of its points whenever its data is set (a packed R-tree,
+sorted along a Hilbert curve), which only a hit test, a data range's bounds or a marker's culling to
+the frame read; and the next paint asks every renderer for those bounds, which only a ``DataRange1d``
+uses. The dashboard's curves are lines on fixed ranges, so in a drag frame no one needs the ten
+indices of the 400-point lines it rebuilt. The index is built when it is first read after a change
+instead, and a plot without a ``DataRange1d`` asks for no bounds. Measured on the dashboard at
+1500 x 1100 in a continuous drag of E (one change per animation frame; the eager index and bounds
+restored and removed in alternate blocks of 40 frames on one page, three blocks each): the
+animation-frame callbacks, in which BokehJS paints, 10.8 -> 9.9 and 9.9 -> 9.0 ms per frame in two
+runs (the renderer's whole main thread 21.7 -> 21.5 and 20.7 -> 18.6 ms, on a loaded machine).
+
 :func:`install` runs the script once per page, in the served page and the static export alike.
 """
 
@@ -33,8 +44,9 @@ from bokeh.models import CustomJS
 __all__ = ["STEADY_GLYPHS_JS", "install"]
 
 #: JS (CustomJS body), once per page: wrap ``GlyphRendererView``'s ``set_data``, ``map_data`` and
-#: ``_paint`` (``models/renderers/glyph_renderer``) and ``LegendView``'s ``_render_items`` and
-#: ``_paint_glyphs`` (``models/annotations/legend``) as the module says.
+#: ``_paint`` (``models/renderers/glyph_renderer``), ``LegendView``'s ``_render_items`` and
+#: ``_paint_glyphs`` (``models/annotations/legend``) and ``GlyphView``'s ``index_data`` and ``index``
+#: (``models/glyphs/glyph``) as the module says.
 STEADY_GLYPHS_JS = """
 const GV = Bokeh.require('models/glyphs/glyph').GlyphView.prototype;
 const GR = Bokeh.require('models/renderers/glyph_renderer').GlyphRendererView.prototype;
@@ -88,6 +100,34 @@ if (!GR.__hkk_steady_glyphs) {
     return paint.call(this, ctx);
   };
   GR.__hkk_steady_glyphs = true;
+}
+if (!GV.__hkk_lazy_index) {
+  // built when first read after a change (a hit test, a data range, a marker's culling), not at every change
+  const build = GV.index_data, index = Object.getOwnPropertyDescriptor(GV, 'index');
+  window.__hkk_index_builds = {};  // glyph type -> indices built, for the tests
+  GV.index_data = function () { this._index = null; this.__hkk_index_stale = true; };
+  Object.defineProperty(GV, 'index', {configurable: true, get() {
+    if (this.__hkk_index_stale) {
+      this.__hkk_index_stale = false;
+      const B = window.__hkk_index_builds, k = this.model.type;
+      B[k] = (B[k] || 0) + 1;
+      build.call(this);
+    }
+    return index.get.call(this);
+  }});
+  GV.__hkk_lazy_index = true;
+}
+const RM = Bokeh.require('models/plots/range_manager').RangeManager.prototype;
+if (!RM.__hkk_lazy_index) {
+  // a paint after a data change asks every renderer for its bounds (from its index) for the plot's data
+  // ranges; only a DataRange1d uses them (the rest of the update is for DataRange1d alone)
+  const DR = Bokeh.require('models/ranges/data_range1d').DataRange1d, update = RM._update_dataranges;
+  RM._update_dataranges = function (frame) {
+    for (const ranges of [frame.x_ranges, frame.y_ranges]) {
+      for (const [, r] of ranges) { if (r instanceof DR) { return update.call(this, frame); } }
+    }
+  };
+  RM.__hkk_lazy_index = true;
 }
 const LV = Bokeh.require('models/annotations/legend').LegendView.prototype;
 if (!LV.__hkk_steady_glyphs) {

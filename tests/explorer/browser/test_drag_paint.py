@@ -112,6 +112,8 @@ def dragged(module_page, server_url):
     reads0 = page.evaluate(COUNT_CSS)
     writes = "() => window.__hkk_style_writes === undefined ? NaN : window.__hkk_style_writes"
     writes0 = page.evaluate(writes)
+    builds = "() => Object.assign({}, window.__hkk_index_builds)"
+    builds0 = page.evaluate(builds)
     cdp.send("Tracing.start", {"categories": "devtools.timeline", "transferMode": "ReportEvents"})
     for i in range(N):
         page.evaluate(FRAME, [sid, x0 + 0.02 * (i + 1)])
@@ -120,6 +122,7 @@ def dragged(module_page, server_url):
         page.wait_for_timeout(50)
     counts = page.evaluate("() => window.__hkk_count")
     counts["style_writes"] = page.evaluate(writes) - writes0  # NaN: the writes are not counted
+    counts["index_builds"] = {k: v - builds0.get(k, 0) for k, v in page.evaluate(builds).items()}
     css = {"calls": page.evaluate("() => window.__hkk_css_calls"),
            # NaN: reads are not remembered
            "reads": page.evaluate("() => window.__hkk_css_reads") - reads0}
@@ -135,6 +138,14 @@ def test_a_drag_frame_rebuilds_no_legend_and_emits_only_what_moved(dragged):
                  "anim_clock"):
         assert counts[name] == 0, (name, counts)
     assert counts["curves"] >= N, counts  # the curves do follow (the count sees emits)
+
+
+def test_a_drag_frame_builds_no_spatial_index_of_a_line(dragged):
+    counts, _, _ = dragged
+    # the curves' and Fig. 1's lines get new data in every frame; no hit test or data range reads their
+    # index meanwhile (the spheres' circles do: a marker is culled to the frame through it)
+    assert counts["curves"] >= N and counts["index_builds"].get("Line", 0) == 0, counts["index_builds"]
+    assert counts["index_builds"].get("Circle", 0) >= N, counts["index_builds"]
 
 
 def test_a_drag_frame_recomputes_the_page_style_a_few_times_only(dragged):

@@ -13,6 +13,11 @@ pytestmark = pytest.mark.ui
 DATA_JS = """([name, col]) => { const m = Bokeh.documents[0].get_model_by_name(name);
   return m ? Array.from(m.data[col]) : null; }"""
 
+#: JS ``(source name) => y_range.end`` of the plot drawing that source (NaN until it is laid out).
+RANGE_JS = """((name) => { const d = Bokeh.documents[0], s = d.get_model_by_name(name);
+  const f = [...d.all_models].find(m => Array.isArray(m.renderers) && m.renderers.some(r => r.data_source === s));
+  return f && f.y_range.type === 'DataRange1d' && Number.isFinite(f.y_range.end) ? f.y_range.end : NaN; })"""
+
 
 def test_gravity_checkbox_shows_gravity_plot_and_gamma_link_shows_cohesion_plot(app_page, server_url):
     app_page.goto(server_url)
@@ -26,6 +31,9 @@ def test_gravity_checkbox_shows_gravity_plot_and_gamma_link_shows_cohesion_plot(
     eps = app_page.evaluate(DATA_JS, ["gravity_curve", "eps"])
     assert all(math.isfinite(x) and 0 < x < 1 for x in eps)
     assert len(app_page.evaluate(DATA_JS, ["gravity_drop", "v"])) >= 1
+    # its eps axis is a data range (the page asks for renderers' bounds only for one): it takes the curve in
+    app_page.wait_for_function(RANGE_JS + "('gravity_curve') >= 0", timeout=20_000)
+    assert max(eps) <= app_page.evaluate(RANGE_JS + "('gravity_curve')") <= 1.5
     assert "nan" not in app_page.get_by_text("cutoff velocity").first.inner_text().lower()
     # a link with gamma > 0 opens the cohesion view (MCC at d = 100 um: captured at every velocity)
     app_page.goto(server_url + "?gamma=0.01")
