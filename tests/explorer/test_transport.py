@@ -95,7 +95,7 @@ def test_private_attributes_are_where_the_tuning_expects_them():
     transport.check()  # this Panel/Bokeh/Tornado: nothing moved
 
 
-@pytest.mark.parametrize("gone", ["debounce", "write_lock"])
+@pytest.mark.parametrize("gone", ["debounce", pytest.param("write_lock", marks=pytest.mark.exhaustive)])
 def test_a_moved_private_attribute_fails_loudly(gone):
     code = {
         "debounce": "del Syncable._debounce",

@@ -208,13 +208,13 @@ def sized(browser):
         ctx.close()
 
 
-#: Every run checks the narrowest screens (a phone; a 1024 x 768 projector, also in projector mode) and
-#: one laptop; the other sizes are exhaustive cases (``--exhaustive``, their own CI step).
+#: Every run checks the dashboard on a phone, on a 1024 x 768 projector in projector mode and on one laptop,
+#: and the static page on the phone; the other sizes are exhaustive cases (``--exhaustive``, their own CI step).
 EVERY_RUN = {("390x844", False), ("1024x768", True), ("1366x768", False)}
 CASES = [(k, False) for k in SIZES] + [("1024x768", True)]
 DASHBOARD_CASES = [pytest.param(k, p, marks=() if (k, p) in EVERY_RUN else pytest.mark.exhaustive,
                                 id=k + ("-projector" if p else "")) for k, p in CASES]
-EXPORT_CASES = [pytest.param(k, marks=() if k in ("390x844", "1024x768") else pytest.mark.exhaustive, id=k)
+EXPORT_CASES = [pytest.param(k, marks=() if k == "390x844" else pytest.mark.exhaustive, id=k)
                 for k in SIZES]
 
 
@@ -263,9 +263,10 @@ LEGEND_JS = r"""() => {
 }"""
 
 
-# projector mode with the moved legend combines the two above (projector layout: test_dashboard_fits_the_screen)
-@pytest.mark.parametrize("query", ["", "?d=1e-6&v=1e-5", pytest.param("?d=1e-6&v=1e-5&projector=true",
-                                                                     marks=pytest.mark.exhaustive)])
+# every run: the point in the legends' corner (they have to move); the default page, where they stay, and
+# projector mode with the moved legend (projector layout: test_dashboard_fits_the_screen) are exhaustive cases
+@pytest.mark.parametrize("query", [pytest.param("", marks=pytest.mark.exhaustive), "?d=1e-6&v=1e-5",
+                                   pytest.param("?d=1e-6&v=1e-5&projector=true", marks=pytest.mark.exhaustive)])
 def test_legends_keep_off_the_traced_point(sized, server_url, query):
     """At v = 10 um/s a 1 um sphere's point sits in the lower left corner, where the legends start."""
     page = sized(1366, 768)

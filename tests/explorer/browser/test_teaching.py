@@ -87,7 +87,10 @@ def test_tour_step_url_opens_its_state(app_page, server_url):
     app_page.get_by_text("Tour 6/9: Fig. 4").wait_for()
     table = app_page.locator(".hkk-tour-table").inner_text()
     assert "0.612" in table and "0.574" in table
-    # a parameter also present in the link wins over the step's own
+
+
+@pytest.mark.exhaustive  # the rule itself, without a browser: tests/explorer/test_tour.py
+def test_a_link_parameter_wins_over_the_tour_steps_own(app_page, server_url):
     _open(app_page, server_url + "?tour=fig3&E=6e10")
     expect(_entry(app_page, "E")).to_have_value("6e10")
     app_page.get_by_text("Tour 4/9: Fig. 3").wait_for()
@@ -127,8 +130,11 @@ def test_keyboard_shortcuts_and_text_fields(app_page, server_url):
     assert app_page.errors == []
 
 
-def test_projector_mode_applies_and_old_teaching_link_still_works(app_page, server_url):
-    size = "() => ({MODEL})('anim_figure').title.text_font_size".replace("{MODEL}", MODEL)
+PROJECTOR_SIZE = "() => ({MODEL})('anim_figure').title.text_font_size".replace("{MODEL}", MODEL)
+
+
+def test_projector_mode_applies(app_page, server_url):
+    size = PROJECTOR_SIZE
     toolbar = ("() => [...Bokeh.documents[0].all_models].find(m => m.type === 'Figure' && "
                "m.title.text.startsWith('Restitution')).toolbar_location")
     _open(app_page, server_url)
@@ -139,8 +145,12 @@ def test_projector_mode_applies_and_old_teaching_link_still_works(app_page, serv
     expect(app_page.get_by_text("What am I seeing?")).to_be_hidden()
     lw = app_page.evaluate("() => Bokeh.documents[0].get_model_by_name('trace_delta').glyph.line_width.value")
     assert lw >= 4
-    _open(app_page, server_url + "?teaching=true")  # the old link name opens projector mode
-    app_page.wait_for_function(f"() => ({size})() === '16pt'")
+
+
+@pytest.mark.exhaustive  # read as the state reads it without a browser: tests/explorer/test_links.py
+def test_the_old_teaching_link_opens_projector_mode(app_page, server_url):
+    _open(app_page, server_url + "?teaching=true")
+    app_page.wait_for_function(f"() => ({PROJECTOR_SIZE})() === '16pt'")
 
 
 def test_static_animation_plays_without_a_server(page, tmp_path):

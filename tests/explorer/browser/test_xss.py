@@ -158,7 +158,8 @@ def _random_link(rng: random.Random):
     return pairs, expect
 
 
-@pytest.mark.parametrize("seed", [1, pytest.param(2, marks=pytest.mark.exhaustive)])
+# every random link is read as the state reads it in tests/explorer/test_links.py (no browser); in a page, exhaustive
+@pytest.mark.parametrize("seed", [pytest.param(1, marks=pytest.mark.exhaustive), pytest.param(2, marks=pytest.mark.exhaustive)])
 def test_random_links_render_apply_the_valid_and_name_the_invalid(guarded, server_url, seed):
     pairs, expect = _random_link(random.Random(seed))
     query = urlencode(pairs)
