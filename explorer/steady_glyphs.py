@@ -101,9 +101,12 @@ if (!GR.__hkk_steady_glyphs) {
   };
   GR.__hkk_steady_glyphs = true;
 }
-if (!GV.__hkk_lazy_index) {
+const index = Object.getOwnPropertyDescriptor(GV, 'index');
+// (where BokehJS has moved what is wrapped, its own behaviour stays)
+if (!GV.__hkk_lazy_index && index !== undefined && typeof index.get === 'function'
+    && typeof GV.index_data === 'function') {
   // built when first read after a change (a hit test, a data range, a marker's culling), not at every change
-  const build = GV.index_data, index = Object.getOwnPropertyDescriptor(GV, 'index');
+  const build = GV.index_data;
   window.__hkk_index_builds = {};  // glyph type -> indices built, for the tests
   GV.index_data = function () { this._index = null; this.__hkk_index_stale = true; };
   Object.defineProperty(GV, 'index', {configurable: true, get() {
@@ -118,7 +121,7 @@ if (!GV.__hkk_lazy_index) {
   GV.__hkk_lazy_index = true;
 }
 const RM = Bokeh.require('models/plots/range_manager').RangeManager.prototype;
-if (!RM.__hkk_lazy_index) {
+if (!RM.__hkk_lazy_index && typeof RM._update_dataranges === 'function') {
   // a paint after a data change asks every renderer for its bounds (from its index) for the plot's data
   // ranges; only a DataRange1d uses them (the rest of the update is for DataRange1d alone)
   const DR = Bokeh.require('models/ranges/data_range1d').DataRange1d, update = RM._update_dataranges;
