@@ -28,11 +28,12 @@ sorted along a Hilbert curve), which only a hit test, a data range's bounds or a
 the frame read; and the next paint asks every renderer for those bounds, which only a ``DataRange1d``
 uses. The dashboard's curves are lines on fixed ranges, so in a drag frame no one needs the ten
 indices of the 400-point lines it rebuilt. The index is built when it is first read after a change
-instead, and a plot without a ``DataRange1d`` asks for no bounds. Measured on the dashboard at
-1500 x 1100 in a continuous drag of E (one change per animation frame; the eager index and bounds
-restored and removed in alternate blocks of 40 frames on one page, three blocks each): the
-animation-frame callbacks, in which BokehJS paints, 10.8 -> 9.9 and 9.9 -> 9.0 ms per frame in two
-runs (the renderer's whole main thread 21.7 -> 21.5 and 20.7 -> 18.6 ms, on a loaded machine).
+instead, and a plot without a ``DataRange1d`` asks for no bounds. What a drag frame no longer
+builds is counted by ``tests/explorer/browser/test_drag_paint.py``: no line's index, where the lazy
+index alone, without the bounds skip, still built 80 in 8 frames. Its time is within the measurement's noise on this shared machine:
+``tests/benchmarks/bench_drag_work.py eager-index`` gave the animation-frame callbacks, in which
+BokehJS paints, 1.0 and 0.4 ms more per frame with the eager index and bounds (of 11-13 ms), where two
+identical states differed by 0.8 ms (``results/drag-work.md``).
 
 :func:`install` runs the script once per page, in the served page and the static export alike.
 """

@@ -25,7 +25,8 @@ One more cost is each new session's: Bokeh checks the integrity of every documen
 the page's ~700 models and their references) before the first answer, ~0.2 s of the ~1 s a page
 takes to build. The dashboard's pages are the same models for every pupil, so :func:`configure`
 turns the per-session check off; ``tests/explorer/test_transport.py`` runs it on the pages the
-dashboard builds. Measured: the page's GET, median of 12 in each of two runs, 1.25 and 1.16 s -> 1.03 and 0.93 s.
+dashboard builds. Measured by ``tests/benchmarks/bench_page_build.py --against`` the previous
+revision: the page's request, median of 12 per server, 0.84 and 0.87 s -> 0.64 and 0.69 s.
 
 :func:`configure` applies these, process-wide, so only the commands that serve the dashboard call
 it: ``explorer serve`` and ``panel serve explorer/app.py`` (the app module, when a Bokeh server runs

@@ -134,13 +134,12 @@ PROJECTOR_SIZE = "() => ({MODEL})('anim_figure').title.text_font_size".replace("
 
 
 def test_projector_mode_applies(app_page, server_url):
-    size = PROJECTOR_SIZE
     toolbar = ("() => [...Bokeh.documents[0].all_models].find(m => m.type === 'Figure' && "
                "m.title.text.startsWith('Restitution')).toolbar_location")
     _open(app_page, server_url)
-    assert app_page.evaluate(size) == "11pt" and app_page.evaluate(toolbar) == "above"
+    assert app_page.evaluate(PROJECTOR_SIZE) == "11pt" and app_page.evaluate(toolbar) == "above"
     app_page.locator(".projector-switch").click()
-    app_page.wait_for_function(f"() => ({size})() === '16pt'")
+    app_page.wait_for_function(f"() => ({PROJECTOR_SIZE})() === '16pt'")
     assert app_page.evaluate(toolbar) is None
     expect(app_page.get_by_text("What am I seeing?")).to_be_hidden()
     lw = app_page.evaluate("() => Bokeh.documents[0].get_model_by_name('trace_delta').glyph.line_width.value")
