@@ -154,6 +154,17 @@ def _judge(paper: float, project: float, tol: float, alternatives=()) -> tuple[s
     return "differs-unexplained", ("; ".join(tried) + ": none gives the printed value.") if tried else ""
 
 
+#: A difference below this is floating-point rounding: its digits change with the CPU's vector
+#: instructions and the builds of NumPy and SciPy, so the report gives the bound, not the digits.
+ROUNDING = 1e-12
+
+
+def _dev(x: float, spec: str = ".1e", equals: str = "") -> str:
+    """A difference as the report prints it: ``equals`` and ``x`` in ``spec``, or ``< 1e-12`` at
+    rounding level."""
+    return f"< {ROUNDING:.0e}" if abs(x) < ROUNDING else equals + format(x, spec)
+
+
 def _fmt(x, digits: int = 4) -> str:
     if isinstance(x, str):
         return x
@@ -286,7 +297,7 @@ def _table_i(target: str):
                     f"m_eff = {pm}, r_eff = {pr}, E* = {pe}, D* = {pd}", f"Table I, eq. 9", f"{pm}, {pr}, {pe}, {pd}",
                     text, f"Derived from the pair geometry (physics.geometry.pair) and eq. 7 matched to eq. 9 "
                     f"term by term (physics.geometry.reduced_coefficients); largest relative deviation "
-                    f"from the printed row {dev:.1e}.", paper=f"{pm}, {pr}, {pe}, {pd}", tol=0.0,
+                    f"from the printed row {_dev(dev)}.", paper=f"{pm}, {pr}, {pe}, {pd}", tol=0.0,
                     status="reproduced" if dev < 1e-12 else "differs-unexplained")
 
     f.__name__ = f"table1_{target.replace('-', '_')}"
@@ -339,8 +350,8 @@ def _table_ii(param: str):
         return _row(f"table2-{param}", f"Table II, {label} x \u03b1: shifts of eps(v); tau(v)", "Sec. III D, Table II",
                     text, _shift_words(ps, pu),
                     f"physics.scaling.shift with \u03b1 = 10 (s = (c k'^(3/5)/(c' k^(3/5)))^5, u = (k/k')^(2/5) s^(-1/5)); "
-                    f"on the curves (10 velocities, 1e-3..1e2 m/s): max |eps'(v) - eps(v/s)| = {de:.1e}, "
-                    f"max |tau'(v)/(u tau(v/s)) - 1| = {dt:.1e}.", paper=text, tol=0.0,
+                    f"on the curves (10 velocities, 1e-3..1e2 m/s): max |eps'(v) - eps(v/s)| {_dev(de, equals='= ')}, "
+                    f"max |tau'(v)/(u tau(v/s)) - 1| {_dev(dt, equals='= ')}.", paper=text, tol=0.0,
                     status="reproduced" if dev < 1e-9 and de < 1e-8 and dt < 1e-8 else "differs-unexplained")
 
     f.__name__ = f"table2_{param}"
@@ -365,7 +376,7 @@ def fig3_stiffer():
                 "Sec. III D, Fig. 3, Table II", "down by 10, right by 1000",
                 f"down by {1 / cs.tau_factor:.6g}, right by {cs.v_factor:.6g}",
                 f"physics.scaling.shift; the curve computed directly with E = 60 GPa equals the shifted "
-                f"MCC curve to {dev:.1e} (relative).", paper="down by 10, right by 1000", tol=0.0,
+                f"MCC curve to {_dev(dev)} (relative).", paper="down by 10, right by 1000", tol=0.0,
                 status="reproduced" if ok else "differs-unexplained")
 
 
@@ -382,7 +393,7 @@ def left_shift_two():
     return _row("left-shift-2", "Ball drop (B) to free spheres (C): eps(v) and tau(v) shift left by \u03b1^(5-3) = 2",
                 "Sec. III D, Tables I-II", "2", 1.0 / cs.v_factor,
                 f"physics.scaling.shift(plane -> free sphere): E* and D* both x sqrt(2) (Table I), "
-                f"s = 2^(3/2) 2^(-5/2); eps_C(v) = eps_B(2v) to {dev:.1e}.", tol=1e-9)
+                f"s = 2^(3/2) 2^(-5/2); eps_C(v) = eps_B(2v) to {_dev(dev)}.", tol=1e-9)
 
 
 # --- Sec. III C: Fig. 1, Fig. 2 slopes, Fig. 3 asymptote -----------------------------------------
@@ -627,7 +638,7 @@ def fig5b_shift():
     return _row("fig5b-shift", "Without gravity the curves of d = 1 cm, 1 mm, 0.1 mm are shifted by five decades in v",
                 "Sec. IV B, Fig. 5b, Table II", "5", math.log10(1.0 / s),
                 f"physics.scaling.shift for d -> d/10: left by {1 / s:.6g}; eps_1mm(v) = eps_1cm(1e5 v) to "
-                f"{dev:.1e}.", unit="decades", tol=1e-9)
+                f"{_dev(dev)}.", unit="decades", tol=1e-9)
 
 
 def _table_iii(i: int):
@@ -794,7 +805,7 @@ def eq6_overlap():
     return _row("eq6-overlap", "Eq. 6 gives the prescribed eps (here 0.5), whatever v, size or material",
                 "Sec. III A, eq. 6", "0.5", vals[0.5],
                 f"Reduced eq. 6 (group (sqrt 5/2) C(eps0), no v, d or E left), contact kept until delta = 0: "
-                f"eps0 = 0.3, 0.5, 0.9 come back to {dev:.0e}.", tol=1e-9)
+                f"eps0 = 0.3, 0.5, 0.9 come back to {_dev(dev, '.0e')}.", tol=1e-9)
 
 
 def eq6_force():
@@ -893,7 +904,7 @@ def to_markdown(rows) -> str:
     lines = []
     for i, r in enumerate(rows, 1):
         diff = r.difference
-        dtext = "—" if diff is None or not math.isfinite(diff) else f"{diff:+.3g}"
+        dtext = "—" if diff is None or not math.isfinite(diff) else _dev(diff, "+.3g")
         paper = r.paper_text + (f" {r.unit}" if r.unit and not isinstance(r.paper, str) else "")
         lines.append(f"| {i} | {r.claim} | {r.source} | {paper} | {_cell(r.project, r.unit)} | {dtext} | "
                      f"{r.status} |")

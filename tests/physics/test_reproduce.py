@@ -140,6 +140,18 @@ def test_markdown_report_has_one_line_per_claim(rows):
         assert ln.count("|") == 8, ln  # no stray pipes inside cells
 
 
+def test_the_report_prints_rounding_as_its_bound_and_larger_differences_in_digits(rows):
+    """The committed report must not change with the CPU or the NumPy build: a difference at
+    floating-point rounding is printed as the bound, one above it in its digits."""
+    from dataclasses import replace
+
+    r = next(r for r in rows if isinstance(r.paper, float) and isinstance(r.project, float))
+    cells = lambda row: R.to_markdown([row]).splitlines()[4].split(" | ")  # noqa: E731
+    for jitter in (8.24e-14, -9.55e-14, 0.0):
+        assert cells(replace(r, project=r.paper + jitter))[5] == "< 1e-12"
+    assert cells(replace(r, project=r.paper + 2.5e-9))[5].startswith("+2.5")
+
+
 def test_run_refuses_unknown_claims():
     with pytest.raises(ValueError, match="claim = 'nope'"):
         R.run(["nope"])
