@@ -8,11 +8,13 @@ from __future__ import annotations
 
 import math
 import os
+import statistics
 import threading
 import time
 
 import pytest
 
+from explorer.pool import DEADLINE_S
 from explorer.serving import BokehClient
 from explorer.state import format_si
 
@@ -26,10 +28,26 @@ COSTLY = {"gravity": "true", "d": "1e-4", "gamma": "10"}
 ROUNDS = 3
 
 
-def _round(a, b, D):
+def _releases(b, series):
+    """B releases E ten times, each awaited; returns B's latencies [s], sorted. Each ``series`` (0, 1,
+    ...) has E values of its own: the store's cache answers none of them."""
+    s, base = b.slider("E ["), b.doc.get_model_by_name("curve_base")
+    lat = []
+    for i in range(10):
+        E = float(f"{6e9 * 10 ** (0.01 * (10 * series + i + 1)):.3g}")
+        t0 = time.perf_counter()
+        BokehClient.release(s, math.log10(E))
+        assert b.run_until(lambda: abs(base.data["E"][0] / E - 1) < 1e-12, 30.0)
+        lat.append(time.perf_counter() - t0)
+        b.run_until(lambda: False, 0.1)
+    return sorted(lat)
+
+
+def _round(a, b, D, series):
     """A releases D; B releases E ten times meanwhile. Returns (B's latencies [s], A's wait [s], A's alerts)."""
     result = {}
-
+    # A's previous request done: the message it shows now is the settled one, and a new one differs
+    a.run_until(lambda: "is taking longer than" not in a.alerts(), 60.0)
     before = a.alerts()
     refusal = f"D = {format_si(D)} Pa s"
 
@@ -45,22 +63,22 @@ def _round(a, b, D):
 
     ta = threading.Thread(target=session_a)
     ta.start()
-    s, base = b.slider("E ["), b.doc.get_model_by_name("curve_base")
-    lat = []
-    for i in range(10):
-        E = float(f"{6e9 * 10 ** (0.05 * (i + 1) * (1 if D < 0.12 else -1)):.3g}")
-        t0 = time.perf_counter()
-        BokehClient.release(s, math.log10(E))
-        assert b.run_until(lambda: abs(base.data["E"][0] / E - 1) < 1e-12, 30.0)
-        lat.append(time.perf_counter() - t0)
-        b.run_until(lambda: False, 0.1)
+    lat = _releases(b, series)
     ta.join(60)
     ok, t_a, alerts = result["a"]
     assert ok, alerts
-    return sorted(lat), t_a, alerts
+    return lat, t_a, alerts
+
+
+def _p95(lat):
+    return lat[min(len(lat) - 1, round(0.95 * (len(lat) - 1)))]
 
 
 def test_costly_request_does_not_block_another_session(server_url):
+    """B's releases while A's costliest request computes take about as long as B's releases alone
+    (a blocked event loop makes B wait out A's whole integration: seconds), and A gets its answer or
+    the pool's message on time. Bounds relative to B alone, measured first: this machine's speed,
+    shared with other jobs, is not the test's subject."""
     a = BokehClient(server_url, COSTLY)
     b = BokehClient(server_url)
     try:
@@ -68,17 +86,22 @@ def test_costly_request_does_not_block_another_session(server_url):
                                 for n in ("gravity_curve", "cohesion_curve")), 60.0)
         a.run_until(lambda: not a.alerts(), 10.0)
         assert not a.alerts()
+        alone = _releases(b, 0) + _releases(b, 1)
+        p50, p95_alone = statistics.median(alone), _p95(alone)
+        # B: p95 within twice its own p95 alone and 100 ms; A: the pool's deadline, then the
+        # message's way back (a few of B's round trips)
+        b_bound, a_bound = 2 * p95_alone + 0.1, DEADLINE_S + 0.5 + 4 * p50
         seen = []
-        for D in (0.1, 0.13, 0.16)[:ROUNDS]:
-            lat, t_a, alerts = _round(a, b, D)
-            p95 = lat[min(len(lat) - 1, round(0.95 * (len(lat) - 1)))]
+        for k, D in enumerate((0.1, 0.13, 0.16)[:ROUNDS]):
+            lat, t_a, alerts = _round(a, b, D, series=2 + k)
             seen.append(([round(x * 1e3) for x in lat], round(t_a, 2)))
             assert "Raise the damping or d" in alerts or "is taking longer than" in alerts, alerts
-            # A: an answer or a clear message within 2 s; B: p95 under 300 ms meanwhile
-            if p95 < 0.3 and t_a < 2.0:
+            if _p95(lat) < b_bound and t_a < a_bound:
                 break
         else:
-            msg = f"B's release latencies [ms] while A computes, and A's wait [s], per round: {seen}"
+            msg = (f"B alone p50 / p95 {p50 * 1e3:.0f} / {p95_alone * 1e3:.0f} ms; B's release latencies [ms] "
+                   f"while A computes (p95 bound {b_bound * 1e3:.0f} ms) and A's wait [s] (bound {a_bound:.2f}), "
+                   f"per round: {seen}")
             load = os.getloadavg()[0]
             if load > 3 * (os.cpu_count() or 1):  # other jobs hold the cores: the bounds are not measurable
                 pytest.skip(f"load average {load:.1f} on {os.cpu_count()} cores; {msg}")
