@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from explorer.serving import CHROMIUM, CHROMIUM_ARGS
+from explorer.serving import CHROMIUM, CHROMIUM_ARGS, CURVE_JS, wait_for_curves
 
 
 @pytest.fixture(scope="session")
@@ -48,6 +48,81 @@ def module_page(browser, browser_context_args, server_url):
         yield watched(context.new_page(), server_url)
     finally:
         context.close()
+
+
+#: JS: what the default page shows, to compare after a Reset: the address bar (every parameter), the
+#: curves, the message and the Fig. 1 trace (a function of the state: the same arrays, the same state).
+_SHOWN = f"""() => {{ const c = ({CURVE_JS})(), d = Bokeh.documents[0];
+  const t = d.get_model_by_name('trace_delta'), alert = d.get_model_by_name('alert');
+  return {{search: location.search, v: c ? c.v.join() : '', eps: c ? c.eps.join() : '',
+           alert: !!(alert && alert.visible), trace: t ? Array.from(t.data_source.data.delta) : []}}; }}"""
+
+#: JS: is the page showing ``want`` (a ``_SHOWN``)? The trace to 1e-12 of its maximum: the page draws
+#: it from the trace table, the first load from the server's own (the same values to rounding).
+_SHOWS = f"""(want) => {{ const now = ({_SHOWN})();
+  for (const k of ['search', 'v', 'eps', 'alert']) {{ if (now[k] !== want[k]) return false; }}
+  const a = now.trace, b = want.trace; if (a.length !== b.length) return false;
+  const top = Math.max(...b.map(Math.abs));
+  return a.every((x, i) => Math.abs(x - b[i]) <= 1e-12 * top); }}"""
+
+
+class _Shared:
+    """One page on the default dashboard for a module's tests (see ``dashboard``)."""
+
+    def __init__(self, context, server_url):
+        self.context, self.server_url, self.page, self.shown = context, server_url, None, None
+
+    def fresh(self):
+        if self.page is not None:
+            self.page.close()
+        self.page = watched(self.context.new_page(), self.server_url)
+        self.page.goto(self.server_url)
+        wait_for_curves(self.page)
+        self.page.wait_for_function("() => { const t = Bokeh.documents[0].get_model_by_name('trace_delta');"
+                                    " return t && t.data_source.data.delta.length > 10; }")
+        self.viewport = self.page.viewport_size
+        self.shown = self.page.evaluate(_SHOWN)
+        return self.page
+
+    def restored(self):
+        """The page back on the default state by its Reset button, or False where that does not
+        reproduce what the page showed first (another criterion or mode, a message, an error)."""
+        page = self.page
+        if page.errors or page.foreign or page.is_closed():
+            return False
+        if page.viewport_size != self.viewport:
+            page.set_viewport_size(self.viewport)
+        if page.evaluate(_SHOWS, self.shown):
+            return True
+        page.get_by_role("button", name="Reset").click()
+        try:
+            page.wait_for_function(_SHOWS, arg=self.shown, timeout=10_000)
+        except Exception:  # noqa: BLE001 - Reset does not bring it back: a new page does
+            return False
+        return not page.errors
+
+
+@pytest.fixture(scope="module")
+def _shared_default(browser, browser_context_args, server_url):
+    context = browser.new_context(**browser_context_args)
+    try:
+        yield _Shared(context, server_url)
+    finally:
+        context.close()
+
+
+@pytest.fixture
+def dashboard(_shared_default):
+    """The default dashboard (watched), shared by the tests of a module that start there: loaded
+    once, then brought back by its own Reset button (~0.5 s; a new page costs the server a session's
+    build and the browser its document, seconds) to exactly what it first showed (the address bar,
+    the curves, the trace). Where Reset cannot (a test changed the criterion, a mode, navigated away,
+    or the page logged an error) it is loaded anew. Console errors and foreign requests are recorded
+    from its load on: a test asserting none sees the load's too."""
+    shared = _shared_default
+    if shared.page is None or not shared.restored():
+        shared.fresh()
+    return shared.page
 
 
 @pytest.fixture(scope="session")

@@ -44,80 +44,125 @@ def _entry(page, name):
     return page.locator(f".entry-{name} input")
 
 
-def test_page_loads_without_console_errors_or_foreign_requests(app_page, server_url):
-    data = _open(app_page, server_url)
-    app_page.wait_for_timeout(500)
+def test_page_loads_without_console_errors_or_foreign_requests(dashboard):
+    data = dashboard.evaluate(CURVE_JS)
+    dashboard.wait_for_timeout(500)
     assert len(data["v"]) > 50 and all(math.isfinite(x) for x in data["eps"])
-    assert app_page.errors == []
-    assert app_page.foreign == []  # no CDN, no web font
+    assert dashboard.errors == []
+    assert dashboard.foreign == []  # no CDN, no web font
     # Readout: numbers with units, never a NaN
-    body = app_page.locator("table.hkk-readout").inner_text()  # CSS selectors pierce shadow roots
+    body = dashboard.locator("table.hkk-readout").inner_text()  # CSS selectors pierce shadow roots
     assert "nan" not in body.lower() and "m" in body
 
 
-def test_E_x10_moves_eps_curve_right_by_1000_in_browser_then_on_server(app_page, server_url):
+def test_E_x10_moves_eps_curve_right_by_1000_in_browser_then_on_server(dashboard):
     """Table II, E -> 10 E: s = 10^3 (right by 1000), u = 1/10. Client-side first, then the server's exact answer."""
-    before = _open(app_page, server_url)
-    sid = app_page.evaluate(FIND_SLIDER, "E [")
+    before = dashboard.evaluate(CURVE_JS)
+    sid = dashboard.evaluate(FIND_SLIDER, "E [")
     assert sid is not None
-    x0 = app_page.evaluate("(id) => Bokeh.documents[0].get_model_by_id(id).value", sid)
-    app_page.evaluate(SET_SLIDER, [sid, "value", x0 + 1.0])  # drag: `value` only
-    during = app_page.evaluate(CURVE_JS)
+    x0 = dashboard.evaluate("(id) => Bokeh.documents[0].get_model_by_id(id).value", sid)
+    dashboard.evaluate(SET_SLIDER, [sid, "value", x0 + 1.0])  # drag: `value` only
+    during = dashboard.evaluate(CURVE_JS)
     v0, v1 = np.array(before["v"]), np.array(during["v"])
     np.testing.assert_allclose(v1 / v0, 1e3, rtol=1e-9)
     np.testing.assert_array_equal(during["eps"], before["eps"])
     np.testing.assert_allclose(np.array(during["tau"]) / np.array(before["tau"]), 0.1, rtol=1e-9)
     # drag end: the server recomputes exactly and the typed entry follows
-    app_page.evaluate(SET_SLIDER, [sid, "value_throttled", x0 + 1.0])
-    expect(_entry(app_page, "E")).to_have_value("6e10")
-    app_page.wait_for_function(  # the server's exact data carries its parameters
+    dashboard.evaluate(SET_SLIDER, [sid, "value_throttled", x0 + 1.0])
+    expect(_entry(dashboard, "E")).to_have_value("6e10")
+    dashboard.wait_for_function(  # the server's exact data carries its parameters
         "() => Bokeh.documents[0].get_model_by_name('curve_base').data.E[0] === 6e10")
-    after = app_page.evaluate(CURVE_JS)
+    after = dashboard.evaluate(CURVE_JS)
     np.testing.assert_allclose(np.array(after["v"]) / v0, 1e3, rtol=1e-9)
     np.testing.assert_allclose(after["eps"], before["eps"], rtol=1e-9, atol=1e-12)
-    app_page.get_by_text("E x10: eps(v) right by 1000; tau(v) down by 10, right by 1000").wait_for()
-    assert app_page.errors == []
+    dashboard.get_by_text("E x10: eps(v) right by 1000; tau(v) down by 10, right by 1000").wait_for()
+    assert dashboard.errors == []
 
 
 TAU_RANGE_JS = """() => { const f = [...Bokeh.documents[0].all_models].find(m => m.type === 'Figure'
   && m.title && String(m.title.text).startsWith('Collision time')); return [f.y_range.start, f.y_range.end]; }"""
 
 
-def test_tau_axis_follows_the_drag_and_the_server_lands_on_the_same_range(app_page, server_url):
+def test_tau_axis_follows_the_drag_and_the_server_lands_on_the_same_range(dashboard):
     """E / 1000 (Table II: left by 1e9, up by 1000). The browser refits the tau axis while dragging by the
     rule the server applies on release (views.tau_axis_range); both must agree, and contain the curve."""
-    _open(app_page, server_url)
-    r0 = app_page.evaluate(TAU_RANGE_JS)
-    sid = app_page.evaluate(FIND_SLIDER, "E [")
-    x0 = app_page.evaluate("(id) => Bokeh.documents[0].get_model_by_id(id).value", sid)
-    app_page.evaluate(SET_SLIDER, [sid, "value", x0 + 0.3])
-    assert app_page.evaluate(TAU_RANGE_JS) == r0  # a small move keeps the axis (hysteresis)
-    app_page.evaluate(SET_SLIDER, [sid, "value", x0 - 3.0])
-    r1 = app_page.evaluate(TAU_RANGE_JS)
-    cur = app_page.evaluate("() => { const d = Bokeh.documents[0].get_model_by_name('curves').data;"
+    r0 = dashboard.evaluate(TAU_RANGE_JS)
+    sid = dashboard.evaluate(FIND_SLIDER, "E [")
+    x0 = dashboard.evaluate("(id) => Bokeh.documents[0].get_model_by_id(id).value", sid)
+    dashboard.evaluate(SET_SLIDER, [sid, "value", x0 + 0.3])
+    assert dashboard.evaluate(TAU_RANGE_JS) == r0  # a small move keeps the axis (hysteresis)
+    dashboard.evaluate(SET_SLIDER, [sid, "value", x0 - 3.0])
+    r1 = dashboard.evaluate(TAU_RANGE_JS)
+    cur = dashboard.evaluate("() => { const d = Bokeh.documents[0].get_model_by_name('curves').data;"
                             " return [Array.from(d.v), Array.from(d.tau), Array.from(d.tau_el)]; }")
     np.testing.assert_allclose(r1, tau_axis_range(*cur, current=r0), rtol=1e-12)  # the rule, in the browser
     assert abs(math.log10(r1[1] / r0[1])) > 0.1  # ... which refitted: the curve left the old axis
-    app_page.evaluate(SET_SLIDER, [sid, "value_throttled", x0 - 3.0])
-    app_page.wait_for_function(
+    dashboard.evaluate(SET_SLIDER, [sid, "value_throttled", x0 - 3.0])
+    dashboard.wait_for_function(
         "() => Bokeh.documents[0].get_model_by_name('curve_base').data.E[0] === 6e6")
-    app_page.wait_for_timeout(300)
-    r2 = app_page.evaluate(TAU_RANGE_JS)
+    dashboard.wait_for_timeout(300)
+    r2 = dashboard.evaluate(TAU_RANGE_JS)
     np.testing.assert_allclose(r2, r1, rtol=1e-6)  # the same rule on both sides
-    tau = np.array(app_page.evaluate(CURVE_JS)["tau"])
-    v = np.array(app_page.evaluate(CURVE_JS)["v"])
+    tau = np.array(dashboard.evaluate(CURVE_JS)["tau"])
+    v = np.array(dashboard.evaluate(CURVE_JS)["v"])
     inside = (v >= 1e-6) & (v <= 1e3)
     assert r2[0] < tau[inside].min() and tau[inside].max() < r2[1]
-    assert app_page.errors == []
+    assert dashboard.errors == []
 
 
-def test_url_query_opens_that_state(app_page, server_url):
+def test_out_of_range_entry_is_refused_with_message(dashboard):
+    before = dashboard.evaluate(CURVE_JS)
+    box = _entry(dashboard, "E")
+    box.fill("1e13")
+    box.press("Enter")
+    msg = dashboard.get_by_text("E = 1e13 Pa is out of range")
+    msg.wait_for(state="visible")
+    assert "valid range: [1e6, 1e12] Pa" in msg.inner_text()
+    dashboard.wait_for_timeout(300)
+    assert dashboard.evaluate(CURVE_JS)["v"] == before["v"]  # state unchanged
+    box.fill("abc")
+    box.press("Enter")
+    dashboard.get_by_text("E = 'abc' is not a number").wait_for(state="visible")
+    box.fill("6e10")  # a valid value clears the message
+    box.press("Enter")
+    dashboard.get_by_text("is not a number").wait_for(state="hidden")
+
+
+def test_traces_update_when_v_changes(dashboard):
+    dashboard.wait_for_function(f"() => {{ const t = ({TRACE_JS})(); return t && t.length > 10; }}")
+    t0 = dashboard.evaluate(TRACE_JS)
+    box = _entry(dashboard, "v")
+    box.fill("1e-5")
+    box.press("Enter")
+    dashboard.wait_for_function(f"(old) => {{ const t = ({TRACE_JS})(); return t && t.join() !== old.join(); }}",
+                               arg=t0)
+    t1 = dashboard.evaluate(TRACE_JS)
+    assert max(t1) == pytest.approx(1.0) and all(math.isfinite(x) for x in t1)
+    dashboard.get_by_text("At v = 1e-5 m/s").wait_for()
+    assert dashboard.errors == []
+
+
+def test_clicking_eps_plot_selects_that_velocity(dashboard):
+    """A click on eps(v) at pixel x selects v = x_scale^-1(x), rounded to 3 figures, for the trace and readout."""
+    geo = dashboard.evaluate("""() => {
+      const fig = [...Bokeh.documents[0].all_models].find(m => m.type === 'Figure' && m.title.text.startsWith('Restitution'));
+      const pv = Bokeh.index.find_one(fig); const f = pv.frame.bbox; const r = pv.canvas_view.el.getBoundingClientRect();
+      const px = f.x + 0.3 * f.width, py = f.y + 0.5 * f.height;
+      return {x: r.x + px, y: r.y + py, v: pv.frame.x_scale.invert(px)}; }""")
+    dashboard.mouse.click(geo["x"], geo["y"])
+    dashboard.wait_for_function(
+        "(v) => { const d = Bokeh.documents[0].get_model_by_name('marker').data.v;"
+        " return d.length && Math.abs(d[0] / v - 1) < 6e-3; }", arg=geo["v"])
+    expect(_entry(dashboard, "v")).to_have_value(format_si(float(f"{geo['v']:.3g}")))
+
+
+def test_url_query_opens_that_state(dashboard, server_url):
     """A link with E, target, v, criterion opens exactly that view; the curve is the backend's shift of MCC."""
-    base = _open(app_page, server_url)
-    data = _open(app_page, server_url + "?E=2e10&target=plane&v=0.5&criterion=overlap&d=0.002")
-    assert _entry(app_page, "E").input_value() == "2e10"
-    assert _entry(app_page, "v").input_value() == "0.5"
-    assert _entry(app_page, "d").input_value() == "0.002"
+    base = dashboard.evaluate(CURVE_JS)
+    data = _open(dashboard, server_url + "?E=2e10&target=plane&v=0.5&criterion=overlap&d=0.002")
+    assert _entry(dashboard, "E").input_value() == "2e10"
+    assert _entry(dashboard, "v").input_value() == "0.5"
+    assert _entry(dashboard, "d").input_value() == "0.002"
     s = scaling.shift(
         Collision(Material(E=6e9, nu=0.3, rho=1560.0, D=12000.0), d=1e-4, target="free-sphere"),
         Collision(Material(E=2e10, nu=0.3, rho=1560.0, D=12000.0), d=0.002, target="plane"),
@@ -127,55 +172,7 @@ def test_url_query_opens_that_state(app_page, server_url):
     ref = physics.restitution(data["v"][:3], **{**MCC, "E": 2e10, "d": 0.002, "target": "plane"},
                               criterion="overlap", method="direct")
     np.testing.assert_allclose(data["eps"][:3], ref, rtol=1e-8)
-    assert "Plane" in app_page.locator(".bk-btn.bk-active").all_inner_texts().__str__()
-
-
-def test_out_of_range_entry_is_refused_with_message(app_page, server_url):
-    before = _open(app_page, server_url)
-    box = _entry(app_page, "E")
-    box.fill("1e13")
-    box.press("Enter")
-    msg = app_page.get_by_text("E = 1e13 Pa is out of range")
-    msg.wait_for(state="visible")
-    assert "valid range: [1e6, 1e12] Pa" in msg.inner_text()
-    app_page.wait_for_timeout(300)
-    assert app_page.evaluate(CURVE_JS)["v"] == before["v"]  # state unchanged
-    box.fill("abc")
-    box.press("Enter")
-    app_page.get_by_text("E = 'abc' is not a number").wait_for(state="visible")
-    box.fill("6e10")  # a valid value clears the message
-    box.press("Enter")
-    app_page.get_by_text("is not a number").wait_for(state="hidden")
-
-
-def test_traces_update_when_v_changes(app_page, server_url):
-    _open(app_page, server_url)
-    app_page.wait_for_function(f"() => {{ const t = ({TRACE_JS})(); return t && t.length > 10; }}")
-    t0 = app_page.evaluate(TRACE_JS)
-    box = _entry(app_page, "v")
-    box.fill("1e-5")
-    box.press("Enter")
-    app_page.wait_for_function(f"(old) => {{ const t = ({TRACE_JS})(); return t && t.join() !== old.join(); }}",
-                               arg=t0)
-    t1 = app_page.evaluate(TRACE_JS)
-    assert max(t1) == pytest.approx(1.0) and all(math.isfinite(x) for x in t1)
-    app_page.get_by_text("At v = 1e-5 m/s").wait_for()
-    assert app_page.errors == []
-
-
-def test_clicking_eps_plot_selects_that_velocity(app_page, server_url):
-    """A click on eps(v) at pixel x selects v = x_scale^-1(x), rounded to 3 figures, for the trace and readout."""
-    _open(app_page, server_url)
-    geo = app_page.evaluate("""() => {
-      const fig = [...Bokeh.documents[0].all_models].find(m => m.type === 'Figure' && m.title.text.startsWith('Restitution'));
-      const pv = Bokeh.index.find_one(fig); const f = pv.frame.bbox; const r = pv.canvas_view.el.getBoundingClientRect();
-      const px = f.x + 0.3 * f.width, py = f.y + 0.5 * f.height;
-      return {x: r.x + px, y: r.y + py, v: pv.frame.x_scale.invert(px)}; }""")
-    app_page.mouse.click(geo["x"], geo["y"])
-    app_page.wait_for_function(
-        "(v) => { const d = Bokeh.documents[0].get_model_by_name('marker').data.v;"
-        " return d.length && Math.abs(d[0] / v - 1) < 6e-3; }", arg=geo["v"])
-    expect(_entry(app_page, "v")).to_have_value(format_si(float(f"{geo['v']:.3g}")))
+    assert "Plane" in dashboard.locator(".bk-btn.bk-active").all_inner_texts().__str__()
 
 
 def test_link_with_out_of_range_value_shows_message_and_keeps_working(app_page, server_url):

@@ -37,44 +37,45 @@ def _entry(page, name):
     return page.locator(f".entry-{name} input")
 
 
-def test_animation_plays_then_pauses(app_page, server_url):
+def test_animation_plays_then_pauses(dashboard):
     """Play: the time advances at about 1 T per second (speed 1x); pause: it stops."""
-    _open(app_page, server_url)
-    t0, playing = _clock(app_page)
+    dashboard.wait_for_function(READY)
+    t0, playing = _clock(dashboard)
     assert playing == 0
-    app_page.get_by_role("button", name="\u25b6 Play").click()
-    app_page.wait_for_timeout(800)
-    t1, playing = _clock(app_page)
+    dashboard.get_by_role("button", name="\u25b6 Play").click()
+    dashboard.wait_for_timeout(800)
+    t1, playing = _clock(dashboard)
     assert playing == 1 and 0.2 < t1 - t0 < 2.0  # ~0.8 T in 0.8 s, with slack for a loaded machine
-    app_page.get_by_role("button", name="\u275a\u275a Pause").click()
-    app_page.wait_for_timeout(100)
-    t2, playing = _clock(app_page)
-    app_page.wait_for_timeout(500)
-    t3, _ = _clock(app_page)
+    dashboard.get_by_role("button", name="\u275a\u275a Pause").click()
+    dashboard.wait_for_timeout(100)
+    t2, playing = _clock(dashboard)
+    dashboard.wait_for_timeout(500)
+    t3, _ = _clock(dashboard)
     assert playing == 0 and t3 == t2 and t2 >= t1
     # the slider follows on pause; the sphere was drawn where the frames put it at that time
-    slider = app_page.evaluate(f"() => ({MODEL})('anim_time').value")
+    slider = dashboard.evaluate(f"() => ({MODEL})('anim_time').value")
     assert slider == pytest.approx(t3, abs=1e-9)
-    fr = app_page.evaluate(f"() => {{ const f = ({MODEL})('anim_frames').data; return [Array.from(f.t), Array.from(f.x1)]; }}")
-    x_drawn = app_page.evaluate(f"() => ({MODEL})('anim_sphere').data.x[0]")
+    fr = dashboard.evaluate(f"() => {{ const f = ({MODEL})('anim_frames').data;"
+                            " return [Array.from(f.t), Array.from(f.x1)]; }")
+    x_drawn = dashboard.evaluate(f"() => ({MODEL})('anim_sphere').data.x[0]")
     assert x_drawn == pytest.approx(float(np.interp(t3, fr[0], fr[1])), rel=1e-9, abs=1e-9)
-    assert app_page.errors == []
+    assert dashboard.errors == []
 
 
-def test_cursor_moves_the_trace_marker(app_page, server_url):
+def test_cursor_moves_the_trace_marker(dashboard):
     """The time slider puts the Fig. 1 marker on the overlap curve the server traced."""
-    app_page.set_viewport_size({"width": 1280, "height": 2400})  # both on screen (an off-screen one is not drawn)
-    _open(app_page, server_url)
-    tr = app_page.evaluate("() => { const d = Bokeh.documents[0].get_model_by_name('trace').data;"
+    dashboard.set_viewport_size({"width": 1280, "height": 2400})  # both on screen (an off-screen one is not drawn)
+    dashboard.wait_for_function(READY)
+    tr = dashboard.evaluate("() => { const d = Bokeh.documents[0].get_model_by_name('trace').data;"
                            " return [Array.from(d.t), Array.from(d.delta)]; }")
     t_trace, delta = np.array(tr[0]), np.array(tr[1])
     for frac in (0.3, 0.7):
         t = float(frac * t_trace[-1])
-        app_page.evaluate(f"(t) => {{ ({MODEL})('anim_time').value = t; }}", t)
-        mk = app_page.evaluate(f"() => {{ const c = ({MODEL})('anim_cursor').data; return [c.t[0], c.dn[0]]; }}")
+        dashboard.evaluate(f"(t) => {{ ({MODEL})('anim_time').value = t; }}", t)
+        mk = dashboard.evaluate(f"() => {{ const c = ({MODEL})('anim_cursor').data; return [c.t[0], c.dn[0]]; }}")
         assert mk[0] == pytest.approx(t, abs=1e-12)
         assert mk[1] == pytest.approx(float(np.interp(t, t_trace, delta)), abs=5e-3)
-    assert app_page.evaluate(f"() => ({MODEL})('anim_trace_marker').visible")
+    assert dashboard.evaluate(f"() => ({MODEL})('anim_trace_marker').visible")
 
 
 def test_tour_step_url_opens_its_state(app_page, server_url):
@@ -133,16 +134,16 @@ def test_keyboard_shortcuts_and_text_fields(app_page, server_url):
 PROJECTOR_SIZE = "() => ({MODEL})('anim_figure').title.text_font_size".replace("{MODEL}", MODEL)
 
 
-def test_projector_mode_applies(app_page, server_url):
+def test_projector_mode_applies(dashboard):
     toolbar = ("() => [...Bokeh.documents[0].all_models].find(m => m.type === 'Figure' && "
                "m.title.text.startsWith('Restitution')).toolbar_location")
-    _open(app_page, server_url)
-    assert app_page.evaluate(PROJECTOR_SIZE) == "11pt" and app_page.evaluate(toolbar) == "above"
-    app_page.locator(".projector-switch").click()
-    app_page.wait_for_function(f"() => ({PROJECTOR_SIZE})() === '16pt'")
-    assert app_page.evaluate(toolbar) is None
-    expect(app_page.get_by_text("What am I seeing?")).to_be_hidden()
-    lw = app_page.evaluate("() => Bokeh.documents[0].get_model_by_name('trace_delta').glyph.line_width.value")
+    dashboard.wait_for_function(READY)
+    assert dashboard.evaluate(PROJECTOR_SIZE) == "11pt" and dashboard.evaluate(toolbar) == "above"
+    dashboard.locator(".projector-switch").click()
+    dashboard.wait_for_function(f"() => ({PROJECTOR_SIZE})() === '16pt'")
+    assert dashboard.evaluate(toolbar) is None
+    expect(dashboard.get_by_text("What am I seeing?")).to_be_hidden()
+    lw = dashboard.evaluate("() => Bokeh.documents[0].get_model_by_name('trace_delta').glyph.line_width.value")
     assert lw >= 4
 
 
