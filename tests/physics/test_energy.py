@@ -17,9 +17,15 @@ from physics.energy import energy_fractions
 MCC = dict(E=6e9, nu=0.3, rho=1560.0, D=12000.0)
 
 
+#: (log10 b, criterion): the overlap criterion's creep above b = 100 takes an integration many seconds
+#: (test_energy_columns' exhaustive case, b = 1e3, checks it)
+GROUPS = st.one_of(st.tuples(st.floats(-4.0, 3.0), st.just("force")), st.tuples(st.floats(-4.0, 2.0), st.just("overlap")))
+
+
 @settings(max_examples=25, deadline=None)
-@given(logb=st.floats(-4.0, 3.0), criterion=st.sampled_from(["force", "overlap"]))
-def test_fractions_sum_to_one_at_every_sample(logb, criterion):
+@given(group=GROUPS)
+def test_fractions_sum_to_one_at_every_sample(group):
+    logb, criterion = group
     e = energy_fractions(10.0 ** logb, criterion=criterion)
     total = e.kinetic + e.elastic + e.dissipated
     np.testing.assert_allclose(total, 1.0, rtol=0, atol=1e-9)

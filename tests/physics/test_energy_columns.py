@@ -34,7 +34,12 @@ CASES = [("hkk", "force", b) for b in (1e-9, 1.2e-7, 0.31, 0.97, 13.3, 2.2e4, 1e
         [("prescribed", "force", b) for b in (2e-6, 0.013, 0.41, 0.66, 0.7)]
 
 
-@pytest.mark.parametrize("law, criterion, b", CASES)
+#: One integration of the overlap criterion's long creep each (~15 s): the exhaustive step's.
+SLOW = {("hkk", "overlap", 1e3)}
+
+
+@pytest.mark.parametrize("law, criterion, b", [pytest.param(*c, marks=pytest.mark.exhaustive) if c in SLOW else c
+                                               for c in CASES])
 def test_each_fraction_and_their_sum_against_direct_integration(law, criterion, b):
     w = _worst(law, criterion, b)
     assert all(x < TOL for x in w.values()), w
