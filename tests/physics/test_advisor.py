@@ -49,10 +49,11 @@ def _eps_error(kw, d, v, dt):
     return abs(fs / ref - 1.0)
 
 
-def test_advice_holds_for_50_random_cases():
+@pytest.mark.parametrize("n", [20, pytest.param(50, marks=pytest.mark.exhaustive)])
+def test_advice_holds_for_random_cases(n):
     rng = np.random.default_rng(20110823)
     doubled_fails = 0
-    for i in range(50):
+    for i in range(n):
         kw = _case(rng)
         a = advise_step(**kw)
         assert a.dt > 0 and a.max_error <= kw["tol"]
@@ -68,7 +69,7 @@ def test_advice_holds_for_50_random_cases():
         T_w = a.steps_per_elastic_collision * a.dt / 3.2180654597190435
         assert fixed_step_error(a.worst_beta, a.conservatism * a.dt / T_w, kw["criterion"]) > kw["tol"]
         doubled_fails += fixed_step_error(a.worst_beta, 2.0 * a.dt / T_w, kw["criterion"]) > kw["tol"]
-    assert doubled_fails >= 45  # twice the advised step fails in (nearly) every case
+    assert doubled_fails >= 0.9 * n  # twice the advised step fails in (nearly) every case
 
 
 def test_T_beta_identity():

@@ -32,7 +32,7 @@ def _midpoints(criterion, every, upto=None):
 # Every midpoint of every knot interval: tests/exhaustive/test_every_knot.py (its own CI step).
 
 
-@pytest.mark.parametrize("n", [100, pytest.param(500, marks=pytest.mark.exhaustive)])
+@pytest.mark.parametrize("n", [30, pytest.param(500, marks=pytest.mark.exhaustive)])
 def test_force_table_matches_direct_integration_at_random_groups_and_midpoints(n):
     rng = np.random.default_rng(20110808)
     betas = np.concatenate([10 ** rng.uniform(-7, 7, n), _midpoints("force", 7)])
@@ -41,9 +41,10 @@ def test_force_table_matches_direct_integration_at_random_groups_and_midpoints(n
     assert np.all(worst < 1e-9), worst
 
 
-def test_overlap_table_matches_direct_integration():
+@pytest.mark.parametrize("n", [60, pytest.param(200, marks=pytest.mark.exhaustive)])
+def test_overlap_table_matches_direct_integration(n):
     rng = np.random.default_rng(7)
-    betas = np.concatenate([10 ** rng.uniform(-7, 2, 200), _midpoints("overlap", 23, upto=100.0)])
+    betas = np.concatenate([10 ** rng.uniform(-7, 2, n), _midpoints("overlap", 23, upto=100.0)])
     worst = _worst(betas, "overlap")
     assert np.all(worst < 1e-9), worst  # measured worst 1.3e-10 (eps near beta = 3.4)
 

@@ -23,8 +23,9 @@ acc = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(acc)
 
 
+# 500 points per law and criterion: the CI step `trace_table_accuracy.py --points 500`
 @pytest.mark.parametrize("law, criterion, n, b_max", [
-    ("hkk", "force", 100, None), ("hkk", "overlap", 100, 100.0),
+    ("hkk", "force", 40, None), ("hkk", "overlap", 40, 100.0),
     ("prescribed", "force", 40, None), ("prescribed", "overlap", 40, None)])
 def test_table_matches_direct_integration_at_random_groups_and_times(law, criterion, n, b_max):
     worst, scalars, where = acc.worst_errors(n, 18, law, criterion, b_max=b_max)
