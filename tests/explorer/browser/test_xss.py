@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 import random
+import urllib.request
 from urllib.parse import urlencode
 
 import pytest
@@ -127,8 +128,9 @@ def test_served_page_has_a_policy_that_blocks_inline_handlers_and_still_renders(
     assert guarded.evaluate("() => window.__ran") is None
     assert any(v.startswith("script-src") for v in guarded.evaluate("() => window.__csp"))
     guarded.errors.clear()  # the console reports that refusal too
-    # a second page load gets another nonce
-    assert guarded.goto(server_url).headers["content-security-policy"] != csp
+    # another answer for the page (a request, as a second load makes it) gets another nonce
+    with urllib.request.urlopen(server_url, timeout=120) as again:  # noqa: S310 - localhost
+        assert again.headers["content-security-policy"] != csp
 
 
 def _random_link(rng: random.Random):
