@@ -5,6 +5,7 @@ from __future__ import annotations
 import pytest
 
 from explorer.serving import CHROMIUM, CHROMIUM_ARGS, CURVE_JS, wait_for_curves
+from tests.explorer.browser.shared import SharedPage
 
 
 @pytest.fixture(scope="session")
@@ -66,63 +67,31 @@ _SHOWS = f"""(want) => {{ const now = ({_SHOWN})();
   return a.every((x, i) => Math.abs(x - b[i]) <= 1e-12 * top); }}"""
 
 
-class _Shared:
-    """One page on the default dashboard for a module's tests (see ``dashboard``)."""
-
-    def __init__(self, context, server_url):
-        self.context, self.server_url, self.page, self.shown = context, server_url, None, None
-
-    def fresh(self):
-        if self.page is not None:
-            self.page.close()
-        self.page = watched(self.context.new_page(), self.server_url)
-        self.page.goto(self.server_url)
-        wait_for_curves(self.page)
-        self.page.wait_for_function("() => { const t = Bokeh.documents[0].get_model_by_name('trace_delta');"
-                                    " return t && t.data_source.data.delta.length > 10; }")
-        self.viewport = self.page.viewport_size
-        self.shown = self.page.evaluate(_SHOWN)
-        return self.page
-
-    def restored(self):
-        """The page back on the default state by its Reset button, or False where that does not
-        reproduce what the page showed first (another criterion or mode, a message, an error)."""
-        page = self.page
-        if page.errors or page.foreign or page.is_closed():
-            return False
-        if page.viewport_size != self.viewport:
-            page.set_viewport_size(self.viewport)
-        if page.evaluate(_SHOWS, self.shown):
-            return True
-        page.get_by_role("button", name="Reset").click()
-        try:
-            page.wait_for_function(_SHOWS, arg=self.shown, timeout=10_000)
-        except Exception:  # noqa: BLE001 - Reset does not bring it back: a new page does
-            return False
-        return not page.errors
-
-
 @pytest.fixture(scope="module")
 def _shared_default(browser, browser_context_args, server_url):
+    def open_page(page):
+        page = watched(page, server_url)
+        page.goto(server_url)
+        wait_for_curves(page)
+        page.wait_for_function("() => { const t = Bokeh.documents[0].get_model_by_name('trace_delta');"
+                               " return t && t.data_source.data.delta.length > 10; }")
+        return page
+
     context = browser.new_context(**browser_context_args)
     try:
-        yield _Shared(context, server_url)
+        yield SharedPage(context, open_page, _SHOWN, _SHOWS, "Reset", lambda p: not (p.errors or p.foreign))
     finally:
         context.close()
 
 
 @pytest.fixture
 def dashboard(_shared_default):
-    """The default dashboard (watched), shared by the tests of a module that start there: loaded
-    once, then brought back by its own Reset button (~0.5 s; a new page costs the server a session's
-    build and the browser its document, seconds) to exactly what it first showed (the address bar,
-    the curves, the trace). Where Reset cannot (a test changed the criterion, a mode, navigated away,
-    or the page logged an error) it is loaded anew. Console errors and foreign requests are recorded
-    from its load on: a test asserting none sees the load's too."""
-    shared = _shared_default
-    if shared.page is None or not shared.restored():
-        shared.fresh()
-    return shared.page
+    """The default dashboard (watched), shared by the tests of a module that start there
+    (:class:`SharedPage`): its Reset takes ~0.5 s where a new page costs the server a session's build
+    and the browser its document, seconds. What it first showed: the address bar, the curves, the
+    message and the trace. Console errors and foreign requests are recorded from its load on: a test
+    asserting none sees the load's too."""
+    return _shared_default.get()
 
 
 @pytest.fixture(scope="session")

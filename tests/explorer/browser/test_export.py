@@ -23,6 +23,7 @@ from physics import trace_table as TT
 from physics.energy import quadrature_energy_at
 from physics.reduced import length_scale, time_scale
 from explorer.presets import PRESETS
+from tests.explorer.browser.shared import SharedPage
 
 pytestmark = pytest.mark.ui
 
@@ -48,11 +49,12 @@ def export_file(tmp_path_factory):
     return path
 
 
-#: JS: is the page back on ``want`` (a ``STATE_JS``, and the curves then drawn)? The curves to 1e-12:
-#: the page draws them from the master tables after a change, the export embeds Python's.
-BACK_JS = f"""([want, curves]) => {{ const st = ({STATE_JS})();
-  for (const k in want) {{ if (st[k] !== want[k]) return false; }}
-  const now = ({CURVES_JS})();
+#: JS: what the page shows, and whether it shows ``want`` again (after its reset): the state exactly,
+#: the curves to 1e-12 (the page draws them from the master tables after a change, the export embeds
+#: Python's).
+SHOWN_JS = f"() => [({STATE_JS})(), ({CURVES_JS})()]"
+SAME_JS = f"""([state, curves]) => {{ const [st, now] = ({SHOWN_JS})();
+  for (const k in state) {{ if (st[k] !== state[k]) return false; }}
   return ['v', 'eps', 'tau'].every((k) => now[k].length === curves[k].length
     && now[k].every((x, i) => Math.abs(x - curves[k][i]) <= 1e-12 * Math.abs(curves[k][i]))); }}"""
 
@@ -74,41 +76,25 @@ def _open_offline(page, export_file):
     page.set_default_timeout(20_000)
     page.goto(export_file.as_uri())
     page.wait_for_function(READY_JS)
-    page.first_shown = [page.evaluate(STATE_JS), page.evaluate(CURVES_JS)]
     return page
 
 
 @pytest.fixture(scope="module")
-def _offline_shared(browser, browser_context_args):
+def _offline_shared(browser, browser_context_args, export_file):
     context = browser.new_context(**browser_context_args)
-    holder = {}
     try:
-        yield context, holder
+        yield SharedPage(context, lambda page: _open_offline(page, export_file), SHOWN_JS, SAME_JS,
+                         "Reset to the exported state", lambda p: not (p.errors or p.blocked))
     finally:
         context.close()
 
 
 @pytest.fixture
-def offline(_offline_shared, export_file):
-    """The exported page, offline, shared by this module's tests: opened once, then brought back by its
-    own "Reset to the exported state" to exactly the state and curves it opened with (a new page of
-    2.6 MB costs the browser seconds); opened anew where that does not (an error, a blocked request).
-    Errors and blocked requests are recorded from its opening on."""
-    context, holder = _offline_shared
-    page = holder.get("page")
-    if page is not None and not (page.errors or page.blocked):
-        if not page.evaluate(BACK_JS, page.first_shown):
-            page.get_by_text("Reset to the exported state").click()
-            try:
-                page.wait_for_function(BACK_JS, arg=page.first_shown, timeout=10_000)
-            except Exception:  # noqa: BLE001 - the reset does not bring it back: a new page does
-                page = None
-        if page is not None and not (page.errors or page.blocked):
-            return page
-    if holder.get("page") is not None:
-        holder["page"].close()
-    holder["page"] = _open_offline(context.new_page(), export_file)
-    return holder["page"]
+def offline(_offline_shared):
+    """The exported page, offline, shared by this module's tests (``SharedPage``: a new page of 2.6 MB
+    costs the browser seconds, its reset a fraction of one). Errors and blocked requests are recorded
+    from its opening on."""
+    return _offline_shared.get()
 
 
 def _curves(page) -> dict:
