@@ -28,7 +28,7 @@ ROUNDS = 3
 
 def _release(b, series, i):
     """B releases E once (value ``i`` of ``series``: new to the store's cache) and waits for the
-    server's curves. Returns (start, end) [s, perf_counter]."""
+    server's curves. Returns its start and end (``time.perf_counter``, s)."""
     s, base = b.slider("E ["), b.doc.get_model_by_name("curve_base")
     E = float(f"{6e9 * 10 ** (0.005 * (40 * series + i + 1)):.3g}")
     t0 = time.perf_counter()
@@ -73,9 +73,9 @@ def _round(a, b, D, series):
 def test_costly_request_does_not_block_another_session(server_url):
     """While A's costliest request computes (seconds, in the pool), B's releases are answered one
     after another, each in a fraction of A's wait: a blocked event loop would hold the one that comes
-    in during A's integration until A's answer. When A's
-    answer takes longer than the pool's deadline, A is told so first. No absolute time bound: this
-    machine's speed, shared with other jobs, is not the test's subject."""
+    in during A's integration until A's answer. When A's answer takes longer than the pool's
+    deadline, A is told so first. No absolute time bound: this machine's speed, shared with other
+    jobs, is not the test's subject."""
     a = BokehClient(server_url, COSTLY)
     b = BokehClient(server_url)
     try:
