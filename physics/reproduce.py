@@ -350,7 +350,8 @@ def _table_ii(param: str):
         return _row(f"table2-{param}", f"Table II, {label} x \u03b1: shifts of eps(v); tau(v)", "Sec. III D, Table II",
                     text, _shift_words(ps, pu),
                     f"physics.scaling.shift with \u03b1 = 10 (s = (c k'^(3/5)/(c' k^(3/5)))^5, u = (k/k')^(2/5) s^(-1/5)); "
-                    f"on the curves (10 velocities, 1e-3..1e2 m/s): max |eps'(v) - eps(v/s)| {_dev(de, equals='= ')}, "
+                    f"on the curves (10 velocities, 1e-3..1e2 m/s): "
+                    f"max |eps'(v) - eps(v/s)| {_dev(de, equals='= ')}, "
                     f"max |tau'(v)/(u tau(v/s)) - 1| {_dev(dt, equals='= ')}.", paper=text, tol=0.0,
                     status="reproduced" if dev < 1e-9 and de < 1e-8 and dt < 1e-8 else "differs-unexplained")
 

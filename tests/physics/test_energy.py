@@ -19,7 +19,8 @@ MCC = dict(E=6e9, nu=0.3, rho=1560.0, D=12000.0)
 
 #: (log10 b, criterion): the overlap criterion's creep above b = 100 takes an integration many seconds
 #: (test_energy_columns' exhaustive case, b = 1e3, checks it)
-GROUPS = st.one_of(st.tuples(st.floats(-4.0, 3.0), st.just("force")), st.tuples(st.floats(-4.0, 2.0), st.just("overlap")))
+GROUPS = st.one_of(st.tuples(st.floats(-4.0, 3.0), st.just("force")),
+                   st.tuples(st.floats(-4.0, 2.0), st.just("overlap")))
 
 
 @settings(max_examples=25, deadline=None)

@@ -94,7 +94,7 @@ def test_tau_axis_follows_the_drag_and_the_server_lands_on_the_same_range(dashbo
     dashboard.evaluate(SET_SLIDER, [sid, "value", x0 - 3.0])
     r1 = dashboard.evaluate(TAU_RANGE_JS)
     cur = dashboard.evaluate("() => { const d = Bokeh.documents[0].get_model_by_name('curves').data;"
-                            " return [Array.from(d.v), Array.from(d.tau), Array.from(d.tau_el)]; }")
+                             " return [Array.from(d.v), Array.from(d.tau), Array.from(d.tau_el)]; }")
     np.testing.assert_allclose(r1, tau_axis_range(*cur, current=r0), rtol=1e-12)  # the rule, in the browser
     assert abs(math.log10(r1[1] / r0[1])) > 0.1  # ... which refitted: the curve left the old axis
     dashboard.evaluate(SET_SLIDER, [sid, "value_throttled", x0 - 3.0])
@@ -135,7 +135,7 @@ def test_traces_update_when_v_changes(dashboard):
     box.fill("1e-5")
     box.press("Enter")
     dashboard.wait_for_function(f"(old) => {{ const t = ({TRACE_JS})(); return t && t.join() !== old.join(); }}",
-                               arg=t0)
+                                arg=t0)
     t1 = dashboard.evaluate(TRACE_JS)
     assert max(t1) == pytest.approx(1.0) and all(math.isfinite(x) for x in t1)
     dashboard.get_by_text("At v = 1e-5 m/s").wait_for()

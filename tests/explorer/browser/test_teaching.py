@@ -67,7 +67,7 @@ def test_cursor_moves_the_trace_marker(dashboard):
     dashboard.set_viewport_size({"width": 1280, "height": 2400})  # both on screen (an off-screen one is not drawn)
     dashboard.wait_for_function(READY)
     tr = dashboard.evaluate("() => { const d = Bokeh.documents[0].get_model_by_name('trace').data;"
-                           " return [Array.from(d.t), Array.from(d.delta)]; }")
+                            " return [Array.from(d.t), Array.from(d.delta)]; }")
     t_trace, delta = np.array(tr[0]), np.array(tr[1])
     for frac in (0.3, 0.7):
         t = float(frac * t_trace[-1])
