@@ -407,12 +407,13 @@ def _cohesion_curve(E, nu, rho, D, d, target, gamma) -> CohesionCurveData:
     v = np.geomspace(*COHESION_V, N_COHESION)
     beta, _ = cohesion.groups(geom, D, jkr.work_of_adhesion(gamma), v)
     v = v[np.asarray(beta) <= cohesion.BETA_MAX]
-    r = cohesion.cohesive_collide(v, target=target, E=E, nu=nu, rho=rho, d=d, D=D, gamma=gamma)
-    return CohesionCurveData(v=v, eps=np.asarray(r.eps, float), captured=np.asarray(r.captured, bool))
+    eps, captured = cohesion.restitution_curve(v, target=target, E=E, nu=nu, rho=rho, d=d, D=D, gamma=gamma)
+    return CohesionCurveData(v=v, eps=np.asarray(eps, float), captured=np.asarray(captured, bool))
 
 
 def cohesion_curve(*, E, nu, rho, D, d, target, gamma) -> CohesionCurveData:
-    """eps(v) with cohesion at surface energy ``gamma`` [J/m^2] (up to ~1 s; cached)."""
+    """eps(v) with cohesion at surface energy ``gamma`` [J/m^2] (cached): one integration per velocity
+    (seconds in all), none when every velocity is captured (:func:`physics.cohesion.restitution_curve`)."""
     q = quantise
     return _cohesion_curve(q(E), q(nu), q(rho), q(D), q(d), target, q(gamma))
 

@@ -99,6 +99,8 @@ __all__ = [
     "chi",
     "solve_cohesive_reduced",
     "cohesive_collide",
+    "restitution_curve",
+    "captured_at_every_velocity",
     "cohesive_trace",
     "max_restitution",
     "capture_chi",
@@ -567,6 +569,48 @@ def cohesive_collide(
         residual=out["residual"] * Eu, chi=_chi_of_pair(geom, D, w, damping, group), w=w,
         a0=float(jkr.equilibrium_radius(w, geom.E_eff, geom.r_eff)), damping=damping,
         break_at=break_at, adhesion_convention=adhesion_convention)
+
+
+#: How far above ``chi_c`` (relative) a ``chi`` must lie for :func:`captured_at_every_velocity`: the
+#: stored ``chi_c`` carries the bisection's 1e-7 (in ``ln kappa``) and the ~1e-8 of its ``beta``.
+CAPTURE_MARGIN = 1e-6
+
+
+def captured_at_every_velocity(chi_: float, *, damping: str = "eq10", break_at: str = "delta-c") -> bool:
+    """Whether ``chi`` is captured at every impact velocity, known without integrating (Sec. V).
+
+    Capture at HKK group ``beta`` is ``kappa >= kappa_c(beta)``, that is ``chi >= beta^3 kappa_c(beta)``,
+    and ``beta^3 kappa_c(beta)`` rises with ``beta`` towards ``chi_c`` (:func:`capture_chi`). So
+    ``chi >= chi_c`` is captured at every ``beta``, i.e. every velocity. True only ``CAPTURE_MARGIN``
+    above the stored ``chi_c`` and for a tabulated variant (``eq10`` or ``eq16``); False otherwise,
+    including ``chi`` = nan (a law whose ``chi`` depends on ``v``).
+    """
+    if (damping, break_at) not in FIG6_VARIANTS or not math.isfinite(chi_):
+        return False
+    return chi_ >= capture_chi(damping=damping, break_at=break_at) * (1.0 + CAPTURE_MARGIN)
+
+
+def restitution_curve(v, *, target: str = "free-sphere", E: float, nu: float, rho: float, d: float,
+                      D: float | None = None, gamma: float, adhesion_convention: str = "surface-energy",
+                      break_at: str = "delta-c", damping: str | None = None, rtol: float = 1e-12,
+                      law: str | None = None, eps0: float | None = None, eta0: float | None = None):
+    """``(eps, captured)`` over impact velocities ``v`` [m/s]: :func:`cohesive_collide`'s two arrays,
+    without its integrations where :func:`captured_at_every_velocity` holds (then eps = 0 and every
+    velocity captured, as integrating finds: each solve there takes up to ~0.5 s, in the creep of the
+    captured sphere). Parameters as for :func:`cohesive_collide`.
+    """
+    kw = dict(target=target, E=E, nu=nu, rho=rho, d=d, D=D, gamma=gamma, adhesion_convention=adhesion_convention,
+              break_at=break_at, damping=damping, rtol=rtol, law=law, eps0=eps0, eta0=eta0)
+    vv = V.velocities("v", v)
+    geom, D_, w, jd, group = _setup(target, E, nu, rho, d, D, gamma, adhesion_convention, break_at, damping, law,
+                                    eps0, eta0)
+    V.in_range("rtol", rtol, 1e-14, 1e-3)
+    beta = np.broadcast_to(group(vv), vv.shape)
+    if beta.size and np.max(beta) <= BETA_MAX and captured_at_every_velocity(
+            _chi_of_pair(geom, D_, w, jd, group), damping=jd, break_at=break_at):
+        return np.zeros(vv.shape), np.ones(vv.shape, dtype=bool)
+    r = cohesive_collide(vv, **kw)
+    return r.eps, r.captured
 
 
 @dataclass(frozen=True)

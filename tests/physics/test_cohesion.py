@@ -181,6 +181,42 @@ def test_fig6_capture_scaling_d7_and_values():
     assert float(C.capture_gamma(d_c, target="free-sphere", **MCC)) == pytest.approx(0.07, rel=1e-6)
 
 
+@pytest.mark.parametrize("beta", [0.3, 3.0, 10.0, *(pytest.param(b, marks=pytest.mark.exhaustive)
+                                                     for b in (C.BETA_ASYMPTOTIC, 100.0))])
+def test_the_capture_boundary_lies_below_chi_c_at_every_beta(beta):
+    # the premise of captured_at_every_velocity: capture at beta is chi >= beta^3 kappa_c(beta), which
+    # rises towards chi_c and stays below it, here to 1e-7 (10x inside CAPTURE_MARGIN; bisection to 1e-8)
+    cc = C.capture_chi()
+    assert beta**3 * C.capture_kappa(beta, rel_tol=1e-8) <= cc * (1.0 + 0.1 * C.CAPTURE_MARGIN)
+
+
+def test_the_stored_chi_c_is_the_capture_boundary_to_within_the_margin():
+    # at the beta chi_c was evaluated at, the margin separates captured from escaping
+    b, cc = C.BETA_ASYMPTOTIC, C.capture_chi()
+    assert C.solve_cohesive_reduced(b, cc * (1.0 + 2 * C.CAPTURE_MARGIN) / b**3).captured
+    assert not C.solve_cohesive_reduced(b, cc * (1.0 - 10 * C.CAPTURE_MARGIN) / b**3).captured
+
+
+def test_restitution_curve_skips_the_integrations_only_where_capture_is_proven(monkeypatch):
+    v = np.logspace(-3, 3, 7)
+    kw = dict(target="free-sphere", d=300e-6, **MCC)
+    g_c = float(C.capture_gamma(300e-6, target="free-sphere", **MCC))
+    direct = {f: C.cohesive_collide(v, gamma=g_c * f, **kw) for f in (1.01, 0.999)}
+    assert np.all(direct[1.01].captured) and not np.all(direct[0.999].captured)
+    calls = []
+    solve = C._solve_cached
+    monkeypatch.setattr(C, "_solve_cached", lambda *a: calls.append(a) or solve(*a))
+    eps, cap = C.restitution_curve(v, gamma=g_c * 1.01, **kw)  # chi = 1.005 chi_c: nothing integrated
+    assert calls == [] and np.array_equal(eps, direct[1.01].eps) and np.array_equal(cap, direct[1.01].captured)
+    eps, cap = C.restitution_curve(v, gamma=g_c * 0.999, **kw)  # just below chi_c: integrated, as before
+    assert len(calls) == v.size
+    assert np.array_equal(eps, direct[0.999].eps) and np.array_equal(cap, direct[0.999].captured)
+    assert not C.captured_at_every_velocity(math.nan)  # a law whose chi depends on v
+    assert not C.captured_at_every_velocity(10.0, damping="critical")  # no stored chi_c
+    with pytest.raises(ValueError, match="gamma"):
+        C.restitution_curve(v, gamma=-1.0, **kw)
+
+
 @pytest.mark.slow
 def test_fig6_table_matches_direct():
     tab = C.fig6_table()
