@@ -15,7 +15,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from bokeh.models import Arrow, ColumnDataSource, HoverTool, Label, Legend, NormalHead, Range1d, Span
+from bokeh.models import Arrow, CDSView, ColumnDataSource, HoverTool, Label, Legend, NormalHead, Range1d, Span
 from bokeh.plotting import figure
 
 from physics.closed_forms import TAU_ELASTIC
@@ -104,21 +104,27 @@ def legend(items, location: str = "bottom_left", **kw):
     return Legend(items=items, location=location, **kw)
 
 
-def legend_key(f, r):
+def legend_key(f, r, source=None, view=None):
     """A stand-in for renderer ``r`` of figure ``f`` in a legend: ``r``'s glyph over one row of NaN.
 
     A Bokeh legend rebuilds its entries (their DOM and a canvas each) whenever a model it references
     changes, the data sources of its renderers included: an entry naming a drawn curve would be
     rebuilt on every frame of a drag. The stand-in shares ``r``'s glyph (the same key, projector
     mode included), draws nothing in the plot (NaN) and never changes. Named ``<r.name>_key``.
+    ``source`` (a row of NaN in every column the glyph reads) and ``view`` (a ``CDSView`` of that
+    source) may be shared by the stand-ins of one legend; by default the stand-in has its own.
     """
-    src = ColumnDataSource(data={k: [math.nan] for k in r.data_source.data})
-    return f.add_glyph(src, r.glyph, name=f"{r.name}_key")
+    src = source if source is not None else ColumnDataSource(data={k: [math.nan] for k in r.data_source.data})
+    return f.add_glyph(src, r.glyph, name=f"{r.name}_key", **({} if view is None else {"view": view}))
 
 
 def keyed_legend(f, items, location: str = "bottom_left", **kw):
-    """:func:`legend` of ``items`` (label, [renderer]) drawn from :func:`legend_key` stand-ins."""
-    return legend([(label, [legend_key(f, r) for r in rs]) for label, rs in items], location, **kw)
+    """:func:`legend` of ``items`` (label, [renderer]) drawn from :func:`legend_key` stand-ins that
+    share one source and one view (five models fewer for each entry after the first, for the server and
+    the page to build)."""
+    rs = [r for _, group in items for r in group]
+    src, view = ColumnDataSource(data={k: [math.nan] for r in rs for k in r.data_source.data}), CDSView()
+    return legend([(label, [legend_key(f, r, src, view) for r in group]) for label, group in items], location, **kw)
 
 
 def _curve_frame(**kw):

@@ -4,7 +4,9 @@ One dashboard server (``panel serve TREE/explorer/app.py``, as ``explorer serve`
 page requests one after another, each timed from the request to the last byte of the page: the server
 builds a session's document for each (the models, their JSON), on one core. Three requests warm it
 first. With ``--against OTHER`` (a checkout of another revision) the two trees alternate, ``--repeat``
-servers each, in one run. Writes ``tests/benchmarks/results/page-build.md``.
+servers each, in one run. Each request's wall time and the server process's CPU time over it (user +
+system, from ``/proc``: what a class spends, and less disturbed than the wall time by other jobs on a
+shared machine). Writes ``tests/benchmarks/results/page-build.md``.
 """
 
 from __future__ import annotations
@@ -26,17 +28,25 @@ from bench_latency import _serve_tree  # noqa: E402
 from explorer.serving import served  # noqa: E402
 
 
-def gets(tree: Path, n: int) -> list[float]:
-    """``n`` timed page requests [s] to a fresh server of ``tree``."""
-    with served(command=_serve_tree(tree), ready_path="app", timeout=180) as url:
+def cpu_seconds(pid: int) -> float:
+    """User + system CPU time [s] of process ``pid`` so far (Linux ``/proc``)."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def gets(tree: Path, n: int) -> tuple[list[float], list[float]]:
+    """``n`` page requests to a fresh server of ``tree``: their wall times [s] and the server's CPU
+    time over each [s]."""
+    with served(command=_serve_tree(tree), ready_path="app", timeout=180, with_process=True) as (url, proc):
         for _ in range(3):
             urllib.request.urlopen(url + "app", timeout=120).read()
-        out = []
+        wall, cpu = [], []
         for _ in range(n):
-            t0 = time.perf_counter()
+            c0, t0 = cpu_seconds(proc.pid), time.perf_counter()
             urllib.request.urlopen(url + "app", timeout=120).read()
-            out.append(time.perf_counter() - t0)
-        return out
+            wall.append(time.perf_counter() - t0)
+            cpu.append(cpu_seconds(proc.pid) - c0)
+        return wall, cpu
 
 
 def main() -> int:
@@ -50,10 +60,14 @@ def main() -> int:
         return 2
     trees = {"this tree": ROOT} | ({"other": a.against.resolve()} if a.against else {})
     runs = {k: [] for k in trees}
+    cpus = {k: [] for k in trees}
     for _ in range(a.repeat):
         for k, tree in trees.items():
-            runs[k].append(gets(tree, a.gets))
-            print(f"{k}: median {statistics.median(runs[k][-1]):.3f} s", file=sys.stderr)
+            wall, cpu = gets(tree, a.gets)
+            runs[k].append(wall)
+            cpus[k].append(cpu)
+            print(f"{k}: median {statistics.median(wall):.3f} s, server CPU {statistics.median(cpu):.3f} s",
+                  file=sys.stderr)
     avg = os.getloadavg()
     lines = ["# What a page costs the server to build", "",
              f"Measured {datetime.datetime.now().isoformat(timespec='minutes')}, {os.cpu_count()} cores shared "
@@ -61,11 +75,12 @@ def main() -> int:
              f"{' --against OTHER' if a.against else ''} --gets {a.gets} --repeat {a.repeat}`"
              f"{' (OTHER: a checkout of the previous revision; the trees alternate)' if a.against else ''}: "
              "each a fresh server, three warm-up requests, then requests one at a time, each timed from the "
-             "request to the page's last byte.", "",
-             "| tree | median of each server [s] | min [s] |", "|---|---|---|"]
+             "request to the page's last byte, and the server process's CPU time over it (user + system).", "",
+             "| tree | median of each server [s] | min [s] | server CPU per page: median of each server [s] |",
+             "|---|---|---|---|"]
     for k, rs in runs.items():
         lines.append(f"| {k} | {', '.join(f'{statistics.median(r):.3f}' for r in rs)} | "
-                     f"{min(min(r) for r in rs):.3f} |")
+                     f"{min(min(r) for r in rs):.3f} | {', '.join(f'{statistics.median(c):.3f}' for c in cpus[k])} |")
     text = "\n".join(lines) + "\n"
     (ROOT / "tests" / "benchmarks" / "results" / "page-build.md").write_text(text)
     print(text)

@@ -96,6 +96,9 @@ def test_the_dashboard_legends_draw_from_stand_ins_that_never_change():
             assert r.name.endswith("_key") and r.glyph is drawn[r.name[:-4]].glyph  # the same look
             assert id(r.data_source) not in sources
             assert all(np.isnan(c).all() and len(c) == 1 for c in r.data_source.data.values())
+        for lg in fig.legend:  # one source and one view for a legend's stand-ins: fewer models to build
+            keyed = [r for it in lg.items for r in it.renderers]
+            assert len({id(r.data_source) for r in keyed}) == 1 and len({id(r.view) for r in keyed}) == 1
     # a release changes the curves and the trace, none of the legends' sources
     keys = [r.data_source for fig in (dash.eps_fig, dash.tau_fig, dash.trace_fig)
             for lg in fig.legend for it in lg.items for r in it.renderers]
