@@ -181,11 +181,12 @@ def test_fig6_capture_scaling_d7_and_values():
     assert float(C.capture_gamma(d_c, target="free-sphere", **MCC)) == pytest.approx(0.07, rel=1e-6)
 
 
-@pytest.mark.parametrize("beta", [0.3, 3.0, 10.0, *(pytest.param(b, marks=pytest.mark.exhaustive)
-                                                     for b in (C.BETA_ASYMPTOTIC, 100.0))])
+@pytest.mark.parametrize("beta", [10.0, *(pytest.param(b, marks=pytest.mark.exhaustive)
+                                         for b in (0.3, 3.0, C.BETA_ASYMPTOTIC, 100.0))])
 def test_the_capture_boundary_lies_below_chi_c_at_every_beta(beta):
     # the premise of captured_at_every_velocity: capture at beta is chi >= beta^3 kappa_c(beta), which
-    # rises towards chi_c and stays below it, here to 1e-7 (10x inside CAPTURE_MARGIN; bisection to 1e-8)
+    # rises towards chi_c and stays below it, here to 1e-7 (10x inside CAPTURE_MARGIN; bisection to 1e-8).
+    # From beta = 10 on it is within ~2e-8 of chi_c: the case that could cross it; below, far under it.
     cc = C.capture_chi()
     assert beta**3 * C.capture_kappa(beta, rel_tol=1e-8) <= cc * (1.0 + 0.1 * C.CAPTURE_MARGIN)
 
