@@ -104,18 +104,17 @@ def legend(items, location: str = "bottom_left", **kw):
     return Legend(items=items, location=location, **kw)
 
 
-def legend_key(f, r, source=None, view=None):
+def legend_key(f, r, source, view):
     """A stand-in for renderer ``r`` of figure ``f`` in a legend: ``r``'s glyph over one row of NaN.
 
     A Bokeh legend rebuilds its entries (their DOM and a canvas each) whenever a model it references
     changes, the data sources of its renderers included: an entry naming a drawn curve would be
     rebuilt on every frame of a drag. The stand-in shares ``r``'s glyph (the same key, projector
     mode included), draws nothing in the plot (NaN) and never changes. Named ``<r.name>_key``.
-    ``source`` (a row of NaN in every column the glyph reads) and ``view`` (a ``CDSView`` of that
-    source) may be shared by the stand-ins of one legend; by default the stand-in has its own.
+    ``source`` holds a row of NaN in every column the glyph reads, ``view`` is a ``CDSView`` of it:
+    both shared by the stand-ins of one legend (:func:`keyed_legend`).
     """
-    src = source if source is not None else ColumnDataSource(data={k: [math.nan] for k in r.data_source.data})
-    return f.add_glyph(src, r.glyph, name=f"{r.name}_key", **({} if view is None else {"view": view}))
+    return f.add_glyph(source, r.glyph, name=f"{r.name}_key", view=view)
 
 
 def keyed_legend(f, items, location: str = "bottom_left", **kw):

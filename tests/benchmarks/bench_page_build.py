@@ -24,14 +24,9 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
 from bench_latency import _serve_tree  # noqa: E402
+from bench_load import server_cpu  # noqa: E402
 
 from explorer.serving import served  # noqa: E402
-
-
-def cpu_seconds(pid: int) -> float:
-    """User + system CPU time [s] of process ``pid`` so far (Linux ``/proc``)."""
-    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
 def gets(tree: Path, n: int) -> tuple[list[float], list[float]]:
@@ -42,10 +37,10 @@ def gets(tree: Path, n: int) -> tuple[list[float], list[float]]:
             urllib.request.urlopen(url + "app", timeout=120).read()
         wall, cpu = [], []
         for _ in range(n):
-            c0, t0 = cpu_seconds(proc.pid), time.perf_counter()
+            c0, t0 = server_cpu(proc), time.perf_counter()
             urllib.request.urlopen(url + "app", timeout=120).read()
             wall.append(time.perf_counter() - t0)
-            cpu.append(cpu_seconds(proc.pid) - c0)
+            cpu.append(server_cpu(proc) - c0)
         return wall, cpu
 
 
